@@ -1,0 +1,29 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because Debian's VTK config needs MPI's C target (see docs/qt6-vtk notes).
+project(Pickline VERSION 0.1.0 LANGUAGES C CXX)
+
+option(PICKLINE_BUILD_TESTS "Build the GoogleTest / Qt Test suites" ON)
+option(PICKLINE_BUILD_BENCHMARK "Build the Google Benchmark programs" ON)
+option(PICKLINE_BUILD_GUI "Build widgets/ and the Qt GUI (needs Qt 6, VTK 9)" ON)
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Warnings live on an INTERFACE target that every project target links PRIVATE: no global flags.
+add_library(pickline_warnings INTERFACE)
+target_compile_options(pickline_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion)
+add_library(pickline::warnings ALIAS pickline_warnings)
+
+add_subdirectory(core)
+if(PICKLINE_BUILD_GUI)
+  add_subdirectory(widgets)
+endif()
+add_subdirectory(app)
+
+if(PICKLINE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

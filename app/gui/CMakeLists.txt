@@ -1,0 +1,16 @@
+# The GUI: pickline_gui_lib holds everything but main() so that app tests can drive it.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Svg)
+set(CMAKE_AUTOMOC ON)
+set(CMAKE_AUTORCC ON)
+
+file(GLOB pickline_gui_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+list(FILTER pickline_gui_sources EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(pickline_gui_lib STATIC ${pickline_gui_sources} ${PROJECT_SOURCE_DIR}/resources/pickline.qrc)
+target_include_directories(pickline_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pickline_gui_lib PUBLIC pickline::widgets Qt6::Widgets Qt6::Svg
+  PRIVATE pickline::warnings)
+target_compile_definitions(pickline_gui_lib PRIVATE PICKLINE_VERSION="${PROJECT_VERSION}")
+
+add_executable(pickline main.cpp)
+set_target_properties(pickline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(pickline PRIVATE pickline_gui_lib pickline::warnings)

@@ -1,0 +1,34 @@
+# pickline_core: the planning engine. Plain C++20 + Eigen; no Qt, no OpenCV.
+# Sources are collected per area (motion, path, pick, kinematics, cell, sim, common); each area's
+# files are named after the algorithm step they implement.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+set(PICKLINE_CORE_AREAS common motion path pick kinematics cell sim)
+set(pickline_core_sources)
+foreach(area IN LISTS PICKLINE_CORE_AREAS)
+  file(GLOB area_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/*.cpp)
+  list(APPEND pickline_core_sources ${area_sources})
+endforeach()
+
+add_library(pickline_core STATIC ${pickline_core_sources})
+add_library(pickline::core ALIAS pickline_core)
+target_include_directories(pickline_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(pickline_core PUBLIC cxx_std_20)
+target_link_libraries(pickline_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json fmt::fmt Boost::headers pickline::warnings)
+set_target_properties(pickline_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# pickline_vision: camera-side code. The only core target that links OpenCV; the motion math never does.
+file(GLOB pickline_vision_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/vision/*.cpp)
+if(pickline_vision_sources)
+  find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+  add_library(pickline_vision STATIC ${pickline_vision_sources})
+  add_library(pickline::vision ALIAS pickline_vision)
+  target_include_directories(pickline_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(pickline_vision PUBLIC pickline::core PRIVATE ${OpenCV_LIBS} pickline::warnings)
+  target_include_directories(pickline_vision PRIVATE ${OpenCV_INCLUDE_DIRS})
+endif()

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The one list of Debian 12 packages Pickline needs. Idempotent: when everything is present it
+# only runs dpkg-query and exits (well under a second). Run as root, or with sudo available.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git
+  # core: geometry, JSON, formatting, bracketed root finding
+  libeigen3-dev nlohmann-json3-dev libfmt-dev libboost-dev
+  # app: command-line parsing
+  libcli11-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # GUI: Qt 6 widgets, charts, SVG export, OpenGL widget (VTK host), SQLite history, network
+  qt6-base-dev qt6-base-dev-tools qt6-charts-dev qt6-svg-dev libqt6opengl6-dev
+  libqt6sql6-sqlite libgl1-mesa-dev libgl1-mesa-dri
+  # 3D view and vision
+  libvtk9-dev libopencv-dev
+  # headless GUI runs (tests, screenshots)
+  xvfb xauth
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]] || missing+=("$p")
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} package(s): ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,113 @@
+# Tests mirror the source tree:
+#   tests/core/<area>/*_test.cpp  -> one GoogleTest executable per area: pickline_core_<area>_tests
+#   tests/widgets/*_test.cpp      -> one Qt Test executable per file (offscreen platform)
+#   tests/app/*_test.cpp          -> one Qt Test executable per file (offscreen platform)
+#   tests/app/cli/*_test.cpp      -> GoogleTest executable that runs the real pickline-cli binary
+#   tests/benchmarks/*_bench.cpp  -> Google Benchmark programs (not part of ctest; `cmake --build . --target bench`)
+# Files whose name ends in _gl_test.cpp need a real X server (Xvfb): they run on the xcb platform.
+# Never QUIET: a missing test framework is a configuration error, not a silently empty suite.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(PICKLINE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+file(GLOB core_area_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/core/*)
+foreach(dir IN LISTS core_area_dirs)
+  if(NOT IS_DIRECTORY ${dir})
+    continue()
+  endif()
+  get_filename_component(area ${dir} NAME)
+  file(GLOB area_tests CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  if(NOT area_tests)
+    continue()
+  endif()
+  set(target pickline_core_${area}_tests)
+  add_executable(${target} ${area_tests})
+  target_link_libraries(${target} PRIVATE pickline::core GTest::gtest GTest::gtest_main
+    GTest::gmock pickline::warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  if(TARGET pickline_vision AND area STREQUAL "vision")
+    target_link_libraries(${target} PRIVATE pickline::vision)
+  endif()
+  target_compile_definitions(${target} PRIVATE
+    PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core;${area}")
+endforeach()
+
+# Architecture rule: core/ never includes a Qt header and no core target links Qt.
+set(core_links)
+foreach(core_target pickline_core pickline_vision)
+  if(TARGET ${core_target})
+    get_target_property(links ${core_target} LINK_LIBRARIES)
+    get_target_property(ilinks ${core_target} INTERFACE_LINK_LIBRARIES)
+    list(APPEND core_links ${links} ${ilinks})
+  endif()
+endforeach()
+string(GENEX_STRIP "${core_links}" core_links)
+list(JOIN core_links "," core_links_text)
+add_test(NAME architecture.core_is_qt_free
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DCORE_LINKS=${core_links_text}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_core_qt_free.cmake)
+set_tests_properties(architecture.core_is_qt_free PROPERTIES LABELS architecture)
+
+# CLI contract tests: run the real executable.
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cli/*_test.cpp)
+if(cli_tests)
+  add_executable(pickline_cli_tests ${cli_tests})
+  target_link_libraries(pickline_cli_tests PRIVATE pickline::core GTest::gtest GTest::gtest_main
+    nlohmann_json::nlohmann_json fmt::fmt pickline::warnings)
+  target_compile_definitions(pickline_cli_tests PRIVATE
+    PICKLINE_CLI="$<TARGET_FILE:pickline_cli>" PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
+  add_dependencies(pickline_cli_tests pickline_cli)
+  gtest_discover_tests(pickline_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")
+endif()
+
+if(PICKLINE_BUILD_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Test Widgets)
+  file(GLOB qt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/widgets/*_test.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
+  foreach(test_source IN LISTS qt_tests)
+    get_filename_component(name ${test_source} NAME_WE)
+    get_filename_component(layer_dir ${test_source} DIRECTORY)
+    get_filename_component(layer ${layer_dir} NAME)
+    set(target pickline_${layer}_${name})
+    add_executable(${target} ${test_source})
+    set_target_properties(${target} PROPERTIES AUTOMOC ON)
+    target_link_libraries(${target} PRIVATE pickline::widgets Qt6::Test pickline::warnings)
+    if(layer STREQUAL "app" AND TARGET pickline_gui_lib)
+      target_link_libraries(${target} PRIVATE pickline_gui_lib)
+    endif()
+    target_compile_definitions(${target} PRIVATE PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
+    add_test(NAME ${layer}.${name} COMMAND ${target})
+    if(name MATCHES "_gl_test$")
+      set_tests_properties(${layer}.${name} PROPERTIES LABELS "${layer};gl" ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+    else()
+      set_tests_properties(${layer}.${name} PROPERTIES LABELS "${layer}" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+    endif()
+  endforeach()
+endif()
+
+if(PICKLINE_BUILD_BENCHMARK)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*_bench.cpp)
+  set(bench_targets)
+  foreach(bench_source IN LISTS bench_sources)
+    get_filename_component(name ${bench_source} NAME_WE)
+    set(target pickline_${name})
+    add_executable(${target} ${bench_source})
+    target_link_libraries(${target} PRIVATE pickline::core benchmark::benchmark pickline::warnings)
+    target_compile_definitions(${target} PRIVATE PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      PICKLINE_CLI="$<TARGET_FILE:pickline_cli>")
+    list(APPEND bench_targets ${target})
+  endforeach()
+  if(bench_targets)
+    set(bench_commands)
+    foreach(t IN LISTS bench_targets)
+      list(APPEND bench_commands COMMAND $<TARGET_FILE:${t}> --benchmark_counters_tabular=true)
+    endforeach()
+    add_custom_target(bench ${bench_commands} DEPENDS ${bench_targets} pickline_cli
+      USES_TERMINAL COMMENT "Running Pickline benchmarks")
+  endif()
+endif()

@@ -1,0 +1,15 @@
+# pickline_widgets: Qt 6 widgets that take and emit core structs. They draw; they never plan.
+# Heavy headers (Qt Charts, VTK) stay in the .cpp files behind pimpl.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts Svg OpenGLWidgets)
+set(CMAKE_AUTOMOC ON)
+
+file(GLOB pickline_widgets_sources CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/include/pickline/widgets/*.h)
+
+add_library(pickline_widgets STATIC ${pickline_widgets_sources})
+add_library(pickline::widgets ALIAS pickline_widgets)
+target_include_directories(pickline_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pickline_widgets
+  PUBLIC pickline::core Qt6::Core Qt6::Gui Qt6::Widgets
+  PRIVATE Qt6::Charts Qt6::Svg Qt6::OpenGLWidgets pickline::warnings)
