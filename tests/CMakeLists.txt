@@ -7,6 +7,8 @@
 # Files whose name ends in _gl_test.cpp need a real X server (Xvfb): they run on the xcb platform.
 # Never QUIET: a missing test framework is a configuration error, not a silently empty suite.
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
 include(GoogleTest)
 
 set(PICKLINE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -56,6 +58,7 @@ if(cli_tests)
   add_executable(pickline_cli_tests ${cli_tests})
   target_link_libraries(pickline_cli_tests PRIVATE pickline::core GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json fmt::fmt pickline::warnings)
+  target_include_directories(pickline_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(pickline_cli_tests PRIVATE
     PICKLINE_CLI="$<TARGET_FILE:pickline_cli>" PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")

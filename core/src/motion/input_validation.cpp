@@ -7,7 +7,15 @@
 
 namespace pickline::motion {
 
+namespace {
+bool in_range(double v, double lo, double hi) noexcept { return v >= lo && v <= hi; }  // false for NaN
+}  // namespace
+
 Validation MotionLimits::validate() const {
+  // Fast path: plain comparisons (NaN fails them); messages are built only for a bad field.
+  if (in_range(max_velocity, kMinLimit, kMaxVelocityLimit) &&
+      in_range(max_acceleration, kMinLimit, kMaxAccelerationLimit) && in_range(max_jerk, kMinLimit, kMaxJerkLimit))
+    return Validation::valid();
   if (auto v = check_range("max_velocity (F)", max_velocity, kMinLimit, kMaxVelocityLimit, "mm/s"); !v.ok())
     return v;
   if (auto v = check_range("max_acceleration (a_max)", max_acceleration, kMinLimit, kMaxAccelerationLimit,
@@ -21,6 +29,9 @@ Validation MotionLimits::validate() const {
 
 Validation ScurveInput::validate() const {
   if (auto v = limits.validate(); !v.ok()) return v;
+  if (in_range(distance, 0.0, kMaxDistance) && in_range(start_velocity, 0.0, limits.max_velocity) &&
+      in_range(end_velocity, 0.0, limits.max_velocity))
+    return Validation::valid();
   if (auto v = check_range("distance (L)", distance, 0.0, kMaxDistance, "mm"); !v.ok()) return v;
   if (auto v = check_range("start_velocity (v_s)", start_velocity, 0.0, limits.max_velocity, "mm/s (0 to F)");
       !v.ok())

@@ -23,19 +23,30 @@
 namespace pickline::motion {
 
 namespace {
-// Distance [mm] of one side: fastest velocity change between v_from and v_to (v_to >= v_from).
-double side_distance(double v_from, double v_to, double a, double j) noexcept {
-  const double dv = v_to - v_from;
-  if (dv <= 0.0) return 0.0;
-  const double dv_threshold = a * a / j;
-  const double t = dv <= dv_threshold ? 2.0 * std::sqrt(dv / j) : a / j + dv / a;
-  return 0.5 * (v_from + v_to) * t;
-}
-double side_time(double v_from, double v_to, double a, double j) noexcept {
-  const double dv = v_to - v_from;
-  if (dv <= 0.0) return 0.0;
-  return dv <= a * a / j ? 2.0 * std::sqrt(dv / j) : a / j + dv / a;
-}
+// Precomputed quotients of the limits: the segmentation evaluates up to eight sides, and
+// divisions dominate its cost.
+struct SideModel {
+  double a_over_j;   // a/J: duration of a full jerk ramp [s]
+  double inv_a;      // 1/a [s^2/mm]
+  double inv_j;      // 1/J [s^3/mm]
+  double threshold;  // a^2/J [mm/s]
+
+  explicit SideModel(const MotionLimits& l) noexcept
+      : a_over_j(l.max_acceleration / l.max_jerk),
+        inv_a(1.0 / l.max_acceleration),
+        inv_j(1.0 / l.max_jerk),
+        threshold(l.max_acceleration * l.max_acceleration / l.max_jerk) {}
+
+  // Fastest change by dv >= 0 with zero acceleration at both ends [s].
+  [[nodiscard]] double time(double dv) const noexcept {
+    if (dv <= 0.0) return 0.0;
+    return dv <= threshold ? 2.0 * std::sqrt(dv * inv_j) : a_over_j + dv * inv_a;
+  }
+  // Distance of that change from v_from to v_from + dv [mm].
+  [[nodiscard]] double distance(double v_from, double dv) const noexcept {
+    return (v_from + 0.5 * dv) * time(dv);
+  }
+};
 }  // namespace
 
 std::string_view to_string(Part part) noexcept {
@@ -51,20 +62,21 @@ std::string_view to_string(Part part) noexcept {
 double distance_for_peak(double v_peak, double start_velocity, double end_velocity,
                          const MotionLimits& limits) noexcept {
   // Corrected eq. (6) (and eq. (9) without its cruise term).
-  const double a = limits.max_acceleration;
-  const double j = limits.max_jerk;
-  return side_distance(start_velocity, v_peak, a, j) + side_distance(end_velocity, v_peak, a, j);
+  const SideModel m(limits);
+  return m.distance(start_velocity, v_peak - start_velocity) + m.distance(end_velocity, v_peak - end_velocity);
 }
 
 Segmentation segment_displacement(double start_velocity, double end_velocity,
                                   const MotionLimits& limits) noexcept {
   const double f = limits.max_velocity;
-  const double a = limits.max_acceleration;
-  const double j = limits.max_jerk;
+  const SideModel m(limits);
   const double v_low = std::min(start_velocity, end_velocity);
   const double v_high = std::max(start_velocity, end_velocity);
-  const double dv_threshold = a * a / j;
+  const double dv_threshold = m.threshold;
   auto clip = [&](double v) { return std::clamp(v, v_high, f); };
+  auto peak_distance = [&](double vp) {
+    return m.distance(start_velocity, vp - start_velocity) + m.distance(end_velocity, vp - end_velocity);
+  };
 
   Segmentation seg;
   // Corrected eqs. (2)-(4): the side starting at v_low gets its constant-acceleration segment
@@ -72,12 +84,12 @@ Segmentation segment_displacement(double start_velocity, double end_velocity,
   seg.v_max1 = clip(v_low + dv_threshold);
   seg.v_max2 = clip(v_high + dv_threshold);
   seg.v_max3 = f;
-  seg.R1 = distance_for_peak(seg.v_max1, start_velocity, end_velocity, limits);
-  seg.R2 = distance_for_peak(seg.v_max2, start_velocity, end_velocity, limits);
-  seg.R3 = distance_for_peak(seg.v_max3, start_velocity, end_velocity, limits);
+  seg.R1 = peak_distance(seg.v_max1);
+  seg.R2 = seg.v_max2 == seg.v_max1 ? seg.R1 : peak_distance(seg.v_max2);
+  seg.R3 = seg.v_max3 == seg.v_max2 ? seg.R2 : peak_distance(seg.v_max3);
   // Shortest monotone motion: no peak above max(v_s, v_e); only the side from v_low to v_high.
-  seg.shortest_distance = side_distance(v_low, v_high, a, j);
-  seg.shortest_time = side_time(v_low, v_high, a, j);
+  seg.shortest_time = m.time(v_high - v_low);
+  seg.shortest_distance = 0.5 * (v_low + v_high) * seg.shortest_time;
   seg.velocity_low = v_low;
   seg.velocity_high = v_high;
   seg.velocity_threshold = dv_threshold;

@@ -112,8 +112,9 @@ PeakSolution solve_peak_velocity(double distance, const Segmentation& seg, Part 
                           low.derivative * 2.0 * q + high_derivative_q);
   };
   // Initial guess: linear interpolation of the residual between the bracket ends.
-  const double r_lo = residual(q_lo).first;
-  const double r_hi = residual(q_hi).first;
+  // (The residuals at the bracket ends are the segmentation's own displacements.)
+  const double r_lo = (part == Part::I ? seg.shortest_distance : seg.R1) - distance;
+  const double r_hi = (part == Part::I ? seg.R1 : seg.R2) - distance;
   double guess = q_lo + (q_hi - q_lo) * (-r_lo) / (r_hi - r_lo);
   if (!(guess > q_lo && guess < q_hi)) guess = 0.5 * (q_lo + q_hi);
   std::uintmax_t max_iter = 60;

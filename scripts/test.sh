@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# README command (2): install what is missing, build everything, run every test.
+# Widget tests use Qt's offscreen platform; OpenGL (VTK) tests need an X server, so the whole
+# ctest run happens inside xvfb-run. Benchmarks are built but not run (cmake --build build --target bench).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bash "$root/scripts/install-deps.sh"
+bash "$root/scripts/build.sh"
+build_dir=${PICKLINE_BUILD_DIR:-$root/build}
+cd "$build_dir"
+xvfb-run -a -s "-screen 0 1600x1000x24" \
+  ctest --output-on-failure --timeout 900 -j "${PICKLINE_JOBS:-2}" "$@"
