@@ -1,0 +1,120 @@
+// pickline-cli compare [--out DIR] [--layout FILE] [--repeats N]: the comparison study of the
+// paper's simulation section over resources/comparison_layout.json. Prints a table in the shape
+// of Table 2 (mean picking time by Ni's method and by the proposed one, the shortened time) plus
+// the exhaustive optimum and solve times; with --out writes DIR/cases.csv and DIR/summary.csv.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "command_registry.hpp"
+#include "csv_table.hpp"
+#include "predict_common.hpp"
+
+namespace pickline::cli {
+namespace {
+
+using pick::Method;
+
+struct CompareOptions {
+  std::string out;
+  std::string layout{PICKLINE_RESOURCE_DIR "/comparison_layout.json"};
+  int repeats{15};
+};
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.string().c_str(), "wb");
+  if (!f) throw UsageError{"--out: cannot write '" + path.string() + "'"};
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) throw CommandFailure{"--out: failed writing '" + path.string() + "'"};
+}
+
+std::string num(double v) { return fmt::format("{}", v); }
+
+void run_compare(const CompareOptions& o) {
+  if (o.repeats < 1) throw UsageError{fmt::format("--repeats: must be >= 1, got {}", o.repeats)};
+  const pick::LayoutLoadResult loaded = pick::load_comparison_layout(o.layout);
+  if (!loaded.ok()) throw UsageError{"--layout: " + loaded.error.message};
+  const pick::ComparisonLayout& layout = loaded.layout;
+  pick::ComparisonOptions options;
+  options.timing_repeats = o.repeats;
+  const pick::ComparisonReport report = pick::run_comparison(layout, options);
+
+  // Table in the shape of the paper's Table 2.
+  std::map<std::pair<std::string, Method>, const pick::ComparisonSummary*> by;
+  for (const auto& s : report.summaries) by[{s.set, s.method}] = &s;
+  fmt::print("Comparison study: {} sets x {} cases ({} place points x {} workpieces), layout {}\n",
+             layout.sets.size(), layout.place_points.size() * layout.workpieces.size(), layout.place_points.size(),
+             layout.workpieces.size(), o.layout);
+  fmt::print("Mean picking time T_total [s] over reachable cases; shortened = ni - proposed.\n");
+  fmt::print("{:<7} {:>5} {:>6} {:>7} {:>5} {:>5} | {:>9} {:>9} {:>9} {:>10} | {:>6} {:>6} {:>6} | {:>8} {:>8} {:>8}\n",
+             "set", "F", "a_max", "J_max", "v_c", "L", "ni", "proposed", "shortened", "exhaustive", "#p", "#ni",
+             "#ex", "ns(p)", "ns(ni)", "ns(ex)");
+  for (const auto& set : layout.sets) {
+    const auto* p = by.at({set.name, Method::Proposed});
+    const auto* n = by.at({set.name, Method::Ni});
+    const auto* e = by.at({set.name, Method::Exhaustive});
+    fmt::print("{:<7} {:>5g} {:>6g} {:>7g} {:>5g} {:>5g} | {:>9.4f} {:>9.4f} {:>9.4f} {:>10.4f} | {:>6} {:>6} {:>6} | "
+               "{:>8.0f} {:>8.0f} {:>8.0f}\n",
+               set.name, set.limits.level.max_velocity, set.limits.level.max_acceleration, set.limits.level.max_jerk,
+               set.conveyor_velocity, set.up_height, n->mean_t_total, p->mean_t_total,
+               std::abs(n->mean_t_total - p->mean_t_total) < 5e-7 ? 0.0 : n->mean_t_total - p->mean_t_total,
+               e->mean_t_total, p->reachable, n->reachable, e->reachable,
+               p->mean_solve_ns, n->mean_solve_ns, e->mean_solve_ns);
+  }
+  std::size_t p_match = 0, n_match = 0, n_later = 0, total = 0;
+  for (const auto& s : report.summaries) {
+    if (s.method == Method::Proposed) p_match += s.matches_reference, total += s.cases;
+    if (s.method == Method::Ni) n_match += s.matches_reference, n_later += s.later_than_reference;
+  }
+  fmt::print("proposed == exhaustive in {}/{} cases; ni == exhaustive in {}/{} ({} later picks)\n", p_match, total,
+             n_match, total, n_later);
+
+  if (o.out.empty()) return;
+  const std::filesystem::path dir(o.out);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw UsageError{"--out: cannot create directory '" + o.out + "'"};
+  std::string cases = "set,case,method,reachable,t_total,t_up,t_level,t_down,x_pick,y_pick,part,iterations,solve_ns\n";
+  for (const auto& c : report.cases) {
+    std::string line;
+    append_csv_field(line, c.set);
+    const auto& r = c.result;
+    if (r.reachable)
+      line += fmt::format(",{},{},true,{},{},{},{},{},{},{},{},{}\n", c.case_index, pick::to_string(c.method),
+                          num(r.t_total), num(r.t_up), num(r.t_level), num(r.t_down), num(r.pick_point.x),
+                          num(r.pick_point.y), motion::to_string(r.part), r.iterations, num(c.solve_ns));
+    else
+      line += fmt::format(",{},{},false,,,,,,,,{},{}\n", c.case_index, pick::to_string(c.method), r.iterations,
+                          num(c.solve_ns));
+    cases += line;
+  }
+  write_file(dir / "cases.csv", cases);
+  std::string summary = "set,method,cases,reachable,mean_t_total,mean_solve_ns\n";
+  for (const auto& s : report.summaries) {
+    std::string line;
+    append_csv_field(line, s.set);
+    line += fmt::format(",{},{},{},{},{}\n", pick::to_string(s.method), s.cases, s.reachable, num(s.mean_t_total),
+                        num(s.mean_solve_ns));
+    summary += line;
+  }
+  write_file(dir / "summary.csv", summary);
+  fmt::print("wrote {} and {}\n", (dir / "cases.csv").string(), (dir / "summary.csv").string());
+}
+
+const CommandRegistration kCompare{[](CLI::App& root) {
+  auto o = std::make_shared<CompareOptions>();
+  auto* cmd = root.add_subcommand("compare", "Run the comparison study (proposed vs ni vs exhaustive)");
+  cmd->add_option("--out", o->out, "write DIR/cases.csv and DIR/summary.csv");
+  cmd->add_option("--layout", o->layout, "layout JSON (default resources/comparison_layout.json)");
+  cmd->add_option("--repeats", o->repeats, "timing repetitions per case (default 15)");
+  cmd->callback([o] { run_compare(*o); });
+}};
+
+}  // namespace
+}  // namespace pickline::cli

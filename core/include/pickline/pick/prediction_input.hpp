@@ -1,0 +1,41 @@
+#pragma once
+//! \file Input of the dynamic prediction of the picking position (paper section "Dynamic
+//! prediction method of workpiece picking position", Figures 6 and 7).
+//!
+//! The belt moves +X at v_c: the workpiece, now at D = (x_d, y_d), is at (x_d + v_c T, y_d) at
+//! time T. The effector, now at E = (x_e, y_e), reaches a pick point F over the door path of
+//! pickline/path/door_path.hpp in T_total(|EF|) (eq. (1)); a pick at T is possible iff
+//! T >= T_total(|E F(T)|).
+//!
+//! Units: mm, s, mm/s, mm/s^2, mm/s^3.
+
+#include "pickline/common/validation.hpp"
+#include "pickline/path/door_path.hpp"
+#include "pickline/pick/pick_area.hpp"
+
+namespace pickline::pick {
+
+//! Largest conveyor velocity accepted by validate() [mm/s].
+inline constexpr double kMaxConveyorVelocity = 1.0e5;
+
+//! One prediction problem.
+struct PredictionInput {
+  Point2 effector{0.0, -300.0};       //!< E, current effector position [mm]
+  Point2 workpiece{-500.0, 0.0};      //!< D, current workpiece position [mm]
+  double conveyor_velocity{100.0};    //!< v_c, belt speed along +X [mm/s], in (0, F)
+  double up_height{80.0};             //!< L_up [mm], in (0, 1e6]
+  double down_height{80.0};           //!< L_down [mm], in (0, 1e6]
+  double blend_radius{0.0};           //!< r, corner arc radius [mm], in [0, min(L_up, L_down)];
+                                      //!< shrunk to L_level/2 for short level moves
+  path::DoorPathLimits limits;        //!< level limits (F, a_max, J_max) and optional vertical ones
+  PickArea area;                      //!< workspace annulus and conveyor window
+
+  //! Checks every field (limits, area, then the rest); the message names the field and its
+  //! allowed range. Fields: "effector.x", "workpiece.y", "conveyor_velocity" (also v_c >= F),
+  //! "up_height", "down_height", "blend_radius", "limits.level.max_velocity", ...,
+  //! "area.r_min", "area.r_max" (r_min >= r_max), "area.x_max" (empty window), ...
+  [[nodiscard]] Validation validate() const;
+  bool operator==(const PredictionInput&) const = default;
+};
+
+}  // namespace pickline::pick

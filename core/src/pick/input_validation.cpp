@@ -1,0 +1,80 @@
+// Validation of the prediction inputs: every field named, every range stated.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pickline/pick/pick_area.hpp"
+#include "pickline/pick/prediction_input.hpp"
+
+namespace pickline::pick {
+
+namespace {
+Validation prefixed(const char* prefix, Validation v) {
+  if (v.ok()) return v;
+  v.field = std::string(prefix) + v.field;
+  v.message = std::string(prefix) + v.message;
+  return v;
+}
+}  // namespace
+
+Validation PickArea::validate() const {
+  if (auto v = check_range("base.x", base.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (auto v = check_range("base.y", base.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (auto v = check_range("r_max", r_max, 0.0, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (!(r_max > 0.0))
+    return Validation::invalid("r_max", fmt::format("r_max must be a finite number in (0, {:g}] mm, got {:g}",
+                                                    kMaxCoordinate, r_max));
+  if (auto v = check_range("r_min", r_min, 0.0, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (!(r_min < r_max))
+    return Validation::invalid(
+        "r_min", fmt::format("r_min must be in [0, r_max) = [0, {:g}) mm (r_min < r_max), got {:g}", r_max, r_min));
+  if (auto v = check_range("x_min", x_min, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (auto v = check_range("x_max", x_max, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (!(x_max > x_min))
+    return Validation::invalid(
+        "x_max", fmt::format("x_max must be in (x_min, {:g}] = ({:g}, {:g}] mm (the pick window [x_min, x_max] "
+                             "is empty), got {:g}",
+                             kMaxCoordinate, x_min, kMaxCoordinate, x_max));
+  if (base.x + r_max < x_min || base.x - r_max > x_max)
+    return Validation::invalid(
+        "x_max", fmt::format("x_max: the pick window [x_min, x_max] = [{:g}, {:g}] mm must overlap the workspace "
+                             "[base.x - r_max, base.x + r_max] = [{:g}, {:g}] mm (the pick area is empty)",
+                             x_min, x_max, base.x - r_max, base.x + r_max));
+  return Validation::valid();
+}
+
+bool PickArea::contains(Point2 p) const noexcept {
+  const double d = std::hypot(p.x - base.x, p.y - base.y);
+  return d >= r_min && d <= r_max && p.x >= x_min && p.x <= x_max;
+}
+
+Validation PredictionInput::validate() const {
+  if (auto v = limits.validate(); !v.ok()) return prefixed("limits.", v);
+  if (auto v = area.validate(); !v.ok()) return prefixed("area.", v);
+  if (auto v = check_range("effector.x", effector.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (auto v = check_range("effector.y", effector.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (auto v = check_range("workpiece.x", workpiece.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok())
+    return v;
+  if (auto v = check_range("workpiece.y", workpiece.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok())
+    return v;
+  if (auto v = check_range_open_low("conveyor_velocity", conveyor_velocity, 0.0, kMaxConveyorVelocity, "mm/s");
+      !v.ok())
+    return v;
+  const double f = limits.level.max_velocity;
+  if (!(conveyor_velocity < f))
+    return Validation::invalid(
+        "conveyor_velocity",
+        fmt::format("conveyor_velocity must be in (0, F) = (0, {:g}) mm/s with F = limits.level.max_velocity "
+                    "(with v_c >= F the robot can never catch up), got {:g}",
+                    f, conveyor_velocity));
+  if (auto v = check_range_open_low("up_height", up_height, 0.0, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (auto v = check_range_open_low("down_height", down_height, 0.0, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (auto v = check_range("blend_radius", blend_radius, 0.0, std::min(up_height, down_height),
+                           "mm (0 to min(up_height, down_height))");
+      !v.ok())
+    return v;
+  return Validation::valid();
+}
+
+}  // namespace pickline::pick

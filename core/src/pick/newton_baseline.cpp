@@ -1,0 +1,107 @@
+// The baseline of Ni et al. as we interpret it (their paper is not at hand; docs/prediction.md):
+// one Newton-Raphson iteration on the intercept equation (10) in the pick time T, without any
+// interval segmentation, started from the workpiece's current position (initial guess F_0 = D,
+// i.e. T_0 = T_total(L_DE)):
+//   f(T) = L_DE^2 + (v_c T)^2 - 2 (x_e - x_d) v_c T - L(T)^2 = |E F(T)|^2 - L(T)^2 = 0
+// where L(T) is the horizontal distance the door path covers in T: the level S-curve gets
+// T - T_up - T_down (L = 0 before that), inverted in closed form (motion::rest_to_rest_distance).
+// After convergence: a root inside the area is the pick (whether or not it is the earliest); a
+// root upstream of an area entry means the robot waits at that entry if it can be there first,
+// else the iteration restarts from the entry; a root downstream of the area is "too late".
+// With a corner radius r > 0, L(T) uses the full radius (valid for |EF| >= 2r) and the pick is
+// re-checked with the exact time model.
+#include <cmath>
+#include <numbers>
+
+#include "result_assembly.hpp"
+
+namespace pickline::pick {
+
+namespace {
+
+struct Reach {
+  double L, dL;  // reach [mm] and its derivative dL/dT [mm/s]
+};
+
+Reach reach(const detail::DoorModel& m, double T) noexcept {
+  const double tl = T - m.t_ud_full;
+  if (!(tl > 0.0)) return {0.0, 0.0};
+  const double a = m.a, j = m.j, f = m.f;
+  // Threshold times of the level S-curve.
+  const double t_r2 = 4.0 * std::sqrt(m.v1 / j);
+  const double t_r3 = 2.0 * m.t_acc3;
+  double s = 0.0, ds = 0.0;
+  if (m.has_part2 ? tl >= t_r3 : tl >= t_r2) {
+    s = m.R3 + f * (tl - t_r3);
+    ds = f;
+  } else if (m.has_part2 && tl > t_r2) {
+    const double v = a * (0.5 * tl - a / j);
+    s = v * (a / j + v / a);
+    ds = 0.5 * (m.c + 2.0 * v);
+  } else {
+    const double u = 0.25 * tl;
+    s = 2.0 * j * u * u * u;
+    ds = 1.5 * j * u * u;
+  }
+  const double L = m.h_of_s(s);
+  const double dLds = (m.r > 0.0 && s < std::numbers::pi * m.r) ? 2.0 / std::numbers::pi : 1.0;
+  return {L, ds * dLds};
+}
+
+}  // namespace
+
+PredictionResult predict_ni(const PredictionInput& in) noexcept {
+  const detail::DoorModel m(in);
+  const CriticalPoints cp = detail::find_critical_points(in, m);
+  if (cp.stretches.empty()) return detail::no_pick(cp, Method::Ni, detail::empty_status(cp), 0);
+  int iterations = 0;
+  const double dx0 = m.xe - m.xd;
+  const double l_de2 = dx0 * dx0 + m.dy * m.dy;
+  auto f = [&](double T, double& df) {
+    const Reach r = reach(m, T);
+    const double ldf = m.vc * T;
+    df = 2.0 * m.vc * (ldf - dx0) - 2.0 * r.L * r.dL;
+    return l_de2 + ldf * ldf - 2.0 * dx0 * ldf - r.L * r.L;  // eq. (10)
+  };
+  double T = m.t_total(std::sqrt(l_de2));  // F_0 = D
+  const double t_limit = m.time_at(cp.stretches.items[cp.stretches.count - 1].x_end);
+  std::size_t restarts = 0;
+  while (true) {
+    bool converged = false;
+    for (int k = 0; k < kNiMaxIterations; ++k) {
+      ++iterations;
+      double df = 0.0;
+      const double fv = f(T, df);
+      if (!std::isfinite(fv) || !std::isfinite(df) || df == 0.0) break;
+      const double next = T - fv / df;
+      if (!std::isfinite(next)) break;
+      const double step = next - T;
+      T = next;
+      if (std::abs(step) <= 1e-13 * (1.0 + std::abs(T))) {
+        converged = true;
+        break;
+      }
+    }
+    if (!converged || T < 0.0) return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
+    const double x = m.x_at(T);
+    const AreaStretch* next_entry = nullptr;
+    for (const AreaStretch& st : cp.stretches) {
+      if (x >= st.x_begin && x <= st.x_end) {
+        if (m.slack(x) >= -1e-9) return detail::pick_at(in, m, cp, Method::Ni, x, false, iterations);
+        return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
+      }
+      if (x < st.x_begin) {
+        next_entry = &st;
+        break;
+      }
+    }
+    if (next_entry == nullptr || T > t_limit)
+      return detail::no_pick(cp, Method::Ni, PredictionStatus::TooLate, iterations);
+    if (m.slack(next_entry->x_begin) >= 0.0)
+      return detail::pick_at(in, m, cp, Method::Ni, next_entry->x_begin, true, iterations);
+    if (++restarts > cp.stretches.count) return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
+    T = m.time_at(next_entry->x_begin);  // restart from the entry
+  }
+}
+
+}  // namespace pickline::pick

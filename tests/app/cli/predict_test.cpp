@@ -1,0 +1,197 @@
+// The predict / predict-batch / compare contract of pickline-cli (issue 3, section 6), on the
+// real binary.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_runner.hpp"
+
+namespace pickline {
+namespace {
+
+using testing::read_file;
+using testing::run_cli;
+using testing::temp_dir;
+using testing::write_file;
+
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  // Test-side reader (quotes supported), independent of the CLI's own CSV code.
+  std::vector<std::vector<std::string>> rows(1);
+  std::string field;
+  bool q = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (q) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
+      else if (c == '"') q = false;
+      else field += c;
+    } else if (c == '"') q = true;
+    else if (c == ',') rows.back().push_back(field), field.clear();
+    else if (c == '\n') rows.back().push_back(field), field.clear(), rows.emplace_back();
+    else if (c != '\r') field += c;
+  }
+  if (rows.back().empty()) rows.pop_back();
+  return rows;
+}
+
+std::size_t col(const std::vector<std::string>& header, const std::string& name) {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return i;
+  ADD_FAILURE() << "missing column " << name;
+  return 0;
+}
+
+void expect_usage_error(const std::string& args, const std::string& names) {
+  const auto r = run_cli(args);
+  EXPECT_EQ(r.status, 2) << args;
+  EXPECT_EQ(r.err.rfind("error:", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(names), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(CliPredict, PrintsOneJsonObjectWithTheResultFields) {
+  // Hand-computed in tests/core/pick/prediction_reference_test.cpp: T = 3.18237205387744 s.
+  const auto r = run_cli("predict --effector 0,-300 --workpiece -500,300 --vc 100 --vmax 450 --amax 1000 "
+                         "--jmax 15000 --lup 80 --ldown 80");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("reachable").get<bool>());
+  EXPECT_NEAR(j.at("t_total").get<double>(), 3.18237205387744, 1e-9);
+  EXPECT_NEAR(j.at("x_pick").get<double>(), -181.762794612256, 1e-6);
+  EXPECT_DOUBLE_EQ(j.at("y_pick").get<double>(), 300.0);
+  EXPECT_NEAR(j.at("t_up").get<double>() + j.at("t_level").get<double>() + j.at("t_down").get<double>(),
+              j.at("t_total").get<double>(), 1e-12);
+  EXPECT_NEAR(j.at("level_distance").get<double>(), 626.9271995257959, 1e-6);
+  EXPECT_EQ(j.at("part").get<std::string>(), "III");
+  EXPECT_EQ(j.at("interval").get<int>(), 0);
+  EXPECT_GT(j.at("iterations").get<int>(), 0);
+  EXPECT_EQ(j.at("method").get<std::string>(), "proposed");
+  EXPECT_FALSE(j.at("critical_points").empty());
+  for (const char* m : {"ni", "exhaustive"}) {
+    const auto o = run_cli(std::string("predict --effector 0,-300 --workpiece -500,300 --method ") + m);
+    ASSERT_EQ(o.status, 0) << o.err;
+    const auto k = nlohmann::json::parse(o.out);
+    EXPECT_EQ(k.at("method").get<std::string>(), m);
+    EXPECT_NEAR(k.at("t_total").get<double>(), 3.18237205387744, 1e-9);
+  }
+}
+
+TEST(CliPredict, UnreachableIsAResultNotAnError) {
+  const auto r = run_cli("predict --effector 0,-300 --workpiece 380,300");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j.at("reachable").get<bool>());
+  EXPECT_NE(j.at("reason").get<std::string>().find("leaves the pick area"), std::string::npos);
+  EXPECT_TRUE(j.at("t_total").is_null());
+}
+
+TEST(CliPredict, BadInputIsAUsageErrorNamingTheOption) {
+  const std::string base = "predict --effector 0,-300 --workpiece -500,300 ";
+  expect_usage_error(base + "--vc nan", "--vc");
+  expect_usage_error(base + "--vc -3", "--vc");
+  expect_usage_error(base + "--vc 450", "--vc");  // v_c >= F
+  expect_usage_error(base + "--vmax 0", "--vmax");
+  expect_usage_error(base + "--lup 0", "--lup");
+  expect_usage_error(base + "--ldown -5", "--ldown");
+  expect_usage_error(base + "--r-min 700", "--r-min");
+  expect_usage_error(base + "--x-min 100 --x-max 50", "--x-max");
+  expect_usage_error(base + "--method newton", "--method");
+  expect_usage_error(base + "--jmax abc", "--jmax");
+  expect_usage_error("predict --effector 0 --workpiece -500,300", "--effector");
+  expect_usage_error("predict --workpiece -500,300", "--effector");
+}
+
+TEST(CliPredict, CellFileSuppliesLimitsHeightsAndArea) {
+  const std::string cell = std::string(PICKLINE_SOURCE_DIR) + "/resources/default_cell.json";
+  if (!std::filesystem::exists(cell)) GTEST_SKIP() << "no default cell";
+  const auto r = run_cli("predict --cell '" + cell + "' --effector 0,200 --workpiece -600,400");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("reachable").get<bool>());
+  // A flag next to --cell overrides the cell's value.
+  const auto o = run_cli("predict --cell '" + cell + "' --effector 0,200 --workpiece -600,400 --vc 150");
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(nlohmann::json::parse(o.out).at("t_total").get<double>(), j.at("t_total").get<double>());
+  expect_usage_error("predict --cell '" + (temp_dir() / "missing-cell.json").string() +
+                         "' --effector 0,200 --workpiece -600,400",
+                     "--cell");
+}
+
+TEST(CliPredictBatch, RowsPassThroughAndBadRowsGetAnError) {
+  const auto dir = temp_dir();
+  const std::string header = "id,xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,r_min,r_max,x_min,x_max";
+  const std::string good = "0,-300,-500,300,100,450,1000,15000,80,80,0,0,150,600,-400,400";
+  std::string text = "note," + header + ",method\n";
+  text += "\"a,b\",1," + good + ",\n";
+  text += "x,2," + good + ",ni\n";
+  text += "y,3,0,-300,-500,300,nan,450,1000,15000,80,80,0,0,150,600,-400,400,\n";  // NaN v_c
+  text += "z,4,0,-300,380,300,100,450,1000,15000,80,80,0,0,150,600,-400,400,exhaustive\n";  // too late
+  text += "w,5,0,-300,-500,300,100,450,1000,15000,80,0,0,0,150,600,-400,400,\n";  // L_down = 0
+  text += "v,6,0,-300,-500,300,100,450,1000,15000,80,80,0,0,600,150,-400,400,\n";  // r_min >= r_max
+  text += "u,7,0,-300,-500,300,100,450,1000,15000,80,80,0,0,150,600,400,-400,\n";  // empty window
+  write_file(dir / "in.csv", text);
+  const auto r = run_cli("predict-batch --in '" + (dir / "in.csv").string() + "' --out '" +
+                         (dir / "out.csv").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = csv_rows(read_file(dir / "out.csv"));
+  ASSERT_EQ(rows.size(), 8u);
+  const auto& h = rows[0];
+  for (const char* c : {"reachable", "t_total", "t_up", "t_level", "t_down", "x_pick", "y_pick", "part",
+                        "interval", "iterations", "error"})
+    (void)col(h, c);
+  EXPECT_EQ(h[0], "note");
+  EXPECT_EQ(rows[1][0], "a,b");  // passthrough, quoted
+  EXPECT_EQ(rows[1][col(h, "reachable")], "true");
+  EXPECT_NEAR(std::stod(rows[1][col(h, "t_total")]), 3.18237205387744, 1e-9);
+  EXPECT_EQ(rows[1][col(h, "part")], "III");
+  EXPECT_TRUE(rows[1][col(h, "error")].empty());
+  EXPECT_EQ(rows[2][col(h, "reachable")], "true");
+  EXPECT_NE(rows[3][col(h, "error")].find("vc"), std::string::npos);
+  EXPECT_EQ(rows[4][col(h, "reachable")], "false");
+  EXPECT_NE(rows[5][col(h, "error")].find("ldown"), std::string::npos);
+  EXPECT_NE(rows[6][col(h, "error")].find("r_min"), std::string::npos);
+  EXPECT_NE(rows[7][col(h, "error")].find("x_max"), std::string::npos);
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(rows[i].size(), h.size()) << i;
+}
+
+TEST(CliPredictBatch, MissingColumnIsAUsageError) {
+  const auto dir = temp_dir();
+  write_file(dir / "bad.csv", "xe,ye\n1,2\n");
+  expect_usage_error("predict-batch --in '" + (dir / "bad.csv").string() + "'", "--in");
+  expect_usage_error("predict-batch --in '" + (dir / "nope.csv").string() + "'", "--in");
+}
+
+TEST(CliCompare, WritesCasesAndSummary) {
+  const auto dir = temp_dir() / "cmp";
+  const auto r = run_cli("compare --repeats 1 --out '" + dir.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("T2-1"), std::string::npos);
+  const auto cases = csv_rows(read_file(dir / "cases.csv"));
+  ASSERT_FALSE(cases.empty());
+  EXPECT_EQ(cases[0], (std::vector<std::string>{"set", "case", "method", "reachable", "t_total", "t_up", "t_level",
+                                                "t_down", "x_pick", "y_pick", "part", "iterations", "solve_ns"}));
+  EXPECT_EQ(cases.size(), 1u + 13u * 36u * 3u);  // 13 sets x 36 cases x 3 methods
+  const auto summary = csv_rows(read_file(dir / "summary.csv"));
+  ASSERT_FALSE(summary.empty());
+  EXPECT_EQ(summary[0], (std::vector<std::string>{"set", "method", "cases", "reachable", "mean_t_total",
+                                                  "mean_solve_ns"}));
+  EXPECT_EQ(summary.size(), 1u + 13u * 3u);
+  // Proposed and exhaustive agree on every case of the study.
+  for (std::size_t i = 1; i + 2 < cases.size(); i += 3) {
+    ASSERT_EQ(cases[i][2], "proposed");
+    ASSERT_EQ(cases[i + 2][2], "exhaustive");
+    EXPECT_EQ(cases[i][3], cases[i + 2][3]);
+    if (cases[i][3] == "true") {
+      EXPECT_NEAR(std::stod(cases[i][4]), std::stod(cases[i + 2][4]), 1e-6);
+    }
+  }
+  expect_usage_error("compare --layout '" + (temp_dir() / "missing.json").string() + "'", "--layout");
+}
+
+}  // namespace
+}  // namespace pickline

@@ -1,0 +1,78 @@
+// The comparison study API: the shipped layout loads, every method runs on every case, the
+// summaries are consistent with the cases, and bad layouts are reported with their JSON field.
+#include <gtest/gtest.h>
+
+#include "pickline/pick/comparison_study.hpp"
+
+namespace pickline::pick {
+namespace {
+
+const std::string kLayout = std::string(PICKLINE_SOURCE_DIR) + "/resources/comparison_layout.json";
+
+TEST(ComparisonStudy, ShippedLayoutHasThePapersSets) {
+  const LayoutLoadResult r = load_comparison_layout(kLayout);
+  ASSERT_TRUE(r.ok()) << r.error.message;
+  EXPECT_EQ(r.layout.place_points.size(), 4u);
+  EXPECT_EQ(r.layout.workpieces.size(), 9u);
+  ASSERT_EQ(r.layout.sets.size(), 13u);
+  EXPECT_EQ(r.layout.sets[0].name, "T1(a)");
+  EXPECT_DOUBLE_EQ(r.layout.sets[2].conveyor_velocity, 200.0);
+  EXPECT_DOUBLE_EQ(r.layout.sets[2].up_height, 60.0);
+  for (std::size_t i = 5; i < 13; ++i) {
+    EXPECT_EQ(r.layout.sets[i].group, "table2");
+    EXPECT_DOUBLE_EQ(r.layout.sets[i].conveyor_velocity, 100.0);
+    EXPECT_DOUBLE_EQ(r.layout.sets[i].up_height, 80.0);
+  }
+}
+
+TEST(ComparisonStudy, RunsEveryMethodOnEveryCase) {
+  const LayoutLoadResult r = load_comparison_layout(kLayout);
+  ASSERT_TRUE(r.ok());
+  ComparisonOptions options;
+  options.timing_repeats = 1;
+  const ComparisonReport rep = run_comparison(r.layout, options);
+  ASSERT_EQ(rep.cases.size(), 13u * 36u * 3u);
+  ASSERT_EQ(rep.summaries.size(), 13u * 3u);
+  std::size_t proposed_matches = 0;
+  for (const ComparisonCase& c : rep.cases) {
+    EXPECT_EQ(c.case_index, c.place_index * 9 + c.workpiece_index);
+    if (c.method == Method::Proposed) proposed_matches += c.matches_reference ? 1 : 0;
+    if (c.method == Method::Exhaustive) {
+      EXPECT_TRUE(c.matches_reference);
+    }
+    EXPECT_GE(c.solve_ns, 0.0);
+  }
+  EXPECT_EQ(proposed_matches, 13u * 36u);
+  for (const ComparisonSummary& s : rep.summaries) {
+    EXPECT_EQ(s.cases, 36u);
+    EXPECT_LE(s.reachable, s.cases);
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const ComparisonCase& c : rep.cases)
+      if (c.set == s.set && c.method == s.method && c.result.reachable) sum += c.result.t_total, ++n;
+    EXPECT_EQ(n, s.reachable);
+    if (n > 0) {
+      EXPECT_NEAR(s.mean_t_total, sum / static_cast<double>(n), 1e-12);
+    }
+  }
+}
+
+TEST(ComparisonStudy, BadLayoutsNameTheField) {
+  EXPECT_EQ(parse_comparison_layout("{").error.field, "layout");
+  EXPECT_EQ(parse_comparison_layout("[]").error.field, "layout");
+  const std::string area = R"("area": {"r_min": 150, "r_max": 600, "x_min": -350, "x_max": 350})";
+  const std::string pts = R"("place_points": [[0, -300]], "workpieces": [[-500, 300]])";
+  LayoutLoadResult r = parse_comparison_layout("{" + area + ", " + pts + R"(, "sets": []})");
+  EXPECT_EQ(r.error.field, "sets");
+  r = parse_comparison_layout("{" + area + ", " + pts +
+                              R"(, "sets": [{"F": 400, "a_max": 1000, "j_max": 30000, "v_c": 500, "l_up": 80, "l_down": 80}]})");
+  EXPECT_EQ(r.error.field, "sets[0].conveyor_velocity");
+  r = parse_comparison_layout("{" + area + R"(, "place_points": [[0]], "workpieces": [[-500, 300]], "sets": []})");
+  EXPECT_EQ(r.error.field, "place_points[0]");
+  r = parse_comparison_layout(R"({"area": {"r_min": 700, "r_max": 600, "x_min": -350, "x_max": 350}})");
+  EXPECT_EQ(r.error.field, "area.r_min");
+  EXPECT_FALSE(load_comparison_layout("/nonexistent/layout.json").ok());
+}
+
+}  // namespace
+}  // namespace pickline::pick
