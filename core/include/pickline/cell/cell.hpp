@@ -1,0 +1,180 @@
+#pragma once
+//! \file The cell model: robot, motion limits and heights, conveyor I, camera, pick window,
+//! conveyor II with its place points, and the pick strategy. One versioned JSON file
+//! (docs/cell-format.md); load/save in cell_json.hpp. The default-constructed Cell *is* the
+//! built-in default cell (the paper's Figure 1 layout with Table 1 (a) parameters), also shipped
+//! as resources/default_cell.json.
+//!
+//! Frame: the cell frame, z up, conveyor I surface at z = 0. Units: mm, s, rad.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pickline/common/validation.hpp"
+#include "pickline/kinematics/joint_feasibility.hpp"
+#include "pickline/kinematics/scara.hpp"
+#include "pickline/motion/scurve.hpp"
+#include "pickline/path/door_path.hpp"
+
+namespace pickline::cell {
+
+//! Version written by save and the newest one load accepts.
+inline constexpr int kCellFormatVersion = 1;
+//! Value of the "format" member that identifies a cell file.
+inline constexpr std::string_view kCellFormatName = "pickline-cell";
+
+//! Heights and corner arcs of the door path (paper Figure 3), plus the vertical-axis limits.
+struct Heights {
+  double lift_height{80.0};   //!< L_up: rise from the start point before the level move [mm], in (0, 1000]
+  double lower_height{80.0};  //!< L_down: descent onto the target after the level move [mm], in (0, 1000]
+  double arc_radius{0.0};     //!< corner arc radius r [mm], in [0, min(L_up, L_down)]
+  //! Limits of the vertical moves; empty = the level limits (paper: one set of limits).
+  std::optional<motion::MotionLimits> vertical_limits;
+  bool operator==(const Heights&) const = default;
+};
+
+//! Direction in which a belt moves, along the cell's x axis.
+enum class BeltDirection {
+  PositiveX,  //!< moves towards +x (the paper's convention)
+  NegativeX,  //!< moves towards -x
+};
+
+//! "+x" or "-x".
+[[nodiscard]] std::string_view to_string(BeltDirection direction) noexcept;
+
+//! Conveyor I, carrying the workpieces past the camera into the pick window.
+struct ConveyorIn {
+  double speed{100.0};       //!< v_c [mm/s], in (0, 5000]
+  double belt_width{200.0};  //!< usable width across the belt [mm], in (0, 5000]
+  double center_y{400.0};    //!< y of the belt's centre line [mm], |.| <= 1e6
+  double surface_z{0.0};     //!< z of the belt surface = tool z at a pick [mm], |.| <= 1e6
+  double entry_x{-1200.0};   //!< x where workpieces enter the belt (upstream end) [mm], |.| <= 1e6
+  BeltDirection direction{BeltDirection::PositiveX};  //!< direction of travel
+  bool operator==(const ConveyorIn&) const = default;
+};
+
+//! The camera above conveyor I.
+struct Camera {
+  double fov_x_min{-900.0};        //!< field of view along the belt, lower x [mm]
+  double fov_x_max{-700.0};        //!< field of view along the belt, upper x [mm], > fov_x_min
+  double frame_rate{30.0};         //!< frames per second [1/s], in (0, 10000]
+  double detection_latency{0.05};  //!< image capture to position available [s], in [0, 10]
+  double miss_probability{0.0};    //!< chance a workpiece is never detected [-], in [0, 1]
+  bool operator==(const Camera&) const = default;
+};
+
+//! The pick window along conveyor I (cell x). The pick area is this window intersected with
+//! the robot's workspace annulus.
+struct PickWindow {
+  double x_min{-350.0};  //!< upstream/downstream bound with the smaller x [mm]
+  double x_max{350.0};   //!< bound with the larger x [mm], > x_min
+  bool operator==(const PickWindow&) const = default;
+};
+
+//! A place point on conveyor II / the pallet.
+struct PlacePoint {
+  double x{0.0};  //!< [mm]
+  double y{0.0};  //!< [mm]
+  double z{0.0};  //!< tool z when the workpiece is released [mm]
+  bool operator==(const PlacePoint&) const = default;
+};
+
+//! Conveyor II with the pallet. The place points are fixed stations in the cell frame: the pallet
+//! is indexed between cycles, so its motion does not enter the robot's timing.
+struct ConveyorOut {
+  double speed{50.0};        //!< belt speed [mm/s], in [0, 5000] (informational, see above)
+  double belt_width{100.0};  //!< [mm], in (0, 5000]
+  double center_y{200.0};    //!< y of the belt's centre line [mm]
+  BeltDirection direction{BeltDirection::PositiveX};  //!< direction of travel
+  //! Place points, used round-robin; at least one, at most 1000.
+  std::vector<PlacePoint> place_points{PlacePoint{-150.0, 200.0, 0.0}, PlacePoint{-50.0, 200.0, 0.0},
+                                       PlacePoint{50.0, 200.0, 0.0}, PlacePoint{150.0, 200.0, 0.0}};
+  bool operator==(const ConveyorOut&) const = default;
+};
+
+//! Prediction method of the pick (issue 3).
+enum class PickMethod {
+  Proposed,    //!< the paper's interval method
+  Ni,          //!< the Newton-Raphson baseline (Ni et al.)
+  Exhaustive,  //!< dense scan + bisection (reference)
+};
+
+//! "proposed", "ni" or "exhaustive".
+[[nodiscard]] std::string_view to_string(PickMethod method) noexcept;
+
+//! Which detected workpiece the robot picks next.
+enum class SchedulingPolicy {
+  Fifo,              //!< first detected first
+  EarliestDeadline,  //!< the one that leaves the pick area first
+  ShortestTime,      //!< the one with the shortest predicted pick time T_total
+};
+
+//! "fifo", "edf" or "stf".
+[[nodiscard]] std::string_view to_string(SchedulingPolicy policy) noexcept;
+
+//! Pick strategy: prediction method, scheduling policy, joint-limit handling, elbow rule, dwells.
+struct PickStrategy {
+  PickMethod method{PickMethod::Proposed};          //!< prediction method
+  SchedulingPolicy policy{SchedulingPolicy::Fifo};  //!< scheduling policy
+  kinematics::JointLimitHandling joint_limit_handling{
+      kinematics::JointLimitHandling::SlowDown};                     //!< reject or slow down
+  kinematics::ElbowRule elbow_rule{kinematics::ElbowRule::Nearest};  //!< elbow choice
+  double grip_time{0.05};       //!< vacuum grip dwell at the pick point [s], in [0, 10]
+  double release_time{0.05};    //!< release dwell at the place point [s], in [0, 10]
+  double sample_period{0.001};  //!< T_s for the joint-feasibility sampling [s], in [1e-5, 0.1]
+  bool operator==(const PickStrategy&) const = default;
+};
+
+//! The whole cell. Default-constructed = the built-in default cell.
+struct Cell {
+  int version{kCellFormatVersion};                                  //!< file format version, 1
+  std::string name{"default: paper Figure 1 layout, Table 1 (a)"};  //!< free text
+  kinematics::ScaraParameters robot;                                //!< SCARA geometry and joint limits
+  motion::MotionLimits motion{450.0, 1000.0,
+                              15000.0};  //!< level-move F [mm/s], a_max [mm/s^2], J_max [mm/s^3]
+  Heights heights;                       //!< L_up, L_down, arc radius, vertical limits
+  ConveyorIn conveyor;                   //!< conveyor I
+  Camera camera;                         //!< camera on conveyor I
+  PickWindow pick_window;                //!< pick window along conveyor I
+  ConveyorOut output;                    //!< conveyor II / pallet with place points
+  PickStrategy strategy;                 //!< method, policy, joint-limit handling
+
+  //! Checks everything. `field` is the JSON pointer of the offending value (e.g.
+  //! "/robot/link_lengths/0") and the message names it with its allowed range.
+  [[nodiscard]] Validation validate() const;
+  bool operator==(const Cell&) const = default;
+};
+
+//! The built-in default cell (same as `Cell{}`; resources/default_cell.json is its saved form).
+[[nodiscard]] Cell default_cell();
+
+//! Vertical limits in effect: heights.vertical_limits or, when empty, the level limits.
+[[nodiscard]] motion::MotionLimits vertical_limits(const Cell& cell) noexcept;
+
+//! Belt y range [mm]: center_y -/+ belt_width / 2.
+struct BeltSpan {
+  double y_min{0.0};  //!< [mm]
+  double y_max{0.0};  //!< [mm]
+};
+[[nodiscard]] BeltSpan belt_span(const ConveyorIn& conveyor) noexcept;
+
+//! The door-path limits of the cell: level = motion, vertical = heights.vertical_limits.
+[[nodiscard]] path::DoorPathLimits door_path_limits(const Cell& cell);
+
+//! Heights of one door move (P4.z = P1.z + up - down, see path/door_path.hpp).
+struct MoveHeights {
+  double up{0.0};    //!< rise from the start point [mm]
+  double down{0.0};  //!< descent onto the target [mm]
+};
+
+//! Pick move, place point -> belt: down = L_down (approach onto the workpiece),
+//! up = L_down + surface_z - place.z (back to the approach height).
+[[nodiscard]] MoveHeights pick_move_heights(const Cell& cell, const PlacePoint& from) noexcept;
+
+//! Place move, belt -> place point: up = L_up (lift after the grip),
+//! down = L_up + surface_z - place.z.
+[[nodiscard]] MoveHeights place_move_heights(const Cell& cell, const PlacePoint& to) noexcept;
+
+}  // namespace pickline::cell

@@ -1,0 +1,99 @@
+#pragma once
+// Private pieces of the line simulation shared by its steps (not installed, not public API).
+#include <cstdint>
+#include <vector>
+
+#include "pickline/cell/cell.hpp"
+#include "pickline/kinematics/joint_feasibility.hpp"
+#include "pickline/path/door_path.hpp"
+#include "pickline/pick/prediction.hpp"
+#include "pickline/sim/line_simulation.hpp"
+
+namespace pickline::sim::detail {
+
+// Counter-based random numbers: value k of stream `stream` for seed `seed` (splitmix64 of a
+// combined key). Independent of the order in which the simulation consumes them.
+[[nodiscard]] std::uint64_t random_bits(std::uint64_t seed, std::uint64_t stream, std::uint64_t k) noexcept;
+// Uniform in [0, 1) with 53 random bits.
+[[nodiscard]] double random_unit(std::uint64_t seed, std::uint64_t stream, std::uint64_t k) noexcept;
+
+// A generated workpiece in the belt frame (u along the direction of travel).
+struct Workpiece {
+  WorkpieceKind kind{WorkpieceKind::WhiteRound};
+  double arrival_time{0.0};  // centre at the entry [s]
+  double y{0.0};             // [mm]
+  double orientation{0.0};   // [rad]
+  bool detected{false};
+  double detection_time{0.0};  // frame time + latency [s]
+};
+
+// Belt-frame geometry: u = dir * x, so the belt always moves towards +u.
+struct BeltFrame {
+  double dir{1.0};      // +1 for a +x belt, -1 for a -x belt
+  double entry_u{0.0};  // [mm]
+  double speed{0.0};    // [mm/s]
+  [[nodiscard]] double u_at(const Workpiece& w, double t) const noexcept {
+    return entry_u + speed * (t - w.arrival_time);
+  }
+};
+
+[[nodiscard]] BeltFrame belt_frame(const cell::Cell& cell) noexcept;
+
+// Step 1: the stream (arrival times, kinds, y, orientation) and step 2: camera detection.
+[[nodiscard]] std::vector<Workpiece> generate_workpieces(const cell::Cell& cell,
+                                                         const SimulationConfig& config);
+
+// Tool state of the robot between moves.
+struct RobotState {
+  double x{0.0}, y{0.0}, z{0.0};  // tool point, cell frame [mm]
+  double rotation{0.0};           // tool rotation [rad]
+  kinematics::JointVector q{kinematics::JointVector::Zero()};
+  std::size_t place_index{0};  // place point the robot is at / used last
+};
+
+// Result of checking one door move in joint space.
+struct MoveCheck {
+  kinematics::FeasibilityReport report;
+  kinematics::JointVector end_joints{kinematics::JointVector::Zero()};
+};
+
+// Checks a planned door path in joint space: the level segment (arcs included) sampled at
+// `period`, the vertical segments (pure z moves) in closed form. The tool turns from its present
+// rotation to rot_end [rad] with q4 interpolated linearly over the level segment.
+[[nodiscard]] MoveCheck check_door_move(const cell::Cell& cell, const path::DoorPath& door, double rot_start,
+                                        double rot_end, const kinematics::JointVector& start_joints);
+
+// Step 3: one pick plan (prediction + pick move + place move, with the joint-limit handling).
+enum class PlanOutcome { Planned, Unreachable, JointLimit };
+struct PickPlan {
+  PlanOutcome outcome{PlanOutcome::Unreachable};
+  pick::PredictionResult prediction;
+  double pick_x{0.0}, pick_y{0.0};  // cell frame [mm]
+  double pick_rotation{0.0};        // tool rotation at the grip [rad]
+  double place_rotation{0.0};       // tool rotation at the release [rad]
+  double place_duration{0.0};       // T_total of the place move [s]
+  double time_scale{1.0};           // slow-down of the pick move (place move: place_scale)
+  double place_scale{1.0};
+  kinematics::JointVector pick_joints{kinematics::JointVector::Zero()};
+  kinematics::JointVector place_joints{kinematics::JointVector::Zero()};
+};
+
+[[nodiscard]] PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
+                                 const Workpiece& w, double now, std::size_t place_index);
+
+// The prediction problem for piece w from the robot's present point at time `now` (unscaled
+// limits), and its prediction with the cell's method.
+[[nodiscard]] pick::PredictionInput prediction_input(const cell::Cell& cell, const BeltFrame& frame,
+                                                     const RobotState& robot, const Workpiece& w, double now);
+[[nodiscard]] pick::PredictionResult predict_pick(const cell::Cell& cell, const BeltFrame& frame,
+                                                  const RobotState& robot, const Workpiece& w, double now);
+
+// The pick area of the cell in the belt frame (annulus from the kinematics, window mirrored).
+[[nodiscard]] pick::PickArea pick_area(const cell::Cell& cell, const BeltFrame& frame) noexcept;
+
+// Time at which the workpiece leaves the pick area (end of its last stretch) [s]; -inf if its
+// path misses the area.
+[[nodiscard]] double area_exit_time(const pick::PickArea& area, const BeltFrame& frame,
+                                    const Workpiece& w) noexcept;
+
+}  // namespace pickline::sim::detail

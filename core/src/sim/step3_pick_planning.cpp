@@ -1,0 +1,291 @@
+// Step 3 of the line simulation: plan one pick. Prediction of the pick point (pickline::pick),
+// the pick move and the place move as door paths, each checked in joint space, with the cell's
+// joint-limit handling (reject, or slow down by time scaling and predict again).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "sim_internal.hpp"
+
+namespace pickline::sim::detail {
+
+namespace {
+
+namespace pk = kinematics;
+
+pick::Method to_pick_method(cell::PickMethod m) noexcept {
+  switch (m) {
+    case cell::PickMethod::Proposed:
+      return pick::Method::Proposed;
+    case cell::PickMethod::Ni:
+      return pick::Method::Ni;
+    case cell::PickMethod::Exhaustive:
+      return pick::Method::Exhaustive;
+  }
+  return pick::Method::Proposed;
+}
+
+// Tool rotation [rad] for reaching (x, y, z) and gripping/releasing a piece whose orientation
+// must be `target` [rad] up to `symmetry` [rad] (0 = any rotation fits). Chosen in joint space:
+// among the equivalent rotations, the one whose q4 at the target is within q4's limits and
+// closest to the present q4 (a round piece keeps q4). The moves interpolate q4 itself (see
+// check_door_move), so end values within the limits keep the whole move within them.
+double choose_rotation(const cell::Cell& cell, const kinematics::JointVector& q_now, double x, double y,
+                       double z, double target, double symmetry) noexcept {
+  const auto elbow = q_now[1] >= 0.0 ? kinematics::Elbow::Positive : kinematics::Elbow::Negative;
+  const auto ik = kinematics::inverse_with_elbow(cell.robot, kinematics::Pose{x, y, z, 0.0}, elbow, q_now);
+  const double base = cell.robot.base.yaw + ik.q[0] + ik.q[1];  // phi = base + q4
+  const kinematics::JointRange r4 = cell.robot.joint_limits[3];
+  if (symmetry <= 0.0) return base + std::clamp(q_now[3], r4.min, r4.max);
+  // q4 candidates: target + k symmetry - base, k covering every turn within the limits.
+  const double lo = r4.min;
+  const double hi = r4.max;
+  const double first = target - base;
+  const double k_lo = std::ceil((lo - first) / symmetry);
+  const double k_hi = std::floor((hi - first) / symmetry);
+  double best = first + std::round((q_now[3] - first) / symmetry) * symmetry;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (double k = k_lo; k <= k_hi && k - k_lo < 64.0; k += 1.0) {
+    const double q4 = first + k * symmetry;
+    const double cost = std::abs(q4 - q_now[3]);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = q4;
+    }
+  }
+  return base + best;
+}
+
+// Closed-form check of a vertical (pure z) segment: joint 3 follows the path's S-curve exactly.
+void check_vertical(const cell::Cell& cell, const motion::ScurveProfile& p, double t0, double sign,
+                    pk::FeasibilityReport& rep) {
+  if (p.duration <= 0.0) return;
+  double a_peak = 0.0;
+  double t_a = t0;
+  for (const auto& b : p.boundaries)
+    if (std::abs(b.a) > a_peak) {
+      a_peak = std::abs(b.a);
+      t_a = t0 + b.t;
+    }
+  const double v_peak = p.v_peak;
+  rep.peak_velocity[pk::kZJoint] = std::max(rep.peak_velocity[pk::kZJoint], v_peak);
+  rep.peak_acceleration[pk::kZJoint] = std::max(rep.peak_acceleration[pk::kZJoint], a_peak);
+  const double v_lim = cell.robot.joint_max_velocity[pk::kZJoint];
+  const double a_lim = cell.robot.joint_max_acceleration[pk::kZJoint];
+  const double tol = 1.0 + 1e-6;
+  pk::JointViolation v;
+  v.joint = pk::kZJoint;
+  if (v_peak > v_lim * tol) {
+    // The peak is reached at the end of the acceleration phase (boundary 3).
+    v = {pk::ViolationKind::Velocity, t0 + p.boundaries[3].t, pk::kZJoint, sign * v_peak, v_lim, 0};
+  } else if (a_peak > a_lim * tol) {
+    v = {pk::ViolationKind::Acceleration, t_a, pk::kZJoint, a_peak, a_lim, 0};
+  } else {
+    return;
+  }
+  if (!rep.violation || v.time < rep.violation->time) rep.violation = v;
+}
+
+}  // namespace
+
+MoveCheck check_door_move(const cell::Cell& cell, const path::DoorPath& door, double /*rot_start*/,
+                          double rot_end, const pk::JointVector& start_joints) {
+  MoveCheck out;
+  const double t_up = door.times.t_up;
+  const double t_level = door.times.t_level;
+  const double period = cell.strategy.sample_period;
+  // q4 at the end: the tool rotation rot_end at the target, same elbow as now. The move
+  // interpolates q4 linearly over the level segment (RotationMode::Joint), from the present q4.
+  const auto elbow = start_joints[1] >= 0.0 ? pk::Elbow::Positive : pk::Elbow::Negative;
+  const auto end_ik = pk::inverse_with_elbow(cell.robot, pk::Pose{door.p4.x, door.p4.y, door.p4.z, rot_end},
+                                             elbow, start_joints);
+  const double q4_start = start_joints[3];
+  const double q4_end = rot_end - cell.robot.base.yaw - end_ik.q[0] - end_ik.q[1];
+  // Sample the level segment (arcs included): everything but z is constant on the vertical ones.
+  pk::SampledTrajectory traj;
+  const auto n = static_cast<std::size_t>(std::floor(t_level / period));
+  traj.reserve(n + 2);
+  const double s0 = door.times.up_length;
+  const double level_len = std::max(door.times.level_length, 1e-300);
+  // The level S-curve and the path geometry directly (DoorPath::at would also search the
+  // up/down pieces for every sample).
+  const bool has_level = door.level_profile.duration > 0.0;
+  auto push = [&](double t) {
+    const double s_level = has_level ? door.level_profile.at(t - t_up).s : 0.0;
+    const path::Point3 p = door.point_at_length(s0 + s_level);
+    const double frac = std::clamp(s_level / level_len, 0.0, 1.0);
+    traj.push_back({t, p.x, p.y, p.z, q4_start + (q4_end - q4_start) * frac});
+  };
+  for (std::size_t i = 0; i <= n; ++i) push(t_up + static_cast<double>(i) * period);
+  if (traj.back().t < t_up + t_level) push(t_up + t_level);
+  pk::FeasibilityOptions opt;
+  opt.start_joints = start_joints;
+  opt.rotation_mode = pk::RotationMode::Joint;
+  out.report = pk::check_joint_feasibility(cell.robot, traj, opt);
+  if (out.report.status == pk::FeasibilityStatus::InvalidInput) return out;
+  out.end_joints = end_ik.q;
+  out.end_joints[3] = q4_end;
+  out.end_joints[pk::kZJoint] = door.p4.z - cell.robot.base.z;
+
+  // The vertical segments: z range (start, travel height, end) and joint 3's rates.
+  const pk::JointRange zr = cell.robot.joint_limits[pk::kZJoint];
+  for (double z : {door.p1.z, door.p2.z, door.p4.z}) {
+    const double q3 = z - cell.robot.base.z;
+    if (!zr.contains(q3, 1e-9)) {
+      const double lim = q3 < zr.min ? zr.min : zr.max;
+      pk::JointViolation v{
+          pk::ViolationKind::Position, z == door.p4.z ? door.times.t_total : 0.0, pk::kZJoint, q3, lim, 0};
+      if (!out.report.violation || v.time < out.report.violation->time) out.report.violation = v;
+    }
+  }
+  check_vertical(cell, door.up_profile, 0.0, 1.0, out.report);
+  check_vertical(cell, door.down_profile, t_up + t_level, -1.0, out.report);
+  out.report.status =
+      out.report.violation ? pk::FeasibilityStatus::Violation : pk::FeasibilityStatus::Feasible;
+  return out;
+}
+
+pick::PickArea pick_area(const cell::Cell& cell, const BeltFrame& frame) noexcept {
+  const pk::Workspace ws = pk::workspace(cell.robot);
+  pick::PickArea area;
+  area.base = {frame.dir * cell.robot.base.x, cell.robot.base.y};
+  area.r_min = ws.r_min;
+  area.r_max = ws.r_max;
+  area.x_min = std::min(frame.dir * cell.pick_window.x_min, frame.dir * cell.pick_window.x_max);
+  area.x_max = std::max(frame.dir * cell.pick_window.x_min, frame.dir * cell.pick_window.x_max);
+  return area;
+}
+
+double area_exit_time(const pick::PickArea& area, const BeltFrame& frame, const Workpiece& w) noexcept {
+  const auto stretches = pick::area_stretches(area, w.y);
+  if (stretches.empty()) return -std::numeric_limits<double>::infinity();
+  const double x_end = stretches.items[stretches.count - 1].x_end;
+  return w.arrival_time + (x_end - frame.entry_u) / frame.speed;
+}
+
+pick::PredictionInput prediction_input(const cell::Cell& cell, const BeltFrame& frame,
+                                       const RobotState& robot, const Workpiece& w, double now) {
+  const cell::MoveHeights pick_h = cell::pick_move_heights(cell, cell.output.place_points[robot.place_index]);
+  pick::PredictionInput in;
+  in.effector = {frame.dir * robot.x, robot.y};
+  in.workpiece = {frame.u_at(w, now), w.y};
+  in.conveyor_velocity = cell.conveyor.speed;
+  in.up_height = pick_h.up;
+  in.down_height = pick_h.down;
+  in.blend_radius = cell.heights.arc_radius;
+  in.area = pick_area(cell, frame);
+  in.limits = cell::door_path_limits(cell);
+  return in;
+}
+
+pick::PredictionResult predict_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
+                                    const Workpiece& w, double now) {
+  return pick::predict(prediction_input(cell, frame, robot, w, now), to_pick_method(cell.strategy.method));
+}
+
+PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
+                   const Workpiece& w, double now, std::size_t place_index) {
+  PickPlan plan;
+  const cell::PlacePoint& from = cell.output.place_points[robot.place_index];
+  const cell::PlacePoint& to = cell.output.place_points[place_index];
+  const cell::MoveHeights pick_h = cell::pick_move_heights(cell, from);
+  const cell::MoveHeights place_h = cell::place_move_heights(cell, to);
+  const path::DoorPathLimits base_limits = cell::door_path_limits(cell);
+  const bool slow_down = cell.strategy.joint_limit_handling == pk::JointLimitHandling::SlowDown;
+  const double symmetry = shape_of(w.kind).symmetry;
+  constexpr double kMinScale = 0.05;
+  constexpr int kMaxRounds = 6;
+
+  pick::PredictionInput in = prediction_input(cell, frame, robot, w, now);
+
+  auto scaled = [&](double s) {
+    path::DoorPathLimits l;
+    l.level = pk::scale_limits(base_limits.level, s);
+    if (base_limits.vertical) l.vertical = pk::scale_limits(*base_limits.vertical, s);
+    return l;
+  };
+  auto door_input = [&](path::Point3 start, double tx, double ty, cell::MoveHeights h,
+                        const path::DoorPathLimits& l) {
+    path::DoorPathInput d;
+    d.start = start;
+    d.target_x = tx;
+    d.target_y = ty;
+    d.up_height = h.up;
+    d.down_height = h.down;
+    d.blend_radius = cell.heights.arc_radius;
+    d.shrink_blend_to_fit = true;
+    d.limits = l;
+    return d;
+  };
+
+  // Pick move: predict, plan the door path, check; slow down and predict again if allowed.
+  double s = 1.0;
+  MoveCheck pick_check;
+  bool pick_ok = false;
+  for (int round = 0; round < kMaxRounds; ++round) {
+    in.limits = scaled(s);
+    plan.prediction = pick::predict(in, to_pick_method(cell.strategy.method));
+    if (!plan.prediction.reachable) {
+      // Slower limits made it unreachable: the joint limits are to blame.
+      plan.outcome = round == 0 ? PlanOutcome::Unreachable : PlanOutcome::JointLimit;
+      return plan;
+    }
+    plan.pick_x = frame.dir * plan.prediction.pick_point.x;
+    plan.pick_y = plan.prediction.pick_point.y;
+    plan.pick_rotation = choose_rotation(cell, robot.q, plan.pick_x, plan.pick_y, cell.conveyor.surface_z,
+                                         w.orientation, symmetry);
+    const auto door = path::plan_door_path(
+        door_input({robot.x, robot.y, robot.z}, plan.pick_x, plan.pick_y, pick_h, in.limits));
+    if (!door.ok()) {
+      plan.outcome = PlanOutcome::Unreachable;
+      return plan;
+    }
+    pick_check = check_door_move(cell, door.path, robot.rotation, plan.pick_rotation, robot.q);
+    if (pick_check.report.feasible()) {
+      pick_ok = true;
+      break;
+    }
+    const double need = pk::required_time_scale(cell.robot, pick_check.report);
+    if (!slow_down || need <= 0.0) break;
+    s *= std::min(need, 1.0) * 0.99;
+    if (s < kMinScale) break;
+  }
+  if (!pick_ok) {
+    plan.outcome = PlanOutcome::JointLimit;
+    return plan;
+  }
+  plan.time_scale = s;
+  plan.pick_joints = pick_check.end_joints;
+
+  // Place move: the workpiece keeps its pose relative to the tool; it is released aligned with
+  // the pallet (orientation 0 up to its symmetry).
+  const double grip_offset = plan.pick_rotation - w.orientation;  // tool minus piece [rad]
+  plan.place_rotation = choose_rotation(cell, plan.pick_joints, to.x, to.y, to.z, grip_offset, symmetry);
+  const path::Point3 pick_point{plan.pick_x, plan.pick_y, cell.conveyor.surface_z};
+  double sp = 1.0;
+  for (int round = 0; round < kMaxRounds; ++round) {
+    const auto door = path::plan_door_path(door_input(pick_point, to.x, to.y, place_h, scaled(sp)));
+    if (!door.ok()) {
+      plan.outcome = PlanOutcome::JointLimit;
+      return plan;
+    }
+    const MoveCheck c =
+        check_door_move(cell, door.path, plan.pick_rotation, plan.place_rotation, plan.pick_joints);
+    if (c.report.feasible()) {
+      plan.place_duration = door.path.times.t_total;
+      plan.place_scale = sp;
+      plan.place_joints = c.end_joints;
+      plan.outcome = PlanOutcome::Planned;
+      return plan;
+    }
+    const double need = pk::required_time_scale(cell.robot, c.report);
+    if (!slow_down || need <= 0.0) break;
+    sp *= std::min(need, 1.0) * 0.99;
+    if (sp < kMinScale) break;
+  }
+  plan.outcome = PlanOutcome::JointLimit;
+  return plan;
+}
+
+}  // namespace pickline::sim::detail
