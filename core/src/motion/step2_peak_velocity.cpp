@@ -118,7 +118,7 @@ PeakSolution solve_peak_velocity(double distance, const Segmentation& seg, Part 
   double guess = q_lo + (q_hi - q_lo) * (-r_lo) / (r_hi - r_lo);
   if (!(guess > q_lo && guess < q_hi)) guess = 0.5 * (q_lo + q_hi);
   std::uintmax_t max_iter = 60;
-  const double q = boost::math::tools::newton_raphson_iterate(residual, guess, q_lo, q_hi, 50, max_iter);
+  const double q = boost::math::tools::newton_raphson_iterate(residual, guess, q_lo, q_hi, 40, max_iter);
   return {v_high + q * q, q * q};
 }
 

@@ -22,11 +22,11 @@ struct SideDurations {
   double hold;   // t2 or t6 [s]
 };
 
-SideDurations side_durations(double dv, double a, double j) noexcept {
+SideDurations side_durations(double dv, double a, double inv_a, double j, double inv_j) noexcept {
   if (dv <= 0.0) return {0.0, 0.0};
-  const double t_full = a / j;
-  if (dv * j > a * a) return {t_full, std::max(dv / a - t_full, 0.0)};
-  return {std::min(std::sqrt(dv / j), t_full), 0.0};
+  const double t_full = a * inv_j;
+  if (dv * j > a * a) return {t_full, std::max(dv * inv_a - t_full, 0.0)};
+  return {std::min(std::sqrt(dv * inv_j), t_full), 0.0};
 }
 
 // Exact integration of constant jerk over dt.
@@ -36,7 +36,7 @@ ProfileState advance(const ProfileState& s0, double jerk, double dt) noexcept {
   s.j = jerk;
   s.a = s0.a + jerk * dt;
   s.v = s0.v + (s0.a + 0.5 * jerk * dt) * dt;
-  s.s = s0.s + (s0.v + (0.5 * s0.a + jerk * dt / 6.0) * dt) * dt;
+  s.s = s0.s + (s0.v + (0.5 * s0.a + jerk * dt * (1.0 / 6.0)) * dt) * dt;
   return s;
 }
 
@@ -82,8 +82,10 @@ PlanResult plan_scurve(const ScurveInput& input) {
   p.segmentation = seg;
   p.part = part;
   p.v_peak = v_peak;
-  const SideDurations acc = side_durations(dv_acc, a, j);
-  const SideDurations dec = side_durations(dv_dec, a, j);
+  const double inv_a = 1.0 / a;
+  const double inv_j = 1.0 / j;
+  const SideDurations acc = side_durations(dv_acc, a, inv_a, j, inv_j);
+  const SideDurations dec = side_durations(dv_dec, a, inv_a, j, inv_j);
   const double cruise = part == Part::III ? std::max((length - seg.R3) / lim.max_velocity, 0.0) : 0.0;
   p.durations = {acc.jerk, acc.hold, acc.jerk, cruise, dec.jerk, dec.hold, dec.jerk};
   p.jerks = {j, 0.0, -j, 0.0, -j, 0.0, j};

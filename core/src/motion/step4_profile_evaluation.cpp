@@ -33,7 +33,7 @@ ProfileState ScurveProfile::at(double t) const noexcept {
   s.j = jerk;
   s.a = b.a + jerk * dt;
   s.v = b.v + (b.a + 0.5 * jerk * dt) * dt;
-  s.s = b.s + (b.v + (0.5 * b.a + jerk * dt / 6.0) * dt) * dt;
+  s.s = b.s + (b.v + (0.5 * b.a + jerk * dt * (1.0 / 6.0)) * dt) * dt;
   return s;
 }
 
