@@ -1,0 +1,85 @@
+#include "CellMapping.h"
+
+#include "pickline/kinematics/scara.hpp"
+
+namespace pickline::gui {
+
+widgets::ParameterSet parametersFromCell(const cell::Cell& c, const motion::ScurveInput& levelMove) {
+  widgets::ParameterSet p;
+  p.level = levelMove;
+  p.level.limits = c.motion;
+  p.separateVerticalLimits = c.heights.vertical_limits.has_value();
+  p.verticalLimits = c.heights.vertical_limits.value_or(c.motion);
+  p.conveyorSpeed = c.conveyor.speed;
+  p.liftUp = c.heights.lift_height;
+  p.liftDown = c.heights.lower_height;
+  p.arcRadius = c.heights.arc_radius;
+  p.samplePeriod = c.strategy.sample_period;
+  return p;
+}
+
+void applyParameters(const widgets::ParameterSet& p, cell::Cell& c) {
+  c.motion = p.level.limits;
+  if (p.separateVerticalLimits)
+    c.heights.vertical_limits = p.verticalLimits;
+  else
+    c.heights.vertical_limits.reset();
+  c.conveyor.speed = p.conveyorSpeed;
+  c.heights.lift_height = p.liftUp;
+  c.heights.lower_height = p.liftDown;
+  c.heights.arc_radius = p.arcRadius;
+  c.strategy.sample_period = p.samplePeriod;
+}
+
+pick::PredictionInput predictionInput(const cell::Cell& c, pick::Point2 effector, pick::Point2 workpiece) {
+  pick::PredictionInput in;
+  in.effector = effector;
+  in.workpiece = workpiece;
+  in.conveyor_velocity = c.conveyor.speed;
+  in.up_height = c.heights.lift_height;
+  in.down_height = c.heights.lower_height;
+  in.blend_radius = c.heights.arc_radius;
+  in.limits.level = c.motion;
+  in.limits.vertical = c.heights.vertical_limits;
+  const auto ws = kinematics::workspace(c.robot);
+  in.area.base = {c.robot.base.x, c.robot.base.y};
+  in.area.r_min = ws.r_min;
+  in.area.r_max = ws.r_max;
+  in.area.x_min = c.pick_window.x_min;
+  in.area.x_max = c.pick_window.x_max;
+  return in;
+}
+
+std::vector<widgets::ParameterPreset> presetsFromLayout(const pick::ComparisonLayout& layout,
+                                                        const widgets::ParameterSet& current) {
+  std::vector<widgets::ParameterPreset> out;
+  for (const auto& s : layout.sets) {
+    widgets::ParameterPreset preset;
+    preset.name = s.name + (s.group == "table1" ? "  (Table 1)" : s.group == "table2" ? "  (Table 2)" : "");
+    preset.values = current;
+    preset.values.level.limits = s.limits.level;
+    preset.values.separateVerticalLimits = s.limits.vertical.has_value();
+    preset.values.verticalLimits = s.limits.vertical_limits();
+    preset.values.conveyorSpeed = s.conveyor_velocity;
+    preset.values.liftUp = s.up_height;
+    preset.values.liftDown = s.down_height;
+    preset.values.arcRadius = layout.blend_radius;
+    // Keep the level move planable under the new limits.
+    preset.values.level.start_velocity = std::min(preset.values.level.start_velocity, s.limits.level.max_velocity);
+    preset.values.level.end_velocity = std::min(preset.values.level.end_velocity, s.limits.level.max_velocity);
+    out.push_back(std::move(preset));
+  }
+  return out;
+}
+
+pick::Point2 defaultEffector(const cell::Cell& c) {
+  if (!c.output.place_points.empty()) return {c.output.place_points.front().x, c.output.place_points.front().y};
+  return {c.robot.base.x, c.robot.base.y + 300.0};
+}
+
+pick::Point2 defaultWorkpiece(const cell::Cell& c) {
+  const double x = c.conveyor.direction == cell::BeltDirection::PositiveX ? c.camera.fov_x_max : c.camera.fov_x_min;
+  return {x, c.conveyor.center_y};
+}
+
+}  // namespace pickline::gui

@@ -1,0 +1,34 @@
+#pragma once
+//! \file The workbench's numbers <-> the cell model, and the prediction problem of a cell.
+
+#include "pickline/cell/cell.hpp"
+#include "pickline/pick/comparison_study.hpp"
+#include "pickline/pick/prediction_input.hpp"
+#include "pickline/widgets/ParameterSet.h"
+
+#include <vector>
+
+namespace pickline::gui {
+
+//! The panel's numbers for `cell`; the level move (L, v_s, v_e) is not part of a cell and comes
+//! from `levelMove`.
+[[nodiscard]] widgets::ParameterSet parametersFromCell(const cell::Cell& cell, const motion::ScurveInput& levelMove);
+
+//! Writes the panel's numbers into `cell` (limits, heights, arc, vertical limits, v_c, T_s).
+void applyParameters(const widgets::ParameterSet& parameters, cell::Cell& cell);
+
+//! The prediction problem of the cell for effector E and workpiece D [mm]: the pick area is the
+//! robot's workspace annulus intersected with the cell's pick window.
+[[nodiscard]] pick::PredictionInput predictionInput(const cell::Cell& cell, pick::Point2 effector, pick::Point2 workpiece);
+
+//! Presets from the comparison layout's parameter sets (Table 1, Table 2), each applied on top of
+//! `current` (fields a set does not give keep their current values).
+[[nodiscard]] std::vector<widgets::ParameterPreset> presetsFromLayout(const pick::ComparisonLayout& layout,
+                                                                      const widgets::ParameterSet& current);
+
+//! Default positions: E at the first place point, D at the downstream end of the camera's view
+//! on the belt's centre line [mm].
+[[nodiscard]] pick::Point2 defaultEffector(const cell::Cell& cell);
+[[nodiscard]] pick::Point2 defaultWorkpiece(const cell::Cell& cell);
+
+}  // namespace pickline::gui

@@ -1,0 +1,94 @@
+#pragma once
+//! \file The workbench main window: views in tabs (profiles, workspace, comparison), the
+//! parameters and pick-result docks, menus, toolbar, status bar, files, export, undo/redo,
+//! settings. Planning is the WorkbenchModel's; the comparison study runs off the GUI thread.
+
+#include "pickline/pick/comparison_study.hpp"
+
+#include <QMainWindow>
+#include <QString>
+
+#include <memory>
+#include <vector>
+
+class QUndoStack;
+class QTabWidget;
+
+namespace pickline::widgets {
+class ParametersPanel;
+class ProfilePlotWidget;
+class WorkspaceView;
+class ComparisonView;
+class DoorPathView3D;
+}  // namespace pickline::widgets
+
+namespace pickline::gui {
+
+class WorkbenchModel;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  struct Options {
+    bool useSettings{true};  //!< restore/save window layout, recent files and the last file
+  };
+  //! The views of the central tab widget, in order. Door3D exists only on an OpenGL platform
+  //! (not with QT_QPA_PLATFORM=offscreen): see hasView().
+  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Door3D = 3 };
+
+  explicit MainWindow(const Options& options, QWidget* parent = nullptr);
+  MainWindow() : MainWindow(Options{}) {}
+  ~MainWindow() override;
+
+  //! Opens a cell file; false (with a message box unless quiet) if it cannot be read.
+  bool openFile(const QString& fileName, bool quiet = false);
+  //! Saves the current cell; false if writing failed.
+  bool saveFile(const QString& fileName, bool quiet = false);
+  [[nodiscard]] QString currentFile() const;
+  [[nodiscard]] QString lastError() const;
+
+  void showView(View view);
+  [[nodiscard]] View currentView() const;
+  [[nodiscard]] QWidget* viewWidget(View view) const;
+  [[nodiscard]] bool hasView(View view) const;
+  [[nodiscard]] static QString viewName(View view);
+  //! Door-path mode of the profile plots (up, level, down of the pick cycle).
+  void setDoorPathMode(bool on);
+  [[nodiscard]] bool doorPathMode() const;
+
+  //! Saves the current view as PNG or SVG (by suffix).
+  bool exportCurrentView(const QString& fileName);
+  //! Writes the samples shown in the profile plots as CSV.
+  bool exportProfileCsv(const QString& fileName);
+
+  //! Starts the comparison study in the background (no-op if it runs already).
+  void runComparison();
+  [[nodiscard]] bool comparisonRunning() const;
+  [[nodiscard]] const pick::ComparisonLayout& comparisonLayout() const;
+  [[nodiscard]] bool hasComparisonLayout() const;
+
+  [[nodiscard]] WorkbenchModel* model() const;
+  [[nodiscard]] QUndoStack* undoStack() const;
+  [[nodiscard]] widgets::ParametersPanel* parametersPanel() const;
+  [[nodiscard]] widgets::ProfilePlotWidget* profilePlot() const;
+  [[nodiscard]] widgets::WorkspaceView* workspaceView() const;
+  [[nodiscard]] widgets::ComparisonView* comparisonView() const;
+  //! The 3D view, or nullptr on a platform without OpenGL widgets.
+  [[nodiscard]] widgets::DoorPathView3D* doorPathView3D() const;
+  [[nodiscard]] QStringList recentFiles() const;
+
+  //! "Qt 6.4.2, VTK 9.1.0, OpenCV 4.6.0, Eigen 3.4.0" (the versions in the About box).
+  [[nodiscard]] static QString libraryVersions();
+
+ signals:
+  void comparisonFinished();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  struct Private;
+  std::unique_ptr<Private> d;
+};
+
+}  // namespace pickline::gui

@@ -1,0 +1,190 @@
+#include "WorkbenchModel.h"
+
+#include "CellMapping.h"
+#include "pickline/pick/critical_points.hpp"
+
+#include <QElapsedTimer>
+
+#include <cmath>
+
+namespace pickline::gui {
+
+widgets::ProfilePlotData scurvePlotData(const motion::ScurveProfile& profile, double period) {
+  widgets::ProfilePlotData d;
+  d.moves.push_back({"level", 0.0, 0.0, profile});
+  d.samples = profile.sample(period);
+  return d;
+}
+
+widgets::ProfilePlotData doorPlotData(const path::DoorPath& path, double period) {
+  widgets::ProfilePlotData d;
+  const double tUp = path.up_profile.duration, tLevel = path.level_profile.duration;
+  const double sUp = path.up_profile.input.distance, sLevel = path.level_profile.input.distance;
+  d.moves.push_back({"up", 0.0, 0.0, path.up_profile});
+  d.moves.push_back({"level", tUp, sUp, path.level_profile});
+  d.moves.push_back({"down", tUp + tLevel, sUp + sLevel, path.down_profile});
+  const double total = tUp + tLevel + path.down_profile.duration;
+  if (motion::validate_sampling(total, period).ok()) {
+    const auto n = static_cast<std::size_t>(std::floor(total / period));
+    d.samples.reserve(n + 2);
+    const auto stateAt = [&](double t) {
+      const widgets::PlotMove* m = &d.moves[0];
+      for (const auto& mv : d.moves)
+        if (t >= mv.timeOffset) m = &mv;
+      motion::ProfileState s = m->profile.at(t - m->timeOffset);
+      s.t = t;
+      s.s += m->positionOffset;
+      return s;
+    };
+    for (std::size_t k = 0; k <= n; ++k) d.samples.push_back(stateAt(static_cast<double>(k) * period));
+    if (d.samples.back().t < total) d.samples.push_back(stateAt(total));
+  }
+  return d;
+}
+
+WorkbenchModel::WorkbenchModel(QObject* parent) : QObject(parent) {
+  m_noPrediction.status = pick::PredictionStatus::InvalidInput;
+  motion::ScurveInput level;
+  level.distance = 300.0;
+  m_requested = parametersFromCell(m_cell, level);
+  setCell(cell::default_cell());
+}
+
+bool WorkbenchModel::setCell(const cell::Cell& c) {
+  const Validation v = c.validate();
+  if (!v.ok()) {
+    setValidation(v);
+    return false;
+  }
+  m_cell = c;
+  m_effector = defaultEffector(c);
+  m_workpiece = defaultWorkpiece(c);
+  switch (c.strategy.method) {
+    case cell::PickMethod::Proposed: m_method = pick::Method::Proposed; break;
+    case cell::PickMethod::Ni: m_method = pick::Method::Ni; break;
+    case cell::PickMethod::Exhaustive: m_method = pick::Method::Exhaustive; break;
+  }
+  auto params = parametersFromCell(c, m_requested.level);
+  params.level.start_velocity = std::min(params.level.start_velocity, c.motion.max_velocity);
+  params.level.end_velocity = std::min(params.level.end_velocity, c.motion.max_velocity);
+  m_parameters = {};  // force a replan
+  return setParameters(params);
+}
+
+bool WorkbenchModel::setParameters(const widgets::ParameterSet& p) {
+  QElapsedTimer timer;
+  timer.start();
+  const bool requestChanged = !(p == m_requested);
+  m_requested = p;
+  if (requestChanged) emit parametersChanged();
+
+  cell::Cell candidate = m_cell;
+  applyParameters(p, candidate);
+  Validation v = candidate.validate();
+  motion::PlanResult plan;
+  if (v.ok()) {
+    plan = motion::plan_scurve(p.level);
+    if (!plan.ok()) v = plan.error;
+  }
+  if (v.ok()) v = motion::validate_sampling(plan.profile.duration, p.samplePeriod);
+  if (v.ok()) v = predictionInput(candidate, m_effector, m_workpiece).validate();
+  if (!v.ok()) {
+    setValidation(v);  // the last valid plan stays
+    return false;
+  }
+  m_cell = candidate;
+  m_parameters = p;
+  m_levelPlan = plan;
+  m_scurvePlot = scurvePlotData(plan.profile, p.samplePeriod);
+  setValidation(Validation::valid());
+  replanPicks();
+  m_planUs = static_cast<double>(timer.nsecsElapsed()) / 1000.0;
+  emit planChanged();
+  emit sceneChanged();
+  return true;
+}
+
+void WorkbenchModel::setValidation(const Validation& v) {
+  const bool changed = v.field != m_validation.field || v.message != m_validation.message;
+  m_validation = v;
+  if (changed) emit validationChanged(v);
+}
+
+void WorkbenchModel::replanPicks() {
+  const pick::PredictionInput input = predictionInput(m_cell, m_effector, m_workpiece);
+  widgets::WorkspaceScene scene;
+  scene.cell = m_cell;
+  scene.input = input;
+  scene.selected = m_method;
+  const Validation v = input.validate();
+  if (v.ok()) {
+    scene.criticalValid = true;
+    scene.critical = pick::find_critical_points(input);
+    for (auto m : {pick::Method::Proposed, pick::Method::Ni, pick::Method::Exhaustive})
+      scene.predictions.push_back(pick::predict(input, m));
+  } else {
+    scene.message = v.message;
+  }
+  m_scene = std::move(scene);
+
+  // The door path of the pick cycle (or of a plain level move of length L from E).
+  const auto& sel = selectedPrediction();
+  path::DoorPathInput door;
+  if (sel.reachable) {
+    door = pick::door_path_for(input, sel);
+  } else {
+    door.start = {m_effector.x, m_effector.y, 0.0};
+    door.target_x = m_effector.x + std::max(m_parameters.level.distance, 1.0);
+    door.target_y = m_effector.y;
+    door.up_height = m_cell.heights.lift_height;
+    door.down_height = m_cell.heights.lower_height;
+    door.blend_radius = m_cell.heights.arc_radius;
+    door.shrink_blend_to_fit = true;
+    door.limits.level = m_cell.motion;
+    door.limits.vertical = m_cell.heights.vertical_limits;
+  }
+  const auto result = path::plan_door_path(door);
+  if (result.ok()) {
+    m_doorPath = result.path;
+    m_doorIsPick = sel.reachable;
+    m_doorPlot = doorPlotData(result.path, m_parameters.samplePeriod);
+  }
+}
+
+void WorkbenchModel::setEffector(pick::Point2 p) {
+  if (p == m_effector) return;
+  m_effector = p;
+  replanPicks();
+  emit planChanged();
+  emit sceneChanged();
+}
+
+void WorkbenchModel::setWorkpiece(pick::Point2 p) {
+  if (p == m_workpiece) return;
+  m_workpiece = p;
+  replanPicks();
+  emit planChanged();
+  emit sceneChanged();
+}
+
+void WorkbenchModel::setMethod(pick::Method m) {
+  if (m == m_method) return;
+  m_method = m;
+  // The method is a cell setting (pick strategy): File > Save keeps it.
+  switch (m) {
+    case pick::Method::Proposed: m_cell.strategy.method = cell::PickMethod::Proposed; break;
+    case pick::Method::Ni: m_cell.strategy.method = cell::PickMethod::Ni; break;
+    case pick::Method::Exhaustive: m_cell.strategy.method = cell::PickMethod::Exhaustive; break;
+  }
+  replanPicks();
+  emit planChanged();
+  emit sceneChanged();
+}
+
+const pick::PredictionResult& WorkbenchModel::selectedPrediction() const {
+  for (const auto& p : m_scene.predictions)
+    if (p.method == m_method) return p;
+  return m_noPrediction;
+}
+
+}  // namespace pickline::gui

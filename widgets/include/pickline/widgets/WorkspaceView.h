@@ -1,0 +1,82 @@
+#pragma once
+//! \file The 2D top-down workspace view: robot base, workspace annulus, conveyors I and II, pick
+//! window, camera area, effector E with the circles R2 and R3, workpiece D and its path, the
+//! critical points and intervals by part, and the predicted pick point of every method (the
+//! selected one solid, the others ghosted). E and D can be dragged; the view emits the new
+//! positions and the app layer answers with a new scene. Zoom (wheel), pan (right or middle
+//! button), fit (double-click), legend, scale bar in mm, tooltips.
+
+#include "pickline/cell/cell.hpp"
+#include "pickline/pick/critical_points.hpp"
+#include "pickline/pick/prediction.hpp"
+
+#include <QWidget>
+
+#include <memory>
+#include <vector>
+
+namespace pickline::widgets {
+
+//! Everything the workspace view draws (computed by the app layer).
+struct WorkspaceScene {
+  cell::Cell cell;                          //!< conveyors, camera, window, place points, robot base
+  pick::PredictionInput input;              //!< E, D, v_c and the pick area (annulus + window)
+  bool criticalValid{false};                //!< false when the input is invalid
+  pick::CriticalPoints critical;            //!< critical points and intervals of the input
+  std::vector<pick::PredictionResult> predictions;  //!< one per method (any order)
+  pick::Method selected{pick::Method::Proposed};    //!< drawn solid; the others ghosted
+  std::string message;                      //!< shown when not empty (e.g. an invalid input)
+};
+
+class WorkspaceView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit WorkspaceView(QWidget* parent = nullptr);
+  ~WorkspaceView() override;
+
+  void setScene(const WorkspaceScene& scene);
+  [[nodiscard]] const WorkspaceScene& scene() const;
+
+  //! World [mm] <-> widget pixel mapping of the current zoom and pan.
+  [[nodiscard]] QPointF mapFromWorld(pick::Point2 p) const;
+  [[nodiscard]] pick::Point2 mapToWorld(QPointF pixel) const;
+  //! Pixels per mm.
+  [[nodiscard]] double scale() const;
+  //! Fits the cell into the view.
+  void fitToCell();
+  //! Zooms by `factor` (> 1 zooms in) about a pixel.
+  void zoomAt(QPointF pixel, double factor);
+
+  //! The prediction of the selected method, or nullptr if there is none.
+  [[nodiscard]] const pick::PredictionResult* selectedPrediction() const;
+  //! Text of the tooltip at a pixel (empty if nothing is there).
+  [[nodiscard]] QString toolTipAt(QPointF pixel) const;
+
+  QSize sizeHint() const override { return {900, 640}; }
+  QSize minimumSizeHint() const override { return {320, 240}; }
+
+ signals:
+  //! The user dragged E or D (emitted continuously while dragging) [mm].
+  void effectorMoved(pickline::pick::Point2 position);
+  void workpieceMoved(pickline::pick::Point2 position);
+  //! A drag of E or D ended.
+  void dragFinished();
+  //! The mouse is over this world point [mm] (for a coordinate readout).
+  void cursorMoved(pickline::pick::Point2 position);
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  bool event(QEvent* event) override;
+
+ private:
+  struct Private;
+  std::unique_ptr<Private> d;
+};
+
+}  // namespace pickline::widgets
