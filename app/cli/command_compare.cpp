@@ -27,10 +27,7 @@ struct CompareOptions {
 };
 
 void write_file(const std::filesystem::path& path, const std::string& text) {
-  std::FILE* f = std::fopen(path.string().c_str(), "wb");
-  if (!f) throw UsageError{"--out: cannot write '" + path.string() + "'"};
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) throw CommandFailure{"--out: failed writing '" + path.string() + "'"};
+  write_output(text, path.string(), "--out");
 }
 
 std::string num(double v) { return fmt::format("{}", v); }

@@ -212,14 +212,7 @@ void run_predict_batch(const std::string& in_path, const std::string& out_path) 
     out += line;
   }
 
-  if (out_path.empty()) {
-    std::fwrite(out.data(), 1, out.size(), stdout);
-    return;
-  }
-  std::FILE* f = std::fopen(out_path.c_str(), "wb");
-  if (!f) throw UsageError{"--out: cannot write '" + out_path + "'"};
-  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
-  if (std::fclose(f) != 0 || !ok) throw CommandFailure{"--out: failed writing '" + out_path + "'"};
+  write_output(out, out_path, "--out");
 }
 
 const CommandRegistration kPredict{[](CLI::App& root) {

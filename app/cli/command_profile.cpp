@@ -60,13 +60,10 @@ nlohmann::ordered_json profile_json(const motion::ScurveProfile& p) {
 
 void write_samples(const motion::ScurveProfile& p, double ts, const std::string& path) {
   const auto samples = p.sample(ts);
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw UsageError{"--samples: cannot write '" + path + "'"};
   std::string out = "t,j,a,v,s\n";
   out.reserve(samples.size() * 64);
   for (const auto& s : samples) fmt::format_to(std::back_inserter(out), "{},{},{},{},{}\n", s.t, s.j, s.a, s.v, s.s);
-  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
-  if (std::fclose(f) != 0 || !ok) throw CommandFailure{"--samples: failed writing '" + path + "'"};
+  write_output(out, path, "--samples");
 }
 
 struct ProfileOptions {
@@ -154,14 +151,7 @@ void run_profile_batch(const std::string& in_path, const std::string& out_path) 
     out += line;
   }
 
-  if (out_path.empty()) {
-    std::fwrite(out.data(), 1, out.size(), stdout);
-    return;
-  }
-  std::FILE* f = std::fopen(out_path.c_str(), "wb");
-  if (!f) throw UsageError{"--out: cannot write '" + out_path + "'"};
-  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
-  if (std::fclose(f) != 0 || !ok) throw CommandFailure{"--out: failed writing '" + out_path + "'"};
+  write_output(out, out_path, "--out");
 }
 
 const CommandRegistration kProfile{[](CLI::App& root) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "csv_table.hpp"
 #include "pickline/sim/line_simulation.hpp"
 #include "sim_common.hpp"
 
@@ -41,10 +42,7 @@ void write_events(const std::string& path, const std::vector<sim::WorkpieceEvent
     else
       out += ",,,,,,,,\n";
   }
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw UsageError{"--events: cannot write '" + path + "'"};
-  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
-  if (std::fclose(f) != 0 || !ok) throw CommandFailure{"--events: failed writing '" + path + "'"};
+  write_output(out, path, "--events");
 }
 
 // The paper's Table 1 parameter sets; Table 4 pairs set (a) with the first kind, (b) with the

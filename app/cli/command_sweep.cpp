@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "csv_table.hpp"
 #include "pickline/sim/line_simulation.hpp"
 #include "sim_common.hpp"
 
@@ -98,14 +99,7 @@ void run_sweep(SweepOptions o) {
   std::string out =
       "F,a_max,J_max,v_c,generated,picked,missed,miss_rate,picks_per_min,cycle_mean_s,utilization,error\n";
   for (const auto& l : lines) out += l + "\n";
-  if (o.out_path.empty()) {
-    std::fwrite(out.data(), 1, out.size(), stdout);
-  } else {
-    std::FILE* f = std::fopen(o.out_path.c_str(), "wb");
-    if (!f) throw UsageError{"--out: cannot write '" + o.out_path + "'"};
-    const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
-    if (std::fclose(f) != 0 || !ok) throw CommandFailure{"--out: failed writing '" + o.out_path + "'"};
-  }
+  write_output(out, o.out_path, "--out");
   if (o.timing) fmt::print(stderr, "sweep: {} points, {} threads, {:.3f} s\n", grid.size(), threads, elapsed);
 }
 

@@ -1,6 +1,7 @@
 #include "csv_table.hpp"
 
 #include <charconv>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -87,6 +88,18 @@ void append_csv_field(std::string& line, std::string_view field) {
     line.push_back(c);
   }
   line.push_back('"');
+}
+
+void write_output(const std::string& text, const std::string& path, const std::string& option_name) {
+  if (path.empty()) {
+    if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size())
+      throw CommandFailure{option_name + ": failed writing standard output"};
+    return;
+  }
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw UsageError{option_name + ": cannot write '" + path + "'"};
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) throw CommandFailure{option_name + ": failed writing '" + path + "'"};
 }
 
 std::optional<double> parse_double(std::string_view text) {

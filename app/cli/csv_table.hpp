@@ -29,6 +29,10 @@ CsvTable read_csv_file(const std::string& path, const std::string& option_name);
 //! Appends `field` to `line`, quoted when it contains a comma, quote or newline.
 void append_csv_field(std::string& line, std::string_view field);
 
+//! Writes `text` to `path`, or to standard output when `path` is empty. A file that cannot be
+//! opened is a UsageError naming `option_name`; a failed write is a CommandFailure.
+void write_output(const std::string& text, const std::string& path, const std::string& option_name);
+
 //! Parses a whole field as a finite or non-finite double ("nan", "inf" accepted so that
 //! validation, not parsing, rejects them). Returns nullopt when the text is not a number.
 std::optional<double> parse_double(std::string_view text);

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace pickline::testing {
 
@@ -39,6 +40,26 @@ inline std::string read_file(const std::filesystem::path& p) {
 inline void write_file(const std::filesystem::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
   out << text;
+}
+
+//! Test-side CSV reader (quotes supported), independent of the CLI's own CSV code.
+inline std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows(1);
+  std::string field;
+  bool q = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (q) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
+      else if (c == '"') q = false;
+      else field += c;
+    } else if (c == '"') q = true;
+    else if (c == ',') rows.back().push_back(field), field.clear();
+    else if (c == '\n') rows.back().push_back(field), field.clear(), rows.emplace_back();
+    else if (c != '\r') field += c;
+  }
+  if (rows.back().empty()) rows.pop_back();
+  return rows;
 }
 
 //! Runs `PICKLINE_CLI args` through the shell; args must be shell-quoted by the caller.

@@ -14,6 +14,13 @@ std::string format_value(double value) {
 }
 }  // namespace
 
+Validation with_prefix(const char* prefix, Validation v) {
+  if (v.ok()) return v;
+  v.field.insert(0, prefix);
+  v.message.insert(0, prefix);
+  return v;
+}
+
 Validation check_range(const char* field, double value, double lo, double hi, const char* unit) {
   if (std::isfinite(value) && value >= lo && value <= hi) return Validation::valid();
   return Validation::invalid(field, fmt::format("{} must be a finite number in [{}, {}] {}, got {}", field,

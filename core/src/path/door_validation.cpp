@@ -8,25 +8,17 @@
 
 namespace pickline::path {
 
-namespace {
-Validation prefixed(const char* prefix, Validation v) {
-  if (v.ok()) return v;
-  v.field = std::string(prefix) + v.field;
-  v.message = std::string(prefix) + v.message;
-  return v;
-}
-}  // namespace
 
 Validation DoorPathLimits::validate() const {
-  if (auto v = prefixed("level.", level.validate()); !v.ok()) return v;
+  if (auto v = with_prefix("level.", level.validate()); !v.ok()) return v;
   if (vertical) {
-    if (auto v = prefixed("vertical.", vertical->validate()); !v.ok()) return v;
+    if (auto v = with_prefix("vertical.", vertical->validate()); !v.ok()) return v;
   }
   return Validation::valid();
 }
 
 Validation DoorPathInput::validate() const {
-  if (auto v = limits.validate(); !v.ok()) return prefixed("limits.", v);
+  if (auto v = limits.validate(); !v.ok()) return with_prefix("limits.", v);
   if (auto v = check_range("start.x", start.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
   if (auto v = check_range("start.y", start.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
   if (auto v = check_range("start.z", start.z, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;

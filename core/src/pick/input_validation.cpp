@@ -9,14 +9,6 @@
 
 namespace pickline::pick {
 
-namespace {
-Validation prefixed(const char* prefix, Validation v) {
-  if (v.ok()) return v;
-  v.field = std::string(prefix) + v.field;
-  v.message = std::string(prefix) + v.message;
-  return v;
-}
-}  // namespace
 
 Validation PickArea::validate() const {
   if (auto v = check_range("base.x", base.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
@@ -50,8 +42,8 @@ bool PickArea::contains(Point2 p) const noexcept {
 }
 
 Validation PredictionInput::validate() const {
-  if (auto v = limits.validate(); !v.ok()) return prefixed("limits.", v);
-  if (auto v = area.validate(); !v.ok()) return prefixed("area.", v);
+  if (auto v = limits.validate(); !v.ok()) return with_prefix("limits.", v);
+  if (auto v = area.validate(); !v.ok()) return with_prefix("area.", v);
   if (auto v = check_range("effector.x", effector.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
   if (auto v = check_range("effector.y", effector.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
   if (auto v = check_range("workpiece.x", workpiece.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok())

@@ -17,26 +17,8 @@ using testing::read_file;
 using testing::run_cli;
 using testing::temp_dir;
 using testing::write_file;
+using testing::csv_rows;
 
-std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
-  // Test-side reader (quotes supported), independent of the CLI's own CSV code.
-  std::vector<std::vector<std::string>> rows(1);
-  std::string field;
-  bool q = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (q) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
-      else if (c == '"') q = false;
-      else field += c;
-    } else if (c == '"') q = true;
-    else if (c == ',') rows.back().push_back(field), field.clear();
-    else if (c == '\n') rows.back().push_back(field), field.clear(), rows.emplace_back();
-    else if (c != '\r') field += c;
-  }
-  if (rows.back().empty()) rows.pop_back();
-  return rows;
-}
 
 std::size_t col(const std::vector<std::string>& header, const std::string& name) {
   for (std::size_t i = 0; i < header.size(); ++i)

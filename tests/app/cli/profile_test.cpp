@@ -17,25 +17,7 @@ namespace {
 using testing::run_cli;
 using testing::temp_dir;
 
-std::vector<std::vector<std::string>> parse_csv_simple(const std::string& text) {
-  // Test-side CSV reader (quotes supported) so the check does not reuse the code under test.
-  std::vector<std::vector<std::string>> rows(1);
-  std::string field;
-  bool q = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (q) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
-      else if (c == '"') q = false;
-      else field += c;
-    } else if (c == '"') q = true;
-    else if (c == ',') rows.back().push_back(field), field.clear();
-    else if (c == '\n') rows.back().push_back(field), field.clear(), rows.emplace_back();
-    else if (c != '\r') field += c;
-  }
-  if (rows.back().empty()) rows.pop_back();
-  return rows;
-}
+using testing::csv_rows;
 
 TEST(CliProfile, PrintsOneJsonObjectWithTheContractFields) {
   const auto r = run_cli("profile --distance 300 --vmax 450 --amax 1000 --jmax 15000");
@@ -59,7 +41,7 @@ TEST(CliProfile, NonzeroEndsAndSamplesFile) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j.at("duration").get<double>(), 0.368499903, 1e-9);
-  const auto rows = parse_csv_simple(testing::read_file(path));
+  const auto rows = csv_rows(testing::read_file(path));
   ASSERT_GE(rows.size(), 3u);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"t", "j", "a", "v", "s"}));
   // 0, 2, ..., 368 ms then the exact end: 185 samples + end + header.
@@ -115,7 +97,7 @@ TEST(CliProfileBatch, ColumnsInAnyOrderPassThroughAndPerRowErrors) {
                       "5,15000,1000,450,0,0,0,10,backwards\n");
   const auto r = run_cli("profile-batch --in '" + in + "' --out '" + out + "'");
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto rows = parse_csv_simple(testing::read_file(out));
+  const auto rows = csv_rows(testing::read_file(out));
   ASSERT_EQ(rows.size(), 6u);
   const std::vector<std::string> header = {"id", "jmax", "amax", "vmax", "vf", "v0", "pf", "p0", "note",
                                            "duration", "t1", "t2", "t3", "t4", "t5", "t6", "t7",
@@ -164,7 +146,7 @@ TEST(CliProfileBatch, MatchesTheLibraryOnRandomRows) {
   testing::write_file(in_path, csv.str());
   const auto r = run_cli("profile-batch --in '" + in_path + "'");
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto rows = parse_csv_simple(r.out);
+  const auto rows = csv_rows(r.out);
   ASSERT_EQ(rows.size(), inputs.size() + 1);
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const auto plan = motion::plan_scurve(inputs[i]);

@@ -17,6 +17,9 @@ struct Validation {
   }
 };
 
+//! `v` with `prefix` put before its field and its message (for nested structs: "level." + ...).
+[[nodiscard]] Validation with_prefix(const char* prefix, Validation v);
+
 //! Checks that `value` is finite and lies in [lo, hi] (bounds inclusive); `unit` is for the message.
 //! Returns an invalid result with the message "<field> must be in [lo, hi] <unit>, got <value>".
 [[nodiscard]] Validation check_range(const char* field, double value, double lo, double hi,
