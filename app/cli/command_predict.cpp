@@ -65,14 +65,9 @@ struct PredictOptions {
   std::string cell;
 };
 
-// Prediction input from a cell file: limits, heights, arc radius, belt speed, workspace annulus
-// around the robot base and the pick window. Flags given next to --cell override these values.
-PredictionInput input_from_cell(const std::string& file) {
-  const cell::CellLoadResult loaded = cell::load_cell_file(file);
-  if (!loaded.ok())
-    throw UsageError{fmt::format("--cell: {}{}{}", loaded.error.field, loaded.error.field.empty() ? "" : ": ",
-                                 loaded.error.message)};
-  const cell::Cell& c = loaded.cell;
+// Prediction input from a cell: limits, heights, arc radius, belt speed, workspace annulus around
+// the robot base and the pick window. Flags given as well override these values.
+PredictionInput input_from_cell(const cell::Cell& c) {
   if (c.conveyor.direction != cell::BeltDirection::PositiveX)
     throw UsageError{"--cell: conveyor.direction must be +x for predict (the prediction assumes the belt moves "
                      "towards +x), got -x"};
@@ -91,8 +86,18 @@ PredictionInput input_from_cell(const std::string& file) {
   return in;
 }
 
+// The cell of --cell, or the built-in default cell when none is given.
+cell::Cell cell_option(const std::string& file) {
+  if (file.empty()) return cell::default_cell();
+  cell::CellLoadResult loaded = cell::load_cell_file(file);
+  if (!loaded.ok())
+    throw UsageError{fmt::format("--cell: {}{}{}", loaded.error.field, loaded.error.field.empty() ? "" : ": ",
+                                 loaded.error.message)};
+  return std::move(loaded.cell);
+}
+
 void run_predict(const PredictOptions& o) {
-  PredictionInput in = o.cell.empty() ? PredictionInput{} : input_from_cell(o.cell);
+  PredictionInput in = input_from_cell(cell_option(o.cell));
   in.effector = point_option("--effector", o.effector);
   in.workpiece = point_option("--workpiece", o.workpiece);
   if (!o.vc.empty()) in.conveyor_velocity = number_option("--vc", o.vc);
@@ -220,25 +225,25 @@ const CommandRegistration kPredict{[](CLI::App& root) {
   auto* cmd = root.add_subcommand("predict", "Predict where and when the robot picks a moving workpiece (JSON)");
   cmd->add_option("--effector", o->effector, "effector position E as X,Y [mm]")->required();
   cmd->add_option("--workpiece", o->workpiece, "current workpiece position D as X,Y [mm]")->required();
-  cmd->add_option("--vc", o->vc, "conveyor velocity v_c along +X [mm/s] (default 100)");
+  cmd->add_option("--vc", o->vc, "conveyor velocity v_c along +X [mm/s] (default: the cell's, 100 in the built-in cell)");
   cmd->add_option("--method", o->method, "proposed | ni | exhaustive (default proposed)");
-  cmd->add_option("--vmax", o->vmax, "level command velocity F [mm/s] (default 450)");
-  cmd->add_option("--amax", o->amax, "level max acceleration [mm/s^2] (default 1000)");
-  cmd->add_option("--jmax", o->jmax, "level max jerk [mm/s^3] (default 15000)");
+  cmd->add_option("--vmax", o->vmax, "level command velocity F [mm/s] (default: the cell's)");
+  cmd->add_option("--amax", o->amax, "level max acceleration [mm/s^2] (default: the cell's)");
+  cmd->add_option("--jmax", o->jmax, "level max jerk [mm/s^3] (default: the cell's)");
   cmd->add_option("--vmax-z", o->vmax_z, "vertical command velocity [mm/s] (default: level)");
   cmd->add_option("--amax-z", o->amax_z, "vertical max acceleration [mm/s^2] (default: level)");
   cmd->add_option("--jmax-z", o->jmax_z, "vertical max jerk [mm/s^3] (default: level)");
-  cmd->add_option("--lup", o->lup, "up height L_up [mm] (default 80)");
-  cmd->add_option("--ldown", o->ldown, "down height L_down [mm] (default 80)");
-  cmd->add_option("--radius", o->radius, "corner arc radius r [mm] (default 0)");
-  cmd->add_option("--base", o->base, "robot base X,Y [mm] (default 0,0)");
-  cmd->add_option("--r-min", o->r_min, "inner workspace radius [mm] (default 150)");
-  cmd->add_option("--r-max", o->r_max, "outer workspace radius [mm] (default 600)");
-  cmd->add_option("--x-min", o->x_min, "upstream end of the pick window [mm] (default -400)");
-  cmd->add_option("--x-max", o->x_max, "downstream end of the pick window [mm] (default 400)");
+  cmd->add_option("--lup", o->lup, "up height L_up [mm] (default: the cell's)");
+  cmd->add_option("--ldown", o->ldown, "down height L_down [mm] (default: the cell's)");
+  cmd->add_option("--radius", o->radius, "corner arc radius r [mm] (default: the cell's)");
+  cmd->add_option("--base", o->base, "robot base X,Y [mm] (default: the cell's)");
+  cmd->add_option("--r-min", o->r_min, "inner workspace radius [mm] (default: from the cell's arm and joint limits)");
+  cmd->add_option("--r-max", o->r_max, "outer workspace radius [mm] (default: from the cell's arm and joint limits)");
+  cmd->add_option("--x-min", o->x_min, "upstream end of the pick window [mm] (default: the cell's)");
+  cmd->add_option("--x-max", o->x_max, "downstream end of the pick window [mm] (default: the cell's)");
   cmd->add_option("--cell", o->cell,
                   "cell JSON: limits, heights, arc radius, belt speed, workspace and window from the cell "
-                  "(flags given as well override it)");
+                  "(default: the built-in default cell; flags given as well override it)");
   cmd->callback([o] { run_predict(*o); });
 
   auto in = std::make_shared<std::string>();

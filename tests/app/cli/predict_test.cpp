@@ -64,7 +64,7 @@ TEST(CliPredict, PrintsOneJsonObjectWithTheResultFields) {
 }
 
 TEST(CliPredict, UnreachableIsAResultNotAnError) {
-  const auto r = run_cli("predict --effector 0,-300 --workpiece 380,300");
+  const auto r = run_cli("predict --effector 0,-300 --workpiece 380,300 --x-min -400 --x-max 400");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j.at("reachable").get<bool>());
@@ -175,5 +175,24 @@ TEST(CliCompare, WritesCasesAndSummary) {
   expect_usage_error("compare --layout '" + (temp_dir() / "missing.json").string() + "'", "--layout");
 }
 
+}  // namespace
+}  // namespace pickline
+
+namespace pickline {
+namespace {
+TEST(CliPredict, WithoutCellUsesTheBuiltInDefaultCell) {
+  // The default cell's pick window is [-350, 350]: a workpiece at x = 380 has already passed it.
+  const auto r = pickline::testing::run_cli("predict --effector 0,-300 --workpiece 380,300");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j.at("reachable").get<bool>());
+  // Same answer as with the shipped default cell file.
+  const auto f = pickline::testing::run_cli(std::string("predict --effector 0,-300 --workpiece -500,300 --cell '") +
+                                            PICKLINE_SOURCE_DIR + "/resources/default_cell.json'");
+  const auto d = pickline::testing::run_cli("predict --effector 0,-300 --workpiece -500,300");
+  ASSERT_EQ(f.status, 0) << f.err;
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_EQ(nlohmann::json::parse(f.out), nlohmann::json::parse(d.out));
+}
 }  // namespace
 }  // namespace pickline
