@@ -12,9 +12,9 @@ PACKAGES=(
   libcli11-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # GUI: Qt 6 widgets, charts, SVG export, OpenGL widget (VTK host), SQLite history, network
+  # GUI: Qt 6 widgets, charts, SVG export, OpenGL widget (VTK host), Concurrent
   qt6-base-dev qt6-base-dev-tools qt6-charts-dev qt6-svg-dev libqt6opengl6-dev
-  libqt6sql6-sqlite libgl1-mesa-dev libgl1-mesa-dri
+  libgl1-mesa-dev libgl1-mesa-dri
   # 3D view and vision
   libvtk9-dev libopencv-dev
   # headless GUI runs (tests, screenshots)
