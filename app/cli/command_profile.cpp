@@ -77,7 +77,8 @@ void run_profile(const ProfileOptions& o) {
   if (result.status == PlanStatus::InvalidInput)
     throw UsageError{option_for_field(result.error.field) + ": " + result.error.message};
   if (result.status == PlanStatus::InfeasibleMonotone) throw CommandFailure{result.error.message};
-  if (auto v = motion::validate_sampling(result.profile.duration, o.ts); !v.ok())
+  // T_s itself is always checked; the sample count only matters when samples are written.
+  if (auto v = motion::validate_sampling(o.samples.empty() ? 0.0 : result.profile.duration, o.ts); !v.ok())
     throw UsageError{"--ts: " + v.message};
   if (!o.samples.empty()) write_samples(result.profile, o.ts, o.samples);
   std::cout << profile_json(result.profile).dump() << '\n';
