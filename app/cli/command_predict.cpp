@@ -71,19 +71,7 @@ PredictionInput input_from_cell(const cell::Cell& c) {
   if (c.conveyor.direction != cell::BeltDirection::PositiveX)
     throw UsageError{"--cell: conveyor.direction must be +x for predict (the prediction assumes the belt moves "
                      "towards +x), got -x"};
-  PredictionInput in;
-  in.limits = cell::door_path_limits(c);
-  in.conveyor_velocity = c.conveyor.speed;
-  in.up_height = c.heights.lift_height;
-  in.down_height = c.heights.lower_height;
-  in.blend_radius = c.heights.arc_radius;
-  const kinematics::Workspace ws = kinematics::workspace(c.robot);
-  in.area.base = {c.robot.base.x, c.robot.base.y};
-  in.area.r_min = ws.r_min;
-  in.area.r_max = ws.r_max;
-  in.area.x_min = c.pick_window.x_min;
-  in.area.x_max = c.pick_window.x_max;
-  return in;
+  return cell::prediction_input(c, {}, {});
 }
 
 // The cell of --cell, or the built-in default cell when none is given.

@@ -32,22 +32,7 @@ void applyParameters(const widgets::ParameterSet& p, cell::Cell& c) {
 }
 
 pick::PredictionInput predictionInput(const cell::Cell& c, pick::Point2 effector, pick::Point2 workpiece) {
-  pick::PredictionInput in;
-  in.effector = effector;
-  in.workpiece = workpiece;
-  in.conveyor_velocity = c.conveyor.speed;
-  in.up_height = c.heights.lift_height;
-  in.down_height = c.heights.lower_height;
-  in.blend_radius = c.heights.arc_radius;
-  in.limits.level = c.motion;
-  in.limits.vertical = c.heights.vertical_limits;
-  const auto ws = kinematics::workspace(c.robot);
-  in.area.base = {c.robot.base.x, c.robot.base.y};
-  in.area.r_min = ws.r_min;
-  in.area.r_max = ws.r_max;
-  in.area.x_min = c.pick_window.x_min;
-  in.area.x_max = c.pick_window.x_max;
-  return in;
+  return cell::prediction_input(c, effector, workpiece);
 }
 
 std::vector<widgets::ParameterPreset> presetsFromLayout(const pick::ComparisonLayout& layout,
