@@ -1,3 +1,4 @@
+#include "MethodStyle.h"
 #include "pickline/widgets/ComparisonView.h"
 
 #include <QChart>
@@ -25,25 +26,10 @@ namespace pickline::widgets {
 
 namespace {
 
+using style::methodColor;
+using style::methodLabel;
+
 constexpr std::array<pick::Method, 3> kMethods{pick::Method::Proposed, pick::Method::Ni, pick::Method::Exhaustive};
-
-QColor methodColor(pick::Method m) {
-  switch (m) {
-    case pick::Method::Proposed: return {0xd6, 0x27, 0x28};
-    case pick::Method::Ni: return {0x94, 0x67, 0xbd};
-    case pick::Method::Exhaustive: return {0x1a, 0x7f, 0x1a};
-  }
-  return Qt::black;
-}
-
-QString methodLabel(pick::Method m) {
-  switch (m) {
-    case pick::Method::Proposed: return QStringLiteral("proposed");
-    case pick::Method::Ni: return QStringLiteral("ni");
-    case pick::Method::Exhaustive: return QStringLiteral("optimum (exhaustive)");
-  }
-  return {};
-}
 
 int methodIndex(pick::Method m) {
   for (int i = 0; i < 3; ++i)

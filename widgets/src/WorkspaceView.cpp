@@ -1,3 +1,4 @@
+#include "MethodStyle.h"
 #include "pickline/widgets/WorkspaceView.h"
 
 #include <QHelpEvent>
@@ -15,6 +16,8 @@ namespace pickline::widgets {
 
 namespace {
 
+using style::methodColor;
+
 QColor partColor(motion::Part part) {
   switch (part) {
     case motion::Part::I: return {0xe7, 0x6f, 0x51};
@@ -23,24 +26,6 @@ QColor partColor(motion::Part part) {
     case motion::Part::III: return {0x3a, 0x6e, 0xa5};
   }
   return Qt::gray;
-}
-
-QColor methodColor(pick::Method m) {
-  switch (m) {
-    case pick::Method::Proposed: return {0xd6, 0x27, 0x28};
-    case pick::Method::Ni: return {0x94, 0x67, 0xbd};
-    case pick::Method::Exhaustive: return {0x1a, 0x7f, 0x1a};
-  }
-  return Qt::black;
-}
-
-QString methodName(pick::Method m) {
-  switch (m) {
-    case pick::Method::Proposed: return QStringLiteral("proposed");
-    case pick::Method::Ni: return QStringLiteral("ni");
-    case pick::Method::Exhaustive: return QStringLiteral("optimum (exhaustive)");
-  }
-  return {};
 }
 
 QString partName(motion::Part p) {
@@ -388,7 +373,7 @@ void WorkspaceView::Private::paint(QPainter& p) {
   if (const auto* sel = prediction(scene.selected)) {
     if (sel->reachable)
       status = QObject::tr("%1: T = %2 s (T_total %3 s, wait %4 s)  part %5  interval %6  case %7")
-                   .arg(methodName(sel->method))
+                   .arg(style::methodLabel(sel->method))
                    .arg(sel->pick_time, 0, 'f', 3)
                    .arg(sel->t_total, 0, 'f', 3)
                    .arg(sel->wait_time, 0, 'f', 3)
@@ -396,7 +381,7 @@ void WorkspaceView::Private::paint(QPainter& p) {
                    .arg(sel->interval)
                    .arg(QString::fromLatin1(pick::to_string(sel->trajectory_case).data()));
     else
-      status = QObject::tr("%1: %2").arg(methodName(sel->method), QString::fromStdString(std::string(sel->reason())));
+      status = QObject::tr("%1: %2").arg(style::methodLabel(sel->method), QString::fromStdString(std::string(sel->reason())));
   }
   if (!status.isEmpty()) {
     const QRectF tr = p.fontMetrics().boundingRect(status).adjusted(-8, -4, 8, 4);
@@ -442,7 +427,7 @@ void WorkspaceView::Private::paintLegend(QPainter& p) {
     const bool sel = m == scene.selected;
     QColor col = methodColor(m);
     if (!sel) col.setAlpha(120);
-    items.push_back({0, col, QObject::tr("%1%2").arg(methodName(m), sel ? QObject::tr(" (selected)") : QString()),
+    items.push_back({0, col, QObject::tr("%1%2").arg(style::methodLabel(m), sel ? QObject::tr(" (selected)") : QString()),
                      sel ? Qt::SolidLine : Qt::DashLine});
   }
   int w = 0;
@@ -544,7 +529,7 @@ QString WorkspaceView::toolTipAt(QPointF pos) const {
     }
     return tr("<b>%1</b>: pick at (%2, %3) mm<br>T = %4 s = T_total %5 s + wait %6 s<br>"
               "T_up %7 s, T_level %8 s, T_down %9 s<br>level distance %10 mm, part %11, %12<br>%13 iterations")
-        .arg(methodName(r->method))
+        .arg(style::methodLabel(r->method))
         .arg(r->pick_point.x, 0, 'f', 1)
         .arg(r->pick_point.y, 0, 'f', 1)
         .arg(r->pick_time, 0, 'f', 4)
