@@ -58,8 +58,9 @@ PlanResult plan_scurve(const ScurveInput& input) {
 
   const Segmentation seg = segment_displacement(vs, ve, lim);
   result.shortest_distance = seg.shortest_distance;
-  // A distance short of L_min by rounding only (relative 1e-12) is treated as L_min.
-  const double slack = 1e-12 * std::max(seg.shortest_distance, 1.0);
+  // A distance short of L_min by rounding only (1e-12 relative: an absolute slack would let a
+  // tiny L through with a profile of length L_min) is treated as L_min.
+  const double slack = 1e-12 * seg.shortest_distance;
   if (length < seg.shortest_distance - slack) {
     result.status = PlanStatus::InfeasibleMonotone;
     result.error = Validation::invalid(

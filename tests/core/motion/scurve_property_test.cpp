@@ -187,3 +187,63 @@ TEST(ScurveProperty, DurationIsMonotoneInDistance) {
 
 }  // namespace
 }  // namespace pickline::motion
+
+namespace pickline::motion {
+namespace {
+
+TEST(ScurveProperty, FullAllowedRangesNeverGiveAWrongProfile) {
+  // Log-uniform over every range validate() accepts (1e-6 .. 1e7 mm/s, .. 1e10 mm/s^2, .. 1e13
+  // mm/s^3, L from 1e-12 to 1e9 mm): either infeasible (and then truly shorter than L_min) or a
+  // profile that ends at L and v_e within 1e-9 relative and holds the limits at every boundary.
+  std::mt19937_64 rng(pickline::testing::property_seed() + 3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto lu = [&](double lo, double hi) { return lo * std::pow(hi / lo, u(rng)); };
+  const auto cases = pickline::testing::property_cases(100'000) * 2;
+  std::size_t feasible = 0;
+  for (std::size_t c = 0; c < cases; ++c) {
+    ScurveInput in;
+    in.limits = {lu(kMinLimit, kMaxVelocityLimit), lu(kMinLimit, kMaxAccelerationLimit), lu(kMinLimit, kMaxJerkLimit)};
+    const double f = in.limits.max_velocity;
+    double r = u(rng);
+    in.start_velocity = r < 0.3 ? 0.0 : (r < 0.4 ? f : f * u(rng));
+    r = u(rng);
+    in.end_velocity = r < 0.3 ? 0.0 : (r < 0.4 ? f : f * u(rng));
+    in.distance = u(rng) < 0.1 ? 0.0 : lu(1e-12, kMaxDistance);
+    SCOPED_TRACE(::testing::Message() << "case " << c << " L=" << in.distance << " vs=" << in.start_velocity
+                                      << " ve=" << in.end_velocity << " F=" << f);
+    const auto res = plan_scurve(in);
+    const auto seg = segment_displacement(in.start_velocity, in.end_velocity, in.limits);
+    if (res.status == PlanStatus::InfeasibleMonotone) {
+      ASSERT_LT(in.distance, seg.shortest_distance);
+      continue;
+    }
+    ASSERT_TRUE(res.ok()) << res.error.message;
+    ++feasible;
+    const auto end = res.profile.at(res.profile.duration);
+    ASSERT_TRUE(std::isfinite(res.profile.duration));
+    ASSERT_NEAR(end.s, in.distance, 1e-9 * in.distance);
+    ASSERT_NEAR(end.v, in.end_velocity, 1e-9 * f);
+    for (const auto& b : res.profile.boundaries) {
+      ASSERT_LE(std::abs(b.a), in.limits.max_acceleration * (1 + 1e-9));
+      ASSERT_LE(b.v, f * (1 + 1e-9));
+      ASSERT_GE(b.v, -1e-9 * f);
+    }
+  }
+  EXPECT_GT(feasible, cases / 4);
+}
+
+TEST(ScurveReference, DistanceJustBelowATinyMinimumIsInfeasible) {
+  // Found by the full-range test: an absolute 1e-12 mm slack let L = 0.6 L_min (L_min ~ 2e-12 mm) through
+  // with a profile of length L_min. The slack is relative now.
+  ScurveInput in{0.0, 2.19577e-05, 0.0, {0.000127282, 151384, 2.59874e9}};
+  const auto seg = segment_displacement(in.start_velocity, in.end_velocity, in.limits);
+  in.distance = 0.6 * seg.shortest_distance;
+  EXPECT_EQ(plan_scurve(in).status, PlanStatus::InfeasibleMonotone);
+  in.distance = seg.shortest_distance * (1.0 - 1e-13);
+  const auto r = plan_scurve(in);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(r.profile.at(r.profile.duration).s, in.distance, 1e-9 * in.distance);
+}
+
+}  // namespace
+}  // namespace pickline::motion
