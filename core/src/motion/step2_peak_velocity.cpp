@@ -41,22 +41,6 @@ double cubic_root_positive(double p, double q) noexcept {
   return std::max(u, 0.0);
 }
 
-// Distance of one side from v_from to v_to >= v_from and its derivative d/dv_to.
-struct SideValue {
-  double distance;
-  double derivative;
-};
-SideValue side(double v_from, double v_to, double a, double j, double dv_threshold) noexcept {
-  const double dv = v_to - v_from;
-  if (dv <= 0.0) return {0.0, 0.0};
-  if (dv <= dv_threshold) {
-    const double r = std::sqrt(dv / j);  // half the side time
-    return {(v_from + v_to) * r, r + (v_from + v_to) / (2.0 * j * r)};
-  }
-  const double t = a / j + dv / a;
-  return {0.5 * (v_from + v_to) * t, 0.5 * t + 0.5 * (v_from + v_to) / a};
-}
-
 }  // namespace
 
 PeakSolution solve_peak_velocity(double distance, const Segmentation& seg, Part part, double start_velocity,
@@ -101,15 +85,34 @@ PeakSolution solve_peak_velocity(double distance, const Segmentation& seg, Part 
   const double q_lo = std::sqrt(std::max(v_lo_bracket - v_high, 0.0));
   const double q_hi = std::sqrt(std::max(v_hi_bracket - v_high, 0.0));
   if (q_hi <= q_lo) return {v_hi_bracket, v_hi_bracket - v_high};
+  // Quotients hoisted out of the iteration (divisions dominate its cost).
+  const double inv_j = 1.0 / j;
+  const double inv_a = 1.0 / a;
+  const double inv_sqrt_j = std::sqrt(inv_j);
+  const double a_over_j = a * inv_j;
   auto residual = [&](double q) {
-    const double v = v_high + q * q;
-    const SideValue low = side(v_low, v, a, j, thr);
-    // Side from v_high, triangular in both parts I and I-II: (2 v_high + q^2) q / sqrt(J).
-    const double sj = std::sqrt(j);
-    const double high_distance = (2.0 * v_high + q * q) * q / sj;
-    const double high_derivative_q = (2.0 * v_high + 3.0 * q * q) / sj;
-    return std::make_pair(low.distance + high_distance - distance,
-                          low.derivative * 2.0 * q + high_derivative_q);
+    const double q2 = q * q;
+    const double v = v_high + q2;
+    // Side from v_low: triangular in part I, trapezoidal in part I-II (it has the larger change).
+    const double dv = v - v_low;
+    const double sum = v_low + v;
+    double low_distance = 0.0;
+    double low_derivative_v = 0.0;
+    if (dv > 0.0) {
+      if (dv <= thr) {
+        const double r = std::sqrt(dv * inv_j);  // half the side time
+        low_distance = sum * r;
+        low_derivative_v = r + 0.5 * sum * inv_j / r;
+      } else {
+        const double t = a_over_j + dv * inv_a;
+        low_distance = 0.5 * sum * t;
+        low_derivative_v = 0.5 * t + 0.5 * sum * inv_a;
+      }
+    }
+    // Side from v_high, triangular in both parts: (2 v_high + q^2) q / sqrt(J).
+    const double high_distance = (2.0 * v_high + q2) * q * inv_sqrt_j;
+    const double high_derivative_q = (2.0 * v_high + 3.0 * q2) * inv_sqrt_j;
+    return std::make_pair(low_distance + high_distance - distance, low_derivative_v * 2.0 * q + high_derivative_q);
   };
   // Initial guess: linear interpolation of the residual between the bracket ends.
   // (The residuals at the bracket ends are the segmentation's own displacements.)
