@@ -7,6 +7,11 @@
 
 #include <cmath>
 
+namespace {
+//! Most samples per plot the GUI draws (a 3 s profile at 1 ms has 3,001).
+constexpr double kMaxPlotSamples = 2.0e6;
+}  // namespace
+
 namespace pickline::gui {
 
 widgets::ProfilePlotData scurvePlotData(const motion::ScurveProfile& profile, double period) {
@@ -87,6 +92,19 @@ bool WorkbenchModel::setParameters(const widgets::ParameterSet& p) {
     if (!plan.ok()) v = plan.error;
   }
   if (v.ok()) v = motion::validate_sampling(plan.profile.duration, p.samplePeriod);
+  if (v.ok() && plan.profile.duration / p.samplePeriod > kMaxPlotSamples) {
+    // The core allows 50 million samples (for files); four plots of that many points would stall
+    // the window, so the GUI asks for a coarser T_s instead.
+    v = Validation::invalid(
+        "sample_period (T_s)",
+        QStringLiteral("sample_period (T_s) must be at least %1 s to plot this %2 s profile (the plots show at most "
+                       "%3 samples), got %4")
+            .arg(plan.profile.duration / kMaxPlotSamples, 0, 'g', 3)
+            .arg(plan.profile.duration, 0, 'g', 4)
+            .arg(static_cast<qlonglong>(kMaxPlotSamples))
+            .arg(p.samplePeriod, 0, 'g', 4)
+            .toStdString());
+  }
   if (v.ok()) v = predictionInput(candidate, m_effector, m_workpiece).validate();
   if (!v.ok()) {
     setValidation(v);  // the last valid plan stays

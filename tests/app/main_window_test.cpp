@@ -98,6 +98,26 @@ class MainWindowTest : public QObject {
     QCOMPARE(w->model()->cell().conveyor.speed, 100.0);
   }
 
+  void tooManyPlotSamplesIsRejectedNotPlotted() {
+    // A slow, long move at a fine T_s would be millions of points per plot: the GUI asks for a
+    // coarser T_s (the core itself accepts up to 50 million samples for files).
+    auto w = makeWindow();
+    auto* panel = w->parametersPanel();
+    panel->spinBox(ParameterField::MaxVelocity)->setValue(10.0);
+    panel->spinBox(ParameterField::SamplePeriod)->setValue(0.0001);
+    panel->spinBox(ParameterField::ConveyorSpeed)->setValue(5.0);
+    panel->spinBox(ParameterField::Distance)->setValue(10000.0);  // ~1,000 s at 10 mm/s: 1e7 samples
+    // The core accepts this many samples; only the GUI's plot limit rejects them.
+    const auto level = w->model()->requestedParameters().level;
+    const auto plan = pickline::motion::plan_scurve(level);
+    QVERIFY(plan.ok());
+    QVERIFY(pickline::motion::validate_sampling(plan.profile.duration, 0.0001).ok());
+    QVERIFY(panel->validationMessage().contains(QStringLiteral("sample_period (T_s)")));
+    QCOMPARE(panel->invalidField(), static_cast<int>(ParameterField::SamplePeriod));
+    QVERIFY(w->profilePlot()->samplePoints(Q::Velocity).size() < 3000000);
+    QVERIFY(w->model()->parameters().level.distance < 10000.0);
+  }
+
   void draggingDMovesThePredictedPickPoint() {
     auto w = makeWindow();
     w->show();
