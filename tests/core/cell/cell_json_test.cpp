@@ -1,5 +1,6 @@
 // Cell model: the default cell, exact save/load round trips, and bad files rejected with the JSON
 // pointer of the offending value and its allowed range.
+#include "property_env.hpp"
 #include "pickline/cell/cell_json.hpp"
 
 #include <gtest/gtest.h>
@@ -18,13 +19,10 @@ using nlohmann::ordered_json;
 
 namespace {
 
-std::uint64_t test_seed() {
-  const char* s = std::getenv("PICKLINE_SEED");
-  return s ? std::strtoull(s, nullptr, 10) : 4242ULL;
-}
+// Seed and count from PICKLINE_SEED / PICKLINE_CASES (tests/support/property_env.hpp).
+std::uint64_t test_seed() { return pickline::testing::property_seed(4242); }
 int test_cases(int fallback) {
-  const char* s = std::getenv("PICKLINE_CASES");
-  return s ? std::max(1, std::atoi(s)) : fallback;
+  return std::max(1, static_cast<int>(pickline::testing::property_cases(static_cast<std::size_t>(fallback))));
 }
 
 std::string read_file(const std::filesystem::path& p) {

@@ -1,5 +1,6 @@
 // Joint-space feasibility of sampled trajectories: constructed violations of every kind, the
 // reported time/joint/value/limit, and the slow-down rule.
+#include "property_env.hpp"
 #include "pickline/kinematics/joint_feasibility.hpp"
 
 #include <gtest/gtest.h>
@@ -14,13 +15,10 @@ namespace pm = pickline::motion;
 
 namespace {
 
-std::uint64_t test_seed() {
-  const char* s = std::getenv("PICKLINE_SEED");
-  return s ? std::strtoull(s, nullptr, 10) : 77ULL;
-}
+// Seed and count from PICKLINE_SEED / PICKLINE_CASES (tests/support/property_env.hpp).
+std::uint64_t test_seed() { return pickline::testing::property_seed(77); }
 int test_cases(int fallback) {
-  const char* s = std::getenv("PICKLINE_CASES");
-  return s ? std::max(1, std::atoi(s)) : fallback;
+  return std::max(1, static_cast<int>(pickline::testing::property_cases(static_cast<std::size_t>(fallback))));
 }
 
 pk::ScaraParameters arm() {

@@ -1,5 +1,6 @@
 // SCARA forward/inverse kinematics, workspace, Jacobian, singularity distance.
 // Fixed hand-computed values plus seeded random properties (PICKLINE_SEED, PICKLINE_CASES).
+#include "property_env.hpp"
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -14,13 +15,10 @@ namespace pk = pickline::kinematics;
 
 namespace {
 
-std::uint64_t test_seed() {
-  const char* s = std::getenv("PICKLINE_SEED");
-  return s ? std::strtoull(s, nullptr, 10) : 20240611ULL;
-}
+// Seed and count from PICKLINE_SEED / PICKLINE_CASES (tests/support/property_env.hpp).
+std::uint64_t test_seed() { return pickline::testing::property_seed(20240611); }
 int test_cases(int fallback) {
-  const char* s = std::getenv("PICKLINE_CASES");
-  return s ? std::max(1, std::atoi(s)) : fallback;
+  return std::max(1, static_cast<int>(pickline::testing::property_cases(static_cast<std::size_t>(fallback))));
 }
 
 // An arm at the origin with yaw 0 (the hand values below assume it).

@@ -1,5 +1,6 @@
 // Line simulation: conservation of workpieces, determinism, capacity, miss causes, the event log's
 // physical consistency, the streams, and bad input.
+#include "property_env.hpp"
 #include "pickline/sim/line_simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -17,13 +18,10 @@ namespace pc = pickline::cell;
 
 namespace {
 
-std::uint64_t test_seed() {
-  const char* s = std::getenv("PICKLINE_SEED");
-  return s ? std::strtoull(s, nullptr, 10) : 99ULL;
-}
+// Seed and count from PICKLINE_SEED / PICKLINE_CASES (tests/support/property_env.hpp).
+std::uint64_t test_seed() { return pickline::testing::property_seed(99); }
 int test_cases(int fallback) {
-  const char* s = std::getenv("PICKLINE_CASES");
-  return s ? std::max(1, std::atoi(s)) : fallback;
+  return std::max(1, static_cast<int>(pickline::testing::property_cases(static_cast<std::size_t>(fallback))));
 }
 
 ps::SimulationConfig config(std::size_t count, double rate, std::uint64_t seed = 1,
