@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <numbers>
 
+#include "pickline/motion/rest_to_rest.hpp"
 #include "pickline/path/door_path.hpp"
 
 namespace pickline::path {
@@ -23,10 +24,10 @@ DoorTimes door_times(double level_distance, double up_height, double down_height
   t.up_length = std::max(up_height - r, 0.0);
   t.down_length = std::max(down_height - r, 0.0);
   t.level_length = level + (std::numbers::pi - 2.0) * r;
-  const motion::MotionLimits& vertical = limits.vertical_limits();
-  t.t_up = motion::rest_to_rest_duration(t.up_length, vertical);
-  t.t_level = motion::rest_to_rest_duration(t.level_length, limits.level);
-  t.t_down = motion::rest_to_rest_duration(t.down_length, vertical);
+  const motion::RestToRestLaw vertical(limits.vertical_limits());
+  t.t_up = vertical.duration(t.up_length);
+  t.t_level = motion::RestToRestLaw(limits.level).duration(t.level_length);
+  t.t_down = vertical.duration(t.down_length);
   t.t_total = t.t_up + t.t_level + t.t_down;
   return t;
 }

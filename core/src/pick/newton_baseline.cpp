@@ -4,7 +4,7 @@
 // i.e. T_0 = T_total(L_DE)):
 //   f(T) = L_DE^2 + (v_c T)^2 - 2 (x_e - x_d) v_c T - L(T)^2 = |E F(T)|^2 - L(T)^2 = 0
 // where L(T) is the horizontal distance the door path covers in T: the level S-curve gets
-// T - T_up - T_down (L = 0 before that), inverted in closed form (motion::rest_to_rest_distance).
+// T - T_up - T_down (L = 0 before that), inverted in closed form (motion::RestToRestLaw::reach).
 // After convergence: a root inside the area is the pick (whether or not it is the earliest); a
 // root upstream of an area entry means the robot waits at that entry if it can be there first,
 // else the iteration restarts from the entry; a root downstream of the area is "too late".
@@ -26,26 +26,10 @@ struct Reach {
 Reach reach(const detail::DoorModel& m, double T) noexcept {
   const double tl = T - m.t_ud_full;
   if (!(tl > 0.0)) return {0.0, 0.0};
-  const double a = m.a, j = m.j, f = m.f;
-  // Threshold times of the level S-curve.
-  const double t_r2 = 4.0 * std::sqrt(m.v1 / j);
-  const double t_r3 = 2.0 * m.t_acc3;
-  double s = 0.0, ds = 0.0;
-  if (m.has_part2 ? tl >= t_r3 : tl >= t_r2) {
-    s = m.R3 + f * (tl - t_r3);
-    ds = f;
-  } else if (m.has_part2 && tl > t_r2) {
-    const double v = a * (0.5 * tl - a / j);
-    s = v * (a / j + v / a);
-    ds = 0.5 * (m.c + 2.0 * v);
-  } else {
-    const double u = 0.25 * tl;
-    s = 2.0 * j * u * u * u;
-    ds = 1.5 * j * u * u;
-  }
-  const double L = m.h_of_s(s);
-  const double dLds = (m.r > 0.0 && s < std::numbers::pi * m.r) ? 2.0 / std::numbers::pi : 1.0;
-  return {L, ds * dLds};
+  const motion::RestToRestLaw::Reach lr = m.level.reach(tl);  // the level S-curve, inverted
+  const double L = m.h_of_s(lr.distance);
+  const double dLds = (m.r > 0.0 && lr.distance < std::numbers::pi * m.r) ? 2.0 / std::numbers::pi : 1.0;
+  return {L, lr.rate * dLds};
 }
 
 }  // namespace

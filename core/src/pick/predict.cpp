@@ -62,7 +62,7 @@ PredictionResult pick_at(const PredictionInput& in, const DoorModel& m, const Cr
   r.t_down = t.t_down;
   r.t_total = t.t_total;
   r.wait_time = std::max(r.pick_time - r.t_total, 0.0);
-  r.part = m.part_of_s(t.level_length);
+  r.part = m.level.part(t.level_length);
   r.interval = interval_index_at(cp, x);
   r.at_entry = at_entry;
   r.iterations = evaluations;

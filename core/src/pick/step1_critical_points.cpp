@@ -36,10 +36,10 @@ CriticalPoints find_critical_points(const PredictionInput& input) noexcept {
 
 CriticalPoints detail::find_critical_points(const PredictionInput& input, const DoorModel& m) noexcept {
   CriticalPoints cp;
-  cp.R2 = m.R2;
-  cp.R3 = m.R3;
-  cp.R2_radius = m.h_of_s(m.R2);
-  cp.R3_radius = m.h_of_s(m.R3);
+  cp.R2 = m.level.r2;
+  cp.R3 = m.level.r3;
+  cp.R2_radius = m.h_of_s(m.level.r2);
+  cp.R3_radius = m.h_of_s(m.level.r3);
   cp.closest_x = m.xe;
   cp.closest_distance = m.dy;
 
@@ -77,7 +77,7 @@ CriticalPoints detail::find_critical_points(const PredictionInput& input, const 
     if (inside(m.xe + w)) add(m.xe + w, kind);
   };
   add_circle(cp.R2_radius, CriticalKind::CircleR2);
-  if (m.has_part2) add_circle(cp.R3_radius, CriticalKind::CircleR3);
+  if (m.level.has_part2) add_circle(cp.R3_radius, CriticalKind::CircleR3);
   if (inside(m.xe)) add(m.xe, CriticalKind::Closest);
   std::stable_sort(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(n),
                    [](const Cand& l, const Cand& r) { return l.x < r.x; });
@@ -115,7 +115,7 @@ CriticalPoints detail::find_critical_points(const PredictionInput& input, const 
     iv.distance_begin = p.distance;
     iv.distance_end = q.distance;
     const double mid = 0.5 * (p.x + q.x);
-    iv.part = m.part_of_s(m.s_of_h(m.dist(mid)));
+    iv.part = m.level.part(m.s_of_h(m.dist(mid)));
     iv.approaching = mid < m.xe;
     iv.stretch = stretch;
     iv.from = p.label;
@@ -129,7 +129,7 @@ CriticalPoints detail::find_critical_points(const PredictionInput& input, const 
     iv.x_begin = iv.x_end = p.x;
     iv.t_begin = iv.t_end = p.time;
     iv.distance_begin = iv.distance_end = p.distance;
-    iv.part = m.part_of_s(m.s_of_h(p.distance));
+    iv.part = m.level.part(m.s_of_h(p.distance));
     iv.approaching = p.x < m.xe;
     iv.from = iv.to = p.label;
     lowest_part = static_cast<int>(iv.part);

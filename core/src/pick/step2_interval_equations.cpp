@@ -64,10 +64,10 @@ struct Solver {
     double s_star = 0.0;
     if (p == Part::I) {
       const double v = 2.0 * vc / 3.0;
-      s_star = v >= m.v1 ? m.R2 : 2.0 * v * std::sqrt(v / m.j);
+      s_star = v >= m.level.v1 ? m.level.r2 : m.level.at(Part::I, v).distance;
     } else if (p == Part::II) {
-      const double v = vc - 0.5 * m.c;
-      s_star = v <= m.c ? 0.0 : (v >= m.f ? m.R3 : v * (m.a / m.j + v / m.a));
+      const double v = vc - 0.5 * m.level.c;
+      s_star = v <= m.level.c ? 0.0 : (v >= m.level.f ? m.level.r3 : m.level.at(Part::II, v).distance);
     }
     return m.h_of_s(s_star);
   }
@@ -78,31 +78,8 @@ struct Solver {
   };
   Residual residual(Part p, bool approaching, double u) {
     ++evals;
-    double s, t, ds, dt;
-    switch (p) {
-      case Part::I: {
-        const double t_acc = 2.0 * std::sqrt(std::max(u, 0.0) / m.j);  // eq. (5)
-        s = u * t_acc;                                                // eq. (6)
-        t = 2.0 * t_acc;                                              // eq. (14)
-        ds = 1.5 * t_acc;
-        dt = u > 0.0 ? t_acc / u : 1e300;
-        break;
-      }
-      case Part::II: {
-        const double t_acc = m.a / m.j + u / m.a;  // eq. (7)
-        s = u * t_acc;                             // eq. (6)
-        t = 2.0 * t_acc;                           // eq. (14)
-        ds = m.a / m.j + 2.0 * u / m.a;
-        dt = 2.0 / m.a;
-        break;
-      }
-      default: {
-        s = m.f * m.t_acc3 + m.f * u;  // eq. (9)
-        t = 2.0 * m.t_acc3 + u;        // eq. (14)
-        ds = m.f;
-        dt = 1.0;
-      }
-    }
+    const motion::RestToRestLaw::Point lp = m.level.at(p, u);  // eqs. (5)-(9), (14)
+    const double s = lp.distance, t = lp.duration, ds = lp.d_distance, dt = lp.d_duration;
     const double h = m.h_of_s(s);
     const double w = std::sqrt(std::max(h * h - m.dy * m.dy, 0.0));
     const double xr = approaching ? m.xe - w : m.xe + w;
@@ -116,15 +93,15 @@ struct Solver {
   // unknown of part p. The first iterate is the downstream end: G there (= g(xb)) says whether
   // the interval holds a root at all, and its derivative gives the first Newton step.
   std::optional<double> solve_unknown(Part p, bool approaching, double xa, double xb, double ga) {
-    const double ua = m.unknown_of_s(p, m.s_of_h(m.dist(xa)));
-    const double ub = m.unknown_of_s(p, m.s_of_h(m.dist(xb)));
+    const double ua = m.level.unknown(p, m.s_of_h(m.dist(xa)));
+    const double ub = m.level.unknown(p, m.s_of_h(m.dist(xb)));
     const Residual rb = residual(p, approaching, ub);
     if (rb.G < 0.0) {
       if (g(xb) < 0.0) return std::nullopt;  // agrees with g unless rounding at a part boundary
       return solve_x(xa, xb);
     }
     double neg = ua, pos = ub;  // G(neg) < 0 <= G(pos)
-    const double tol = p == Part::III ? 1e-13 : 1e-12 * m.f;  // [s] or [mm/s]
+    const double tol = p == Part::III ? 1e-13 : 1e-12 * m.level.f;  // [s] or [mm/s]
     double u = (rb.dG != 0.0 && std::isfinite(rb.dG)) ? ub - rb.G / rb.dG : 0.5 * (ua + ub);
     if (!(u > std::min(neg, pos) && u < std::max(neg, pos)))
       u = ua + (ub - ua) * (-ga / (rb.G - ga));  // regula falsi
@@ -151,7 +128,7 @@ struct Solver {
       u = next;
     }
     if (!found) return solve_x(xa, xb);
-    const double h = m.h_of_s(m.level_of_unknown(p, root).s);
+    const double h = m.h_of_s(m.level.at(p, root).distance);
     double x = std::clamp(m.x_at_distance(h, approaching), xa, xb);
     if (g(x) < 0.0) x = polish_x(x, xb);
     return x;
@@ -221,9 +198,9 @@ struct Solver {
   // (its two roots are F and the mirror image of F about G). Returns x of the root on this
   // interval's side of G inside [xa, xb], if any.
   std::optional<double> part3_closed_form(bool approaching, double xa, double xb) {
-    const double F = m.f, vc = m.vc;
-    const double h0 = m.R3 - (m.r > 0.0 ? (std::numbers::pi - 2.0) * m.r : 0.0);
-    const double K = m.t_ud_full + 2.0 * m.t_acc3;
+    const double F = m.level.f, vc = m.vc;
+    const double h0 = m.level.r3 - (m.r > 0.0 ? (std::numbers::pi - 2.0) * m.r : 0.0);
+    const double K = m.t_ud_full + 2.0 * m.level.t_acc3;
     const double q = m.xd - m.xe + vc * K;
     const double A = F * F - vc * vc;
     const double B = h0 * F - q * vc;
