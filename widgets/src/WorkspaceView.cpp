@@ -40,6 +40,8 @@ QString kindName(pick::CriticalKind k) {
     case pick::CriticalKind::CircleR2: return QStringLiteral("crosses the R2 circle (part I | II)");
     case pick::CriticalKind::CircleR3: return QStringLiteral("crosses the R3 circle (part II | III)");
     case pick::CriticalKind::Closest: return QStringLiteral("closest approach to E (G)");
+    case pick::CriticalKind::LevelMoveClear: return QStringLiteral("level move from E becomes feasible");
+    case pick::CriticalKind::LevelMoveBlocked: return QStringLiteral("level move from E becomes blocked");
   }
   return {};
 }

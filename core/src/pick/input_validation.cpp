@@ -44,8 +44,11 @@ bool PickArea::contains(Point2 p) const noexcept {
 Validation PredictionInput::validate() const {
   if (auto v = limits.validate(); !v.ok()) return with_prefix("limits.", v);
   if (auto v = area.validate(); !v.ok()) return with_prefix("area.", v);
+  if (arm)
+    if (auto v = arm->validate(); !v.ok()) return with_prefix("arm.", v);
   if (auto v = check_range("effector.x", effector.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
   if (auto v = check_range("effector.y", effector.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (auto v = validate_level_move_start(area, arm, effector, "effector"); !v.ok()) return v;
   if (auto v = check_range("workpiece.x", workpiece.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok())
     return v;
   if (auto v = check_range("workpiece.y", workpiece.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok())

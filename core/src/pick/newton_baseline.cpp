@@ -5,9 +5,11 @@
 //   f(T) = L_DE^2 + (v_c T)^2 - 2 (x_e - x_d) v_c T - L(T)^2 = |E F(T)|^2 - L(T)^2 = 0
 // where L(T) is the horizontal distance the door path covers in T: the level S-curve gets
 // T - T_up - T_down (L = 0 before that), inverted in closed form (motion::RestToRestLaw::reach).
-// After convergence: a root inside the area is the pick (whether or not it is the earliest); a
-// root upstream of an area entry means the robot waits at that entry if it can be there first,
-// else the iteration restarts from the entry; a root downstream of the area is "too late".
+// After convergence: a root inside a pick stretch (the area where the level move is feasible) is
+// the pick (whether or not it is the earliest); a root upstream of a pick stretch (outside the
+// area, or where the level move is blocked) means the robot waits at the stretch's start if it
+// can be there first, else the iteration restarts from there; a root downstream of the last
+// stretch is "too late" (or, when a root was blocked by the level-move rule, that rule's status).
 // With a corner radius r > 0, L(T) uses the full radius (valid for |EF| >= 2r) and the pick is
 // re-checked with the exact time model.
 #include <cmath>
@@ -36,7 +38,8 @@ Reach reach(const detail::DoorModel& m, double T) noexcept {
 
 PredictionResult predict_ni(const PredictionInput& in) noexcept {
   const detail::DoorModel m(in);
-  const CriticalPoints cp = detail::find_critical_points(in, m);
+  const detail::LevelMoveModel level(in.area, in.arm, in.effector);
+  const CriticalPoints cp = detail::find_critical_points(in, m, &level);
   if (cp.stretches.empty()) return detail::no_pick(cp, Method::Ni, detail::empty_status(cp), 0);
   int iterations = 0;
   const double dx0 = m.xe - m.xd;
@@ -47,6 +50,9 @@ PredictionResult predict_ni(const PredictionInput& in) noexcept {
     df = 2.0 * m.vc * (ldf - dx0) - 2.0 * r.L * r.dL;
     return l_de2 + ldf * ldf - 2.0 * dx0 * ldf - r.L * r.L;  // eq. (10)
   };
+  // Why the picks were given up: the level-move rule blocking the first root found in the area.
+  PredictionStatus give_up = PredictionStatus::TooLate;
+  auto too_late = [&] { return detail::no_pick(cp, Method::Ni, give_up, iterations); };
   double T = m.t_total(std::sqrt(l_de2));  // F_0 = D
   const double t_limit = m.time_at(cp.stretches.items[cp.stretches.count - 1].x_end);
   std::size_t restarts = 0;
@@ -68,23 +74,26 @@ PredictionResult predict_ni(const PredictionInput& in) noexcept {
     }
     if (!converged || T < 0.0) return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
     const double x = m.x_at(T);
-    const AreaStretch* next_entry = nullptr;
-    for (const AreaStretch& st : cp.stretches) {
+    const PickStretch* next_start = nullptr;
+    for (std::size_t k = 0; k < cp.pick_stretch_count; ++k) {
+      const PickStretch& st = cp.pick_stretches[k];
       if (x >= st.x_begin && x <= st.x_end) {
         if (m.slack(x) >= -1e-9) return detail::pick_at(in, m, cp, Method::Ni, x, false, iterations);
         return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
       }
       if (x < st.x_begin) {
-        next_entry = &st;
+        next_start = &st;
         break;
       }
     }
-    if (next_entry == nullptr || T > t_limit)
-      return detail::no_pick(cp, Method::Ni, PredictionStatus::TooLate, iterations);
-    if (m.slack(next_entry->x_begin) >= 0.0)
-      return detail::pick_at(in, m, cp, Method::Ni, next_entry->x_begin, true, iterations);
-    if (++restarts > cp.stretches.count) return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
-    T = m.time_at(next_entry->x_begin);  // restart from the entry
+    if (give_up == PredictionStatus::TooLate && in.area.contains({x, m.yd}))
+      give_up = detail::blocked_status(level.block({x, m.yd}));  // a root in the area, blocked
+    if (next_start == nullptr || T > t_limit) return too_late();
+    if (m.slack(next_start->x_begin) >= 0.0)
+      return detail::pick_at(in, m, cp, Method::Ni, next_start->x_begin, true, iterations);
+    if (++restarts > cp.pick_stretch_count)
+      return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
+    T = m.time_at(next_start->x_begin);  // restart from the stretch's start
   }
 }
 

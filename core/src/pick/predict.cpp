@@ -30,6 +30,12 @@ std::string_view to_string(PredictionStatus status) noexcept {
     case PredictionStatus::AlreadyPassed: return "workpiece has left the pick area";
     case PredictionStatus::TooLate: return "robot cannot reach the workpiece before it leaves the pick area";
     case PredictionStatus::NoConvergence: return "no convergence";
+    case PredictionStatus::LevelMoveEntersInnerCircle:
+      return "level move to every pick in time enters the inner workspace circle (r_min)";
+    case PredictionStatus::LevelMoveBreaksQ2Limit:
+      return "level move to every pick in time breaks joint q2's limit (elbow held)";
+    case PredictionStatus::LevelMoveBreaksQ1Limit:
+      return "level move to every pick in time breaks joint q1's limit (elbow held)";
   }
   return "?";
 }
@@ -68,6 +74,16 @@ PredictionResult pick_at(const PredictionInput& in, const DoorModel& m, const Cr
   r.iterations = evaluations;
   r.trajectory_case = cp.trajectory_case;
   return r;
+}
+
+PredictionStatus blocked_status(LevelMoveBlock block) noexcept {
+  switch (block) {
+    case LevelMoveBlock::InnerCircle: return PredictionStatus::LevelMoveEntersInnerCircle;
+    case LevelMoveBlock::JointQ2: return PredictionStatus::LevelMoveBreaksQ2Limit;
+    case LevelMoveBlock::JointQ1: return PredictionStatus::LevelMoveBreaksQ1Limit;
+    case LevelMoveBlock::None: break;
+  }
+  return PredictionStatus::TooLate;
 }
 
 PredictionStatus empty_status(const CriticalPoints& cp) noexcept {

@@ -1,12 +1,18 @@
 #pragma once
 // Private: turning a pick position into a PredictionResult (shared by the three methods).
 #include "door_model.hpp"
+#include "level_move_model.hpp"
 #include "pickline/pick/prediction.hpp"
 
 namespace pickline::pick::detail {
 
-//! find_critical_points with an already built model (saves rebuilding it).
-CriticalPoints find_critical_points(const PredictionInput& input, const DoorModel& m) noexcept;
+//! find_critical_points with already built models (saves rebuilding them). `level` = nullptr:
+//! without the level-move rule (the pick stretches are the area stretches).
+CriticalPoints find_critical_points(const PredictionInput& input, const DoorModel& m,
+                                    const LevelMoveModel* level) noexcept;
+
+//! The status that says a pick is blocked by `block` (None: TooLate).
+PredictionStatus blocked_status(LevelMoveBlock block) noexcept;
 
 //! Result for the status `status` without a pick.
 PredictionResult no_pick(const CriticalPoints& cp, Method method, PredictionStatus status, int evaluations);

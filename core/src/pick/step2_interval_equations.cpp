@@ -277,21 +277,48 @@ struct Solver {
 
 }  // namespace
 
-PredictionResult predict_proposed(const PredictionInput& in) noexcept {
-  const detail::DoorModel m(in);
-  const CriticalPoints cp = detail::find_critical_points(in, m);
-  if (cp.stretches.empty()) return detail::no_pick(cp, Method::Proposed, detail::empty_status(cp), 0);
-  Solver s{in, m};
+namespace {
+
+struct Found {
+  double x;
+  bool at_entry;
+};
+
+// The earliest x with g >= 0, interval by interval from upstream (Figure 8).
+std::optional<Found> solve_intervals(Solver& s, const CriticalPoints& cp) {
   for (std::size_t k = 0; k < cp.interval_count; ++k) {
     const PickInterval& iv = cp.intervals[k];
     const bool stretch_start = k == 0 || cp.intervals[k - 1].stretch != iv.stretch ||
                                cp.intervals[k - 1].x_end < iv.x_begin;
-    if (stretch_start && s.g(iv.x_begin) >= 0.0)
-      return detail::pick_at(in, m, cp, Method::Proposed, iv.x_begin, true, s.evals);  // robot waits
-    if (const std::optional<double> x = s.interval(iv))
-      return detail::pick_at(in, m, cp, Method::Proposed, *x, false, s.evals);
+    if (stretch_start && s.g(iv.x_begin) >= 0.0) return Found{iv.x_begin, true};  // robot waits
+    if (const std::optional<double> x = s.interval(iv)) return Found{*x, false};
   }
-  return detail::no_pick(cp, Method::Proposed, PredictionStatus::TooLate, s.evals);
+  return std::nullopt;
+}
+
+}  // namespace
+
+PredictionResult predict_proposed(const PredictionInput& in) noexcept {
+  const detail::DoorModel m(in);
+  const detail::LevelMoveModel level(in.area, in.arm, in.effector);
+  const CriticalPoints cp = detail::find_critical_points(in, m, &level);
+  if (cp.stretches.empty()) return detail::no_pick(cp, Method::Proposed, detail::empty_status(cp), 0);
+  Solver s{in, m};
+  if (const std::optional<Found> f = solve_intervals(s, cp))
+    return detail::pick_at(in, m, cp, Method::Proposed, f->x, f->at_entry, s.evals);
+  // No feasible pick. Why: the earliest pick in time without the level-move rule, if there is
+  // one, is blocked (and so is every later one in time).
+  PredictionStatus status = PredictionStatus::TooLate;
+  bool rule_bit = cp.pick_stretch_count != cp.stretches.count;
+  for (std::size_t k = 0; k < cp.pick_stretch_count; ++k)
+    rule_bit = rule_bit || cp.pick_stretches[k].begin != CriticalKind::AreaEntry ||
+               cp.pick_stretches[k].end != CriticalKind::AreaExit;
+  if (rule_bit) {
+    const CriticalPoints free = detail::find_critical_points(in, m, nullptr);
+    if (const std::optional<Found> f = solve_intervals(s, free))
+      status = detail::blocked_status(level.block({f->x, m.yd}));
+  }
+  return detail::no_pick(cp, Method::Proposed, status, s.evals);
 }
 
 }  // namespace pickline::pick

@@ -28,8 +28,13 @@ TEST(Prediction, HandComputedPartThree) {
   const double A = F * F - vc * vc, B = -2.0 * (F * F * K + vc * p), C = F * F * K * K - p * p - dy * dy;
   const double t_closed = (-B + std::sqrt(B * B - 4.0 * A * C)) / (2.0 * A);
   EXPECT_NEAR(t_closed, 3.18237205387744, 1e-12);
+  // The level move E -> F passes |E x F| / |EF| = 300 * 181.76 / 626.93 = 87.0 mm from the base:
+  // with the default r_min = 150 it would enter the inner circle (level_move_test.cpp treats
+  // that case), so this part-III case takes r_min = 50 mm.
+  PredictionInput in = base_case();
+  in.area.r_min = 50.0;
   for (Method m : {Method::Proposed, Method::Ni, Method::Exhaustive}) {
-    const PredictionResult r = predict(base_case(), m);
+    const PredictionResult r = predict(in, m);
     ASSERT_TRUE(r.reachable) << to_string(m) << ": " << r.reason();
     EXPECT_NEAR(r.pick_time, 3.18237205387744, 1e-9) << to_string(m);
     EXPECT_NEAR(r.t_total, r.pick_time, 1e-9) << to_string(m);
@@ -126,7 +131,7 @@ TEST(CriticalPoints, CaseAlphaOrderedWithLabels) {
   EXPECT_EQ(cp.trajectory_case, TrajectoryCase::Alpha);
   EXPECT_EQ(interval_index_at(cp, 0.5), 3);
 
-  in.effector = {0.0, 100.0};  // 200 mm from the lane: parts II and III only
+  in.effector = {0.0, 160.0};  // 140 mm from the lane (R2 < 140 < R3): parts II and III only
   EXPECT_EQ(find_critical_points(in).trajectory_case, TrajectoryCase::Beta);
   in.effector = {0.0, -300.0};
   EXPECT_EQ(find_critical_points(in).trajectory_case, TrajectoryCase::Gamma);
@@ -185,7 +190,23 @@ TEST(Prediction, AppendixOneCounterexample) {
   const PredictionResult pro = predict(in, Method::Proposed);
   ASSERT_TRUE(ref.reachable && pro.reachable);
   EXPECT_NEAR(pro.pick_time, ref.pick_time, 1e-9);
-  EXPECT_NEAR(pro.pick_point.x, 0.212, 0.001);
+  // The root by hand. In part I the level time is 4 (h / (2J))^(1/3) (eqs. (5), (6)) and
+  // T_up + T_down does not depend on h (r = 0), so with x_d = -v_c (T_total(5) - 0.001):
+  //   g(x) = (x - x_d)/v_c - T_total(h(x)) = x/v_c - 0.001 - 4 (2J)^(-1/3) (h^(1/3) - 5^(1/3)),
+  //   h(x) = sqrt(25 + x^2) (E is 5 mm beside the lane, G at x = 0).
+  // The first root after G solves x = v_c (0.001 + 4 (2J)^(-1/3) ((25 + x^2)^(1/6) - 5^(1/3))),
+  // a contraction (slope ~0.1 near x = 0.2), iterated from x = 0.2; to second order in x it is
+  // the smaller root of x - 0.2 = k x^2, k = (2/15) v_c (2J)^(-1/3) 5^(-2/3), x = 0.2111.
+  const double vc = 200.0, J = 25000.0, c = 4.0 / std::cbrt(2.0 * J);
+  double x_hand = 0.2;
+  for (int i = 0; i < 60; ++i) x_hand = vc * (0.001 + c * (std::pow(25.0 + x_hand * x_hand, 1.0 / 6.0) - std::cbrt(5.0)));
+  const double kq = 2.0 / 15.0 * vc / std::cbrt(2.0 * J) * std::pow(5.0, -2.0 / 3.0);
+  const double x_quadratic = (1.0 - std::sqrt(1.0 - 0.8 * kq)) / (2.0 * kq);
+  EXPECT_NEAR(x_hand, x_quadratic, 1e-4);
+  EXPECT_NEAR(x_hand, 0.2111, 1e-4);
+  EXPECT_LT(g(x_hand - 1e-6), 0.0);
+  EXPECT_GE(g(x_hand + 1e-6), 0.0);
+  EXPECT_NEAR(pro.pick_point.x, x_hand, 1e-7);
   EXPECT_EQ(pro.interval, k);
   EXPECT_EQ(pro.part, motion::Part::I);
   const PredictionResult ni = predict(in, Method::Ni);

@@ -3,8 +3,11 @@
 //! enters / leaves the pick area and crosses the circles of radius R2 and R3 around the effector
 //! E (ends of the S-curve parts I and II of the level motion), plus the foot point G of
 //! Appendix 1 (closest approach to E), which splits the path into the "upper" part (distance to E
-//! decreasing) and the "lower" part (increasing). Consecutive points bound intervals; each
-//! interval lies in one area stretch, one S-curve part and one side of G.
+//! decreasing) and the "lower" part (increasing). The level-move rule (pickline/pick/level_move.hpp)
+//! removes the pieces of the area from which no feasible level move leads to E; what is left are
+//! the pick stretches, bounded by area entries / exits and by the points where the level move
+//! becomes clear / blocked. Consecutive points bound intervals; each interval lies in one pick
+//! stretch, one S-curve part and one side of G.
 //!
 //! The paper's cases: alpha = the path meets parts I, II and III; beta = II and III; gamma = III.
 
@@ -24,9 +27,11 @@ enum class CriticalKind {
   CircleR2,   //!< crossing of the circle around E where the level distance is R2 (part I|II)
   CircleR3,   //!< crossing of the circle around E where the level distance is R3 (part II|III)
   Closest,    //!< G: closest approach of the path to E (Appendix 1)
+  LevelMoveClear,    //!< the level move from E becomes feasible: a pick stretch starts (inside the area)
+  LevelMoveBlocked,  //!< the level move from E becomes infeasible: a pick stretch ends (inside the area)
 };
 
-//! "entry", "exit", "R2", "R3", "G".
+//! "entry", "exit", "R2", "R3", "G", "clear", "blocked".
 [[nodiscard]] std::string_view to_string(CriticalKind kind) noexcept;
 
 //! The paper's trajectory cases of Figure 7.
@@ -44,7 +49,7 @@ enum class TrajectoryCase {
 struct CriticalPoint {
   CriticalKind kind{CriticalKind::AreaEntry};  //!< what it is
   char label{'A'};       //!< 'A', 'B', ... in path order (the foot point is always 'G' and
-                         //!< the other points skip that letter)
+                         //!< the other points skip that letter; after 'Z' come 'a', 'b', ...)
   double x{0.0};         //!< position on the path [mm]
   double y{0.0};         //!< = y_d [mm]
   double time{0.0};      //!< time at which the workpiece gets there, (x - x_d) / v_c [s]
@@ -61,13 +66,27 @@ struct PickInterval {
   double distance_end{0.0};    //!< horizontal distance to E at x_end [mm]
   motion::Part part{motion::Part::I};  //!< S-curve part of the level motion (I, II or III)
   bool approaching{true};  //!< true: upstream of G (distance to E decreasing, "upper part")
-  std::size_t stretch{0};  //!< index of the area stretch (0 or 1)
+  std::size_t stretch{0};  //!< index of the pick stretch (CriticalPoints::pick_stretches)
   char from{'A'};          //!< label of the critical point at x_begin
   char to{'B'};            //!< label of the critical point at x_end
 };
 
-//! Largest number of critical points (2 x 2 area ends, 2 x 2 circle crossings, G).
-inline constexpr std::size_t kMaxCriticalPoints = 9;
+//! One stretch of the path where a pick is allowed: inside the pick area, and the level move
+//! from E to every point of it feasible.
+struct PickStretch {
+  double x_begin{0.0};  //!< upstream end [mm]
+  double x_end{0.0};    //!< downstream end [mm], >= x_begin
+  CriticalKind begin{CriticalKind::AreaEntry};  //!< AreaEntry or LevelMoveClear
+  CriticalKind end{CriticalKind::AreaExit};     //!< AreaExit or LevelMoveBlocked
+  std::size_t area_stretch{0};                  //!< index into CriticalPoints::stretches
+};
+
+//! Largest number of pick stretches. The level-move rule adds at most 16 candidate points on a
+//! path (for each of up to 5 circles: 2 path crossings and 2 tangents from E), which cut the at
+//! most 2 area stretches into at most 10 feasible pieces.
+inline constexpr std::size_t kMaxPickStretches = 12;
+//! Largest number of critical points (2 ends per pick stretch, 2 x 2 circle crossings, G).
+inline constexpr std::size_t kMaxCriticalPoints = 2 * kMaxPickStretches + 5;
 //! Largest number of intervals.
 inline constexpr std::size_t kMaxIntervals = kMaxCriticalPoints - 1;
 
@@ -79,6 +98,8 @@ struct CriticalPoints {
   std::array<PickInterval, kMaxIntervals> intervals{};     //!< first interval_count are valid
   std::size_t interval_count{0};                           //!< number of intervals
   AreaStretches stretches;       //!< future part of the path inside the area
+  std::array<PickStretch, kMaxPickStretches> pick_stretches{};  //!< first pick_stretch_count are valid
+  std::size_t pick_stretch_count{0};  //!< number of pick stretches (0: every level move is blocked)
   double R2{0.0};                //!< level S-curve distance ending part I (eq. (2)) [mm]
   double R3{0.0};                //!< level S-curve distance ending part II (eq. (4)) [mm]
   double R2_radius{0.0};         //!< horizontal radius of the R2 circle around E [mm] (= R2 if r = 0)
@@ -89,7 +110,8 @@ struct CriticalPoints {
   bool workpiece_passed{false};  //!< true when the workpiece is already downstream of the area
 };
 
-//! Computes the critical points (input must be valid: see PredictionInput::validate()).
+//! Computes the critical points, with the level-move rule (input must be valid: see
+//! PredictionInput::validate()).
 [[nodiscard]] CriticalPoints find_critical_points(const PredictionInput& input) noexcept;
 
 //! Index of the interval containing x [mm], or -1.

@@ -3,10 +3,12 @@
 //! the Newton-Raphson baseline of Ni et al. (`ni`) and an exhaustive reference (`exhaustive`).
 //!
 //! Semantics shared by all methods: the earliest feasible pick wins. A pick at time T (workpiece
-//! at F(T) = (x_d + v_c T, y_d), inside the pick area) is feasible iff T >= T_total(|E F(T)|).
-//! If the robot can be at an area entry before the workpiece arrives, the pick is at that entry
-//! and the robot waits (wait_time > 0). No feasible pick before the workpiece leaves the area:
-//! unreachable. docs/prediction.md derives the equations and documents the `ni` interpretation.
+//! at F(T) = (x_d + v_c T, y_d), inside the pick area) is feasible iff T >= T_total(|E F(T)|)
+//! and the level move E -> F(T) is feasible (pickline/pick/level_move.hpp). If the robot can be
+//! at the start of a pick stretch (an area entry, or where the level move becomes clear) before
+//! the workpiece arrives, the pick is there and the robot waits (wait_time > 0). No feasible pick
+//! before the workpiece leaves the area: unreachable, with the reason. docs/prediction.md derives
+//! the equations and documents the `ni` interpretation.
 
 #include <optional>
 #include <string_view>
@@ -38,10 +40,18 @@ enum class PredictionStatus {
   AlreadyPassed,   //!< the workpiece is already downstream of the pick area
   TooLate,         //!< the robot cannot catch the workpiece before it leaves the area
   NoConvergence,   //!< `ni` only: the iteration diverged or stalled
+  //! The robot could be there in time, but the level move to the earliest such pick (and to every
+  //! later one in time) is blocked; the reason is the one blocking that earliest pick:
+  LevelMoveEntersInnerCircle,  //!< ... its line enters the inner workspace circle (area.r_min)
+  LevelMoveBreaksQ2Limit,      //!< ... q2 leaves its limits with the elbow held (arm given)
+  LevelMoveBreaksQ1Limit,      //!< ... q1 leaves its limits along the line (arm given)
 };
 
 //! "reachable", "invalid input", "path misses the pick area", "workpiece has left the pick
-//! area", "robot cannot reach the workpiece before it leaves the pick area", "no convergence".
+//! area", "robot cannot reach the workpiece before it leaves the pick area", "no convergence",
+//! "level move to every pick in time enters the inner workspace circle (r_min)",
+//! "level move to every pick in time breaks joint q2's limit (elbow held)",
+//! "level move to every pick in time breaks joint q1's limit (elbow held)".
 [[nodiscard]] std::string_view to_string(PredictionStatus status) noexcept;
 
 //! Result of one prediction.
@@ -60,7 +70,8 @@ struct PredictionResult {
   double level_distance{0.0};  //!< |EF|, horizontal distance E -> F [mm]
   motion::Part part{motion::Part::I};  //!< S-curve part of the level motion (I, II, III)
   int interval{-1};           //!< index into CriticalPoints::intervals of the pick, -1 if none
-  bool at_entry{false};       //!< true: the pick is at an area entry (the robot waits)
+  bool at_entry{false};       //!< true: the pick is at the start of a pick stretch (an area entry
+                              //!< or where the level move becomes clear) and the robot waits
   int iterations{0};          //!< root-finder iterations / function evaluations used
   TrajectoryCase trajectory_case{TrajectoryCase::None};  //!< alpha / beta / gamma
 

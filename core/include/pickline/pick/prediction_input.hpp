@@ -5,12 +5,17 @@
 //! The belt moves +X at v_c: the workpiece, now at D = (x_d, y_d), is at (x_d + v_c T, y_d) at
 //! time T. The effector, now at E = (x_e, y_e), reaches a pick point F over the door path of
 //! pickline/path/door_path.hpp in T_total(|EF|) (eq. (1)); a pick at T is possible iff
-//! T >= T_total(|E F(T)|).
+//! T >= T_total(|E F(T)|) and the level move E -> F is feasible (pickline/pick/level_move.hpp:
+//! it stays outside the inner workspace circle and, when `arm` is given, within q1's and q2's
+//! limits with the elbow held).
 //!
 //! Units: mm, s, mm/s, mm/s^2, mm/s^3.
 
 #include "pickline/common/validation.hpp"
+#include <optional>
+
 #include "pickline/path/door_path.hpp"
+#include "pickline/pick/level_move.hpp"
 #include "pickline/pick/pick_area.hpp"
 
 namespace pickline::pick {
@@ -29,11 +34,16 @@ struct PredictionInput {
                                       //!< shrunk to L_level/2 for short level moves
   path::DoorPathLimits limits;        //!< level limits (F, a_max, J_max) and optional vertical ones
   PickArea area;                      //!< workspace annulus and conveyor window
+  //! The arm executing the level move (same frame as E and D). Empty: only the inner circle
+  //! (area.r_min) restricts the level move; given: also q1's and q2's limits, elbow held.
+  std::optional<LevelMoveArm> arm;
 
-  //! Checks every field (limits, area, then the rest); the message names the field and its
+  //! Checks every field (limits, area, arm, then the rest); the message names the field and its
   //! allowed range. Fields: "effector.x", "workpiece.y", "conveyor_velocity" (also v_c >= F),
   //! "up_height", "down_height", "blend_radius", "limits.level.max_velocity", ...,
-  //! "area.r_min", "area.r_max" (r_min >= r_max), "area.x_max" (empty window), ...
+  //! "area.r_min", "area.r_max" (r_min >= r_max), "area.x_max" (empty window), "arm.q1.max", ...,
+  //! and "effector" when E is inside the inner circle or the arm cannot be at E within its
+  //! limits with its elbow.
   [[nodiscard]] Validation validate() const;
   bool operator==(const PredictionInput&) const = default;
 };
