@@ -76,6 +76,7 @@ struct PickPlan {
   double place_scale{1.0};
   kinematics::JointVector pick_joints{kinematics::JointVector::Zero()};
   kinematics::JointVector place_joints{kinematics::JointVector::Zero()};
+  pick::LevelMoveBlock place_blocked{pick::LevelMoveBlock::None};  // the place move's level line
 };
 
 [[nodiscard]] PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
@@ -87,6 +88,13 @@ struct PickPlan {
                                                      const RobotState& robot, const Workpiece& w, double now);
 [[nodiscard]] pick::PredictionResult predict_pick(const cell::Cell& cell, const BeltFrame& frame,
                                                   const RobotState& robot, const Workpiece& w, double now);
+
+// The level-move rule for a place move from (from_x, from_y) at the joints `pick_joints` to
+// (to_x, to_y), cell frame [mm]: the inner circle of the workspace and the joint limits with the
+// elbow of `pick_joints` held.
+[[nodiscard]] pick::LevelMoveBlock check_place_level_move(const cell::Cell& cell,
+                                                          const kinematics::JointVector& pick_joints, double from_x,
+                                                          double from_y, double to_x, double to_y);
 
 // The pick area of the cell in the belt frame (annulus from the kinematics, window mirrored).
 [[nodiscard]] pick::PickArea pick_area(const cell::Cell& cell, const BeltFrame& frame) noexcept;

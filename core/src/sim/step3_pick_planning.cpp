@@ -1,6 +1,9 @@
 // Step 3 of the line simulation: plan one pick. Prediction of the pick point (pickline::pick),
 // the pick move and the place move as door paths, each checked in joint space, with the cell's
-// joint-limit handling (reject, or slow down by time scaling and predict again).
+// joint-limit handling (reject, or slow down by time scaling and predict again). Both level moves
+// obey the level-move rule (pickline/pick/level_move.hpp): the prediction only picks where the
+// line from the robot clears the inner circle and the joint limits with the elbow held, and a
+// place move whose line does not is not executed (docs/simulation.md: joint_limit miss).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -164,7 +167,21 @@ pick::PredictionInput prediction_input(const cell::Cell& cell, const BeltFrame& 
   in.blend_radius = cell.heights.arc_radius;
   in.area = pick_area(cell, frame);
   in.limits = cell::door_path_limits(cell);
+  // The arm in the belt frame (mirrored for a -x belt), holding the elbow it has now.
+  in.arm = pick::arm_from_robot(cell.robot, robot.q, frame.dir < 0.0);
   return in;
+}
+
+pick::LevelMoveBlock check_place_level_move(const cell::Cell& cell, const kinematics::JointVector& pick_joints,
+                                            double from_x, double from_y, double to_x, double to_y) {
+  const pk::Workspace ws = pk::workspace(cell.robot);
+  pick::PickArea area;  // cell frame; only the inner circle matters for the rule
+  area.base = {cell.robot.base.x, cell.robot.base.y};
+  area.r_min = ws.r_min;
+  area.r_max = ws.r_max;
+  const std::optional<pick::LevelMoveArm> arm = pick::arm_from_robot(cell.robot, pick_joints, false);
+  if (!pick::validate_level_move_start(area, arm, {from_x, from_y}).ok()) return pick::LevelMoveBlock::JointQ2;
+  return pick::check_level_move(area, arm, {from_x, from_y}, {to_x, to_y});
 }
 
 pick::PredictionResult predict_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
@@ -246,8 +263,17 @@ PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotSt
   plan.time_scale = s;
   plan.pick_joints = pick_check.end_joints;
 
-  // Place move: the workpiece keeps its pose relative to the tool; it is released aligned with
-  // the pallet (orientation 0 up to its symmetry).
+  // Place move: its level line must obey the level-move rule. It is not re-routed (a via point
+  // would change the door path's time model) and the elbow is not changed (that needs the arm to
+  // pass the stretched singularity): the pick is not executed.
+  plan.place_blocked = check_place_level_move(cell, plan.pick_joints, plan.pick_x, plan.pick_y, to.x, to.y);
+  if (plan.place_blocked != pick::LevelMoveBlock::None) {
+    plan.outcome = PlanOutcome::JointLimit;
+    return plan;
+  }
+
+  // The workpiece keeps its pose relative to the tool; it is released aligned with the pallet
+  // (orientation 0 up to its symmetry).
   const double grip_offset = plan.pick_rotation - w.orientation;  // tool minus piece [rad]
   plan.place_rotation = choose_rotation(cell, plan.pick_joints, to.x, to.y, to.z, grip_offset, symmetry);
   const path::Point3 pick_point{plan.pick_x, plan.pick_y, cell.conveyor.surface_z};

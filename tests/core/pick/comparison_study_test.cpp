@@ -2,6 +2,9 @@
 // summaries are consistent with the cases, and bad layouts are reported with their JSON field.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
+#include "level_move_reference.hpp"
 #include "pickline/pick/comparison_study.hpp"
 
 namespace pickline::pick {
@@ -33,16 +36,39 @@ TEST(ComparisonStudy, RunsEveryMethodOnEveryCase) {
   const ComparisonReport rep = run_comparison(r.layout, options);
   ASSERT_EQ(rep.cases.size(), 13u * 36u * 3u);
   ASSERT_EQ(rep.summaries.size(), 13u * 3u);
-  std::size_t proposed_matches = 0;
+  std::size_t proposed_matches = 0, references_checked = 0, reachable = 0, blocked_by_rule = 0;
   for (const ComparisonCase& c : rep.cases) {
     EXPECT_EQ(c.case_index, c.place_index * 9 + c.workpiece_index);
     if (c.method == Method::Proposed) proposed_matches += c.matches_reference ? 1 : 0;
     if (c.method == Method::Exhaustive) {
-      EXPECT_TRUE(c.matches_reference);
+      // The reference itself, checked by the independent scan (level_move_reference.hpp, not the
+      // library's methods): a pick is in time and its level move not blocked, and no pick is
+      // clearly feasible earlier (or at all, when it says unreachable).
+      const PredictionResult& res = c.result;
+      const double t_end = res.reachable ? res.pick_time - 1e-7 : testing::window_exit_time(c.input);
+      EXPECT_LT(testing::first_clearly_feasible(c.input, 0.0, t_end), 0.0) << c.set << " case " << c.case_index;
+      if (res.reachable) {
+        ++reachable;
+        EXPECT_GE(testing::time_slack(c.input, res.pick_time), -1e-9) << c.set << " case " << c.case_index;
+        EXPECT_FALSE(testing::independent_level_move(c.input, res.pick_point).clearly_blocked)
+            << c.set << " case " << c.case_index;
+      }
+      const double t0 = testing::earliest_in_time(c.input);
+      if (t0 >= 0.0 && testing::independent_level_move(c.input, testing::workpiece_at(c.input, t0)).clearly_blocked)
+        ++blocked_by_rule;
+      ++references_checked;
     }
     EXPECT_GE(c.solve_ns, 0.0);
   }
   EXPECT_EQ(proposed_matches, 13u * 36u);
+  EXPECT_EQ(references_checked, 13u * 36u);
+  EXPECT_GT(reachable, 13u * 36u / 2);
+  // The layout's lanes y = 120 / 260 mm and place points on the other side of the base: the level
+  // move to the earliest pick in time often enters the inner circle (r_min = 150).
+  EXPECT_GT(blocked_by_rule, 0u);
+  std::printf("[ info ] %zu of %zu reference picks reachable; the inner circle blocks the earliest pick in time in "
+              "%zu\n",
+              reachable, references_checked, blocked_by_rule);
   for (const ComparisonSummary& s : rep.summaries) {
     EXPECT_EQ(s.cases, 36u);
     EXPECT_LE(s.reachable, s.cases);
