@@ -13,7 +13,7 @@ struct FieldName {
   const char* column;
 };
 // Longest prefixes first where one is a prefix of another.
-constexpr std::array<FieldName, 23> kFields{{
+constexpr std::array<FieldName, 24> kFields{{
     {"limits.level.max_velocity", "--vmax", "vmax"},
     {"limits.level.max_acceleration", "--amax", "amax"},
     {"limits.level.max_jerk", "--jmax", "jmax"},
@@ -28,6 +28,7 @@ constexpr std::array<FieldName, 23> kFields{{
     {"area.x_max", "--x-max", "x_max"},
     {"effector.x", "--effector", "xe"},
     {"effector.y", "--effector", "ye"},
+    {"effector", "--effector", "xe"},  // E inside the inner circle / out of the arm's reach
     {"workpiece.x", "--workpiece", "xd"},
     {"workpiece.y", "--workpiece", "yd"},
     {"conveyor_velocity", "--vc", "vc"},

@@ -37,9 +37,10 @@ void expect_usage_error(const std::string& args, const std::string& names) {
 }
 
 TEST(CliPredict, PrintsOneJsonObjectWithTheResultFields) {
-  // Hand-computed in tests/core/pick/prediction_reference_test.cpp: T = 3.18237205387744 s.
+  // Hand-computed in tests/core/pick/prediction_reference_test.cpp: T = 3.18237205387744 s. The
+  // level move there passes 87 mm from the base: --r-min 50 keeps the inner circle out of its way.
   const auto r = run_cli("predict --effector 0,-300 --workpiece -500,300 --vc 100 --vmax 450 --amax 1000 "
-                         "--jmax 15000 --lup 80 --ldown 80");
+                         "--jmax 15000 --lup 80 --ldown 80 --r-min 50");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j.at("reachable").get<bool>());
@@ -55,7 +56,7 @@ TEST(CliPredict, PrintsOneJsonObjectWithTheResultFields) {
   EXPECT_EQ(j.at("method").get<std::string>(), "proposed");
   EXPECT_FALSE(j.at("critical_points").empty());
   for (const char* m : {"ni", "exhaustive"}) {
-    const auto o = run_cli(std::string("predict --effector 0,-300 --workpiece -500,300 --method ") + m);
+    const auto o = run_cli(std::string("predict --effector 0,-300 --workpiece -500,300 --r-min 50 --method ") + m);
     ASSERT_EQ(o.status, 0) << o.err;
     const auto k = nlohmann::json::parse(o.out);
     EXPECT_EQ(k.at("method").get<std::string>(), m);
@@ -72,6 +73,19 @@ TEST(CliPredict, UnreachableIsAResultNotAnError) {
   EXPECT_TRUE(j.at("t_total").is_null());
 }
 
+TEST(CliPredict, BlockedLevelMoveIsTheReason) {
+  // The default cell's inner circle (r_min = 167.6 mm): every line from E = (0, -300) to the lane
+  // y = 300 with |x| < 404 mm passes closer to the base (300 |x| / sqrt(x^2 + 600^2) = 167.6 at
+  // |x| = 404), so nothing in the window [-300, 300] can be picked, although the robot would be in
+  // time at x = -181.8 (tests/core/pick/level_move_test.cpp).
+  const auto r = run_cli("predict --effector 0,-300 --workpiece -500,300 --x-min -300 --x-max 300");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j.at("reachable").get<bool>());
+  EXPECT_EQ(j.at("reason").get<std::string>(),
+            "level move to every pick in time enters the inner workspace circle (r_min)");
+}
+
 TEST(CliPredict, BadInputIsAUsageErrorNamingTheOption) {
   const std::string base = "predict --effector 0,-300 --workpiece -500,300 ";
   expect_usage_error(base + "--vc nan", "--vc");
@@ -84,6 +98,7 @@ TEST(CliPredict, BadInputIsAUsageErrorNamingTheOption) {
   expect_usage_error(base + "--x-min 100 --x-max 50", "--x-max");
   expect_usage_error(base + "--method newton", "--method");
   expect_usage_error(base + "--jmax abc", "--jmax");
+  expect_usage_error("predict --effector 0,100 --workpiece -500,300", "--effector");  // inside r_min
   expect_usage_error("predict --effector 0 --workpiece -500,300", "--effector");
   expect_usage_error("predict --workpiece -500,300", "--effector");
 }
@@ -107,7 +122,9 @@ TEST(CliPredict, CellFileSuppliesLimitsHeightsAndArea) {
 TEST(CliPredictBatch, RowsPassThroughAndBadRowsGetAnError) {
   const auto dir = temp_dir();
   const std::string header = "id,xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,r_min,r_max,x_min,x_max";
-  const std::string good = "0,-300,-500,300,100,450,1000,15000,80,80,0,0,150,600,-400,400";
+  // The hand-computed case of prediction_reference_test.cpp (r_min 50: its line passes 87 mm
+  // from the base).
+  const std::string good = "0,-300,-500,300,100,450,1000,15000,80,80,0,0,50,600,-400,400";
   std::string text = "note," + header + ",method\n";
   text += "\"a,b\",1," + good + ",\n";
   text += "x,2," + good + ",ni\n";
