@@ -35,9 +35,13 @@ double first_feasible(double ta, double tb, Feasible&& feasible) {
 }  // namespace
 
 PredictionResult predict_exhaustive(const PredictionInput& in) noexcept {
+  return detail::predict_exhaustive(in, detail::LevelMoveModel(in.area, in.arm, in.effector));
+}
+
+PredictionResult detail::predict_exhaustive(const PredictionInput& in, const LevelMoveModel& level) noexcept {
   const detail::DoorModel m(in);
-  const detail::LevelMoveModel level(in.area, in.arm, in.effector);
-  const CriticalPoints cp = detail::find_critical_points(in, m, &level);
+  CriticalPoints& cp = detail::scratch_points();
+  detail::build_critical_points(cp, in, m, &level);
   if (cp.stretches.empty()) return detail::no_pick(cp, Method::Exhaustive, detail::empty_status(cp), 0);
   int evals = 0;
   auto g = [&](double t) {

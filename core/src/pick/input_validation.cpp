@@ -6,33 +6,43 @@
 
 #include "pickline/pick/pick_area.hpp"
 #include "pickline/pick/prediction_input.hpp"
+#include "range_checks.hpp"
+#include "result_assembly.hpp"
 
 namespace pickline::pick {
 
-
 Validation PickArea::validate() const {
-  if (auto v = check_range("base.x", base.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
-  if (auto v = check_range("base.y", base.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
-  if (auto v = check_range("r_max", r_max, 0.0, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (!detail::in_closed(base.x, -kMaxCoordinate, kMaxCoordinate))
+    return check_range("base.x", base.x, -kMaxCoordinate, kMaxCoordinate, "mm");
+  if (!detail::in_closed(base.y, -kMaxCoordinate, kMaxCoordinate))
+    return check_range("base.y", base.y, -kMaxCoordinate, kMaxCoordinate, "mm");
+  if (!detail::in_closed(r_max, 0.0, kMaxCoordinate))
+    return check_range("r_max", r_max, 0.0, kMaxCoordinate, "mm");
   if (!(r_max > 0.0))
     return Validation::invalid("r_max", fmt::format("r_max must be a finite number in (0, {:g}] mm, got {:g}",
                                                     kMaxCoordinate, r_max));
-  if (auto v = check_range("r_min", r_min, 0.0, kMaxCoordinate, "mm"); !v.ok()) return v;
+  if (!detail::in_closed(r_min, 0.0, kMaxCoordinate))
+    return check_range("r_min", r_min, 0.0, kMaxCoordinate, "mm");
   if (!(r_min < r_max))
     return Validation::invalid(
-        "r_min", fmt::format("r_min must be in [0, r_max) = [0, {:g}) mm (r_min < r_max), got {:g}", r_max, r_min));
-  if (auto v = check_range("x_min", x_min, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
-  if (auto v = check_range("x_max", x_max, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
+        "r_min",
+        fmt::format("r_min must be in [0, r_max) = [0, {:g}) mm (r_min < r_max), got {:g}", r_max, r_min));
+  if (!detail::in_closed(x_min, -kMaxCoordinate, kMaxCoordinate))
+    return check_range("x_min", x_min, -kMaxCoordinate, kMaxCoordinate, "mm");
+  if (!detail::in_closed(x_max, -kMaxCoordinate, kMaxCoordinate))
+    return check_range("x_max", x_max, -kMaxCoordinate, kMaxCoordinate, "mm");
   if (!(x_max > x_min))
     return Validation::invalid(
-        "x_max", fmt::format("x_max must be in (x_min, {:g}] = ({:g}, {:g}] mm (the pick window [x_min, x_max] "
-                             "is empty), got {:g}",
-                             kMaxCoordinate, x_min, kMaxCoordinate, x_max));
+        "x_max",
+        fmt::format("x_max must be in (x_min, {:g}] = ({:g}, {:g}] mm (the pick window [x_min, x_max] "
+                    "is empty), got {:g}",
+                    kMaxCoordinate, x_min, kMaxCoordinate, x_max));
   if (base.x + r_max < x_min || base.x - r_max > x_max)
     return Validation::invalid(
-        "x_max", fmt::format("x_max: the pick window [x_min, x_max] = [{:g}, {:g}] mm must overlap the workspace "
-                             "[base.x - r_max, base.x + r_max] = [{:g}, {:g}] mm (the pick area is empty)",
-                             x_min, x_max, base.x - r_max, base.x + r_max));
+        "x_max",
+        fmt::format("x_max: the pick window [x_min, x_max] = [{:g}, {:g}] mm must overlap the workspace "
+                    "[base.x - r_max, base.x + r_max] = [{:g}, {:g}] mm (the pick area is empty)",
+                    x_min, x_max, base.x - r_max, base.x + r_max));
   return Validation::valid();
 }
 
@@ -42,20 +52,28 @@ bool PickArea::contains(Point2 p) const noexcept {
 }
 
 Validation PredictionInput::validate() const {
+  if (auto v = detail::validate_fields(*this); !v.ok()) return v;
+  // Last, as it needs every other field valid: can a level move start at E?
+  return validate_level_move_start(area, arm, effector, "effector");
+}
+
+Validation detail::validate_fields(const PredictionInput& in) {
+  const auto& [effector, workpiece, conveyor_velocity, up_height, down_height, blend_radius, limits, area,
+               arm] = in;
   if (auto v = limits.validate(); !v.ok()) return with_prefix("limits.", v);
   if (auto v = area.validate(); !v.ok()) return with_prefix("area.", v);
   if (arm)
     if (auto v = arm->validate(); !v.ok()) return with_prefix("arm.", v);
-  if (auto v = check_range("effector.x", effector.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
-  if (auto v = check_range("effector.y", effector.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
-  if (auto v = validate_level_move_start(area, arm, effector, "effector"); !v.ok()) return v;
-  if (auto v = check_range("workpiece.x", workpiece.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok())
-    return v;
-  if (auto v = check_range("workpiece.y", workpiece.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok())
-    return v;
-  if (auto v = check_range_open_low("conveyor_velocity", conveyor_velocity, 0.0, kMaxConveyorVelocity, "mm/s");
-      !v.ok())
-    return v;
+  if (!detail::in_closed(effector.x, -kMaxCoordinate, kMaxCoordinate))
+    return check_range("effector.x", effector.x, -kMaxCoordinate, kMaxCoordinate, "mm");
+  if (!detail::in_closed(effector.y, -kMaxCoordinate, kMaxCoordinate))
+    return check_range("effector.y", effector.y, -kMaxCoordinate, kMaxCoordinate, "mm");
+  if (!detail::in_closed(workpiece.x, -kMaxCoordinate, kMaxCoordinate))
+    return check_range("workpiece.x", workpiece.x, -kMaxCoordinate, kMaxCoordinate, "mm");
+  if (!detail::in_closed(workpiece.y, -kMaxCoordinate, kMaxCoordinate))
+    return check_range("workpiece.y", workpiece.y, -kMaxCoordinate, kMaxCoordinate, "mm");
+  if (!detail::in_open_low(conveyor_velocity, 0.0, kMaxConveyorVelocity))
+    return check_range_open_low("conveyor_velocity", conveyor_velocity, 0.0, kMaxConveyorVelocity, "mm/s");
   const double f = limits.level.max_velocity;
   if (!(conveyor_velocity < f))
     return Validation::invalid(
@@ -63,12 +81,13 @@ Validation PredictionInput::validate() const {
         fmt::format("conveyor_velocity must be in (0, F) = (0, {:g}) mm/s with F = limits.level.max_velocity "
                     "(with v_c >= F the robot can never catch up), got {:g}",
                     f, conveyor_velocity));
-  if (auto v = check_range_open_low("up_height", up_height, 0.0, kMaxCoordinate, "mm"); !v.ok()) return v;
-  if (auto v = check_range_open_low("down_height", down_height, 0.0, kMaxCoordinate, "mm"); !v.ok()) return v;
-  if (auto v = check_range("blend_radius", blend_radius, 0.0, std::min(up_height, down_height),
-                           "mm (0 to min(up_height, down_height))");
-      !v.ok())
-    return v;
+  if (!detail::in_open_low(up_height, 0.0, kMaxCoordinate))
+    return check_range_open_low("up_height", up_height, 0.0, kMaxCoordinate, "mm");
+  if (!detail::in_open_low(down_height, 0.0, kMaxCoordinate))
+    return check_range_open_low("down_height", down_height, 0.0, kMaxCoordinate, "mm");
+  if (!detail::in_closed(blend_radius, 0.0, std::min(up_height, down_height)))
+    return check_range("blend_radius", blend_radius, 0.0, std::min(up_height, down_height),
+                       "mm (0 to min(up_height, down_height))");
   return Validation::valid();
 }
 

@@ -73,4 +73,8 @@ class LevelMoveModel {
   StartProblem start_problem_{StartProblem::None};
 };
 
+// validate_level_move_start for an already built model.
+[[nodiscard]] Validation start_validation(const LevelMoveModel& m, const PickArea& area,
+                                          const std::optional<LevelMoveArm>& arm, Point2 from, const char* field);
+
 }  // namespace pickline::pick::detail

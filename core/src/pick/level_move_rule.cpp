@@ -21,9 +21,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "level_move_model.hpp"
+#include "range_checks.hpp"
 
 namespace pickline::pick {
 
@@ -33,17 +35,41 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 double slack(double r) noexcept { return kLevelMoveRadiusSlack * (1.0 + r); }
 
-double dist_point_segment(double px, double py, double ax, double ay, double bx, double by) noexcept {
+// |(x, y)|: coordinates are bounded by validation (<= 1e6 mm), so the overflow guard of
+// std::hypot (and its cost) is not needed in these hot paths.
+inline double norm(double x, double y) noexcept { return std::sqrt(x * x + y * y); }
+
+// Among angle + 2 pi k the value inside `range` (within the slack) closest to `hint`; if none is
+// inside, the one nearest the hint (reported as a limit violation). kinematics::inverse_all's
+// choice of a turn.
+double choose_turn(double angle, const kinematics::JointRange& range, double hint) noexcept {
+  const double near = angle + kTwoPi * std::round((hint - angle) / kTwoPi);
+  if (range.contains(near, kLevelMoveAngleSlack)) return near;
+  double best = near, best_cost = std::numeric_limits<double>::infinity();
+  const double k_lo = std::ceil((range.min - kLevelMoveAngleSlack - near) / kTwoPi);
+  const double k_hi = std::floor((range.max + kLevelMoveAngleSlack - near) / kTwoPi);
+  for (double k = k_lo; k <= k_hi && k - k_lo < 8.0; k += 1.0) {
+    const double c = near + k * kTwoPi;
+    if (std::abs(c - hint) < best_cost) {
+      best = c;
+      best_cost = std::abs(c - hint);
+    }
+  }
+  return best;
+}
+
+double dist2_point_segment(double px, double py, double ax, double ay, double bx, double by) noexcept {
   const double vx = bx - ax, vy = by - ay;
   const double wx = px - ax, wy = py - ay;
   const double len2 = vx * vx + vy * vy;
   const double t = len2 > 0.0 ? std::clamp((wx * vx + wy * vy) / len2, 0.0, 1.0) : 0.0;
-  return std::hypot(wx - t * vx, wy - t * vy);
+  const double dx = wx - t * vx, dy = wy - t * vy;
+  return dx * dx + dy * dy;
 }
 
-// Distance from P to the triangle (a, b, c) (0 inside).
-double dist_point_triangle(double px, double py, double ax, double ay, double bx, double by, double cx,
-                           double cy) noexcept {
+// Squared distance from P to the triangle (a, b, c) (0 inside).
+double dist2_point_triangle(double px, double py, double ax, double ay, double bx, double by, double cx,
+                            double cy) noexcept {
   auto cross = [](double ux, double uy, double vx, double vy) { return ux * vy - uy * vx; };
   const double d1 = cross(bx - ax, by - ay, px - ax, py - ay);
   const double d2 = cross(cx - bx, cy - by, px - bx, py - by);
@@ -51,19 +77,20 @@ double dist_point_triangle(double px, double py, double ax, double ay, double bx
   const bool has_neg = d1 < 0.0 || d2 < 0.0 || d3 < 0.0;
   const bool has_pos = d1 > 0.0 || d2 > 0.0 || d3 > 0.0;
   if (!(has_neg && has_pos) && (has_neg || has_pos)) return 0.0;  // inside a non-degenerate triangle
-  return std::min({dist_point_segment(px, py, ax, ay, bx, by), dist_point_segment(px, py, bx, by, cx, cy),
-                   dist_point_segment(px, py, cx, cy, ax, ay)});
+  return std::min({dist2_point_segment(px, py, ax, ay, bx, by), dist2_point_segment(px, py, bx, by, cx, cy),
+                   dist2_point_segment(px, py, cx, cy, ax, ay)});
 }
 
 }  // namespace
 
 namespace detail {
 
-LevelMoveModel::LevelMoveModel(const PickArea& area, const std::optional<LevelMoveArm>& arm, Point2 from) noexcept
+LevelMoveModel::LevelMoveModel(const PickArea& area, const std::optional<LevelMoveArm>& arm,
+                               Point2 from) noexcept
     : ex_(from.x), ey_(from.y), acx_(area.base.x), acy_(area.base.y), ar_(0.0) {
   if (area.r_min > 0.0) {
     ar_ = std::max(area.r_min - slack(area.r_min), 0.0);
-    if (std::hypot(ex_ - acx_, ey_ - acy_) < area.r_min - 0.5 * slack(area.r_min))
+    if (norm(ex_ - acx_, ey_ - acy_) < area.r_min - 0.5 * slack(area.r_min))
       start_problem_ = StartProblem::InsideInnerCircle;
   }
   if (!arm) return;
@@ -79,40 +106,43 @@ LevelMoveModel::LevelMoveModel(const PickArea& area, const std::optional<LevelMo
   q1_lo_ = a.q1.min;
   q1_hi_ = a.q1.max;
 
-  // E's joints with the held elbow, by the kinematics' own inverse (turn of q1 nearest the hint).
-  kinematics::ScaraParameters robot;
-  robot.base = {a.base.x, a.base.y, 0.0, a.yaw};
-  robot.link_lengths = a.link_lengths;
-  robot.joint_limits = {a.q1, a.q2, kinematics::JointRange{-1.0, 1.0},
-                        kinematics::JointRange{-2.0 * kTwoPi, 2.0 * kTwoPi}};
-  const kinematics::IkResult ik = kinematics::inverse_with_elbow(
-      robot, kinematics::Pose{ex_, ey_, 0.0, 0.0}, a.elbow, kinematics::JointVector(a.q1_hint, 0.0, 0.0, 0.0));
-  q1_e_ = ik.q[0];
-  q2_e_ = ik.q[1];
-  if (start_problem_ == StartProblem::None) {
-    if (ik.status == kinematics::IkStatus::OutOfReach || ik.status == kinematics::IkStatus::InvalidInput)
-      start_problem_ = StartProblem::OutOfReach;
-    else if (ik.status == kinematics::IkStatus::JointLimit)
-      start_problem_ = a.q1.contains(q1_e_, kLevelMoveAngleSlack) ? StartProblem::Q2Limit : StartProblem::Q1Limit;
-  }
-
+  // E's joints with the held elbow (kinematics::inverse_with_elbow's geometry and turn choice:
+  // q2 = sigma acos(c2), q1 = atan2(y_b, x_b) - sigma beta, beta the angle between link 1 and the
+  // base -> E line; the turn of q1 within its limits nearest the hint, of q2 nearest its
+  // principal value).
   const double dx = ex_ - bx_, dy = ey_ - by_;
   ebx_ = cos_ * dx + sin_ * dy;
   eby_ = -sin_ * dx + cos_ * dy;
-  const double r_e = std::hypot(ebx_, eby_);
-  beta_e_ = std::acos(std::clamp((r_e * r_e + a1_ * a1_ - a2_ * a2_) / (2.0 * a1_ * std::max(r_e, 1e-300)), -1.0, 1.0));
+  const double r_e = norm(ebx_, eby_);
+  const double c2_raw = (r_e * r_e - a1_ * a1_ - a2_ * a2_) / (2.0 * a1_ * a2_);
+  const double c2 = std::clamp(c2_raw, -1.0, 1.0);
+  const double v_e = std::acos(c2);
+  beta_e_ = std::atan2(a2_ * std::sqrt(std::max(0.0, 1.0 - c2 * c2)), a1_ + a2_ * c2);
+  q1_e_ = choose_turn(std::atan2(eby_, ebx_) - sigma_ * beta_e_, a.q1, a.q1_hint);
+  q2_e_ = choose_turn(sigma_ * v_e, a.q2, sigma_ * v_e);
+  if (start_problem_ == StartProblem::None) {
+    // Out of reach beyond the inverse kinematics' slack, or the stretched pose with the negative
+    // elbow (q2 = 0 belongs to the positive one).
+    if (!(c2_raw <= 1.0 + 1e-12 && c2_raw >= -1.0 - 1e-12) || (sigma_ < 0.0 && c2 >= 1.0))
+      start_problem_ = StartProblem::OutOfReach;
+    else if (!a.q1.contains(q1_e_, kLevelMoveAngleSlack))
+      start_problem_ = StartProblem::Q1Limit;
+    else if (!a.q2.contains(q2_e_, kLevelMoveAngleSlack))
+      start_problem_ = StartProblem::Q2Limit;
+  }
 
   // The band of |q2| the held elbow can use without changing q2's turn: sigma |q2| + 2 pi k in
   // [q2.min, q2.max] for the k of E's q2. |q2| decreases with the distance from the base, so
   // the band is an annulus [r(v_hi), r(v_lo)].
-  const double v_e = std::acos(std::clamp((r_e * r_e - a1_ * a1_ - a2_ * a2_) / (2.0 * a1_ * a2_), -1.0, 1.0));
   const double k = std::round((q2_e_ - sigma_ * v_e) / kTwoPi);
   double lo = sigma_ > 0.0 ? a.q2.min - kTwoPi * k : kTwoPi * k - a.q2.max;
   double hi = sigma_ > 0.0 ? a.q2.max - kTwoPi * k : kTwoPi * k - a.q2.min;
   lo = std::max(lo, 0.0);
   hi = std::min(hi, std::numbers::pi);
   if (!(lo <= hi)) lo = hi = v_e;  // E itself outside (start_problem_ says so)
-  auto radius = [&](double v) { return std::sqrt(std::max(0.0, a1_ * a1_ + a2_ * a2_ + 2.0 * a1_ * a2_ * std::cos(v))); };
+  auto radius = [&](double v) {
+    return std::sqrt(std::max(0.0, a1_ * a1_ + a2_ * a2_ + 2.0 * a1_ * a2_ * std::cos(v)));
+  };
   const double rho_in = radius(hi);
   // The stretched pose (q2 = 0) belongs to the positive elbow only (kinematics::inverse_all's
   // convention, which the simulation's joint check follows): the negative elbow's outer circle
@@ -159,7 +189,7 @@ bool LevelMoveModel::q1_breaks(Point2 to, unsigned rules) const noexcept {
   const double ddy = -sin_ * dx + cos_ * dy - eby_;
   const double A = ddx * ddx + ddy * ddy;
   if (!(A > 0.0)) return false;
-  // Where the segment p(s) = e + s d meets the limit circles |p - J| = a2, 0 < s < 1.
+  // Where the segment p(s) = e + s d meets the limit circles |p - J| = a2, 0 < s <= 1.
   std::array<double, 6> s{};
   std::size_t n = 0;
   s[n++] = 0.0;
@@ -172,17 +202,17 @@ bool LevelMoveModel::q1_breaks(Point2 to, unsigned rules) const noexcept {
     if (!(disc > 0.0)) continue;
     const double q = -(B + std::copysign(std::sqrt(disc), B));
     for (const double root : {q / A, q != 0.0 ? C / q : -B / A})
-      if (root > 0.0 && root < 1.0) s[n++] = root;
+      if (root > 0.0 && root <= 1.0) s[n++] = root;
   }
   for (std::size_t i = 2; i < n; ++i)  // insertion sort of at most 4 roots
     for (std::size_t k = i; k > 1 && s[k - 1] > s[k]; --k) std::swap(s[k - 1], s[k]);
   s[n++] = 1.0;
   auto q1_at = [&](double t) {
     const double px = ebx_ + t * ddx, py = eby_ + t * ddy;
-    const double r = std::hypot(px, py);
+    const double r2 = px * px + py * py;
     const double dphi = std::atan2(ebx_ * py - eby_ * px, ebx_ * px + eby_ * py);
-    const double beta =
-        std::acos(std::clamp((r * r + a1_ * a1_ - a2_ * a2_) / (2.0 * a1_ * std::max(r, 1e-300)), -1.0, 1.0));
+    const double c = std::clamp((r2 - a1_ * a1_ - a2_ * a2_) / (2.0 * a1_ * a2_), -1.0, 1.0);
+    const double beta = std::atan2(a2_ * std::sqrt(std::max(0.0, 1.0 - c * c)), a1_ + a2_ * c);
     return q1_e_ + dphi - sigma_ * (beta - beta_e_);
   };
   auto beyond = [&](double q) {
@@ -190,6 +220,7 @@ bool LevelMoveModel::q1_breaks(Point2 to, unsigned rules) const noexcept {
            ((rules & kRuleQ1Low) && q1_lo_ - q > kLevelMoveAngleSlack);
   };
   if (beyond(q1_at(1.0))) return true;
+  if (n == 2) return false;  // no crossing in (0, 1]: q1 - c keeps the sign it has at F
   for (std::size_t k = 0; k + 1 < n; ++k)
     if (beyond(q1_at(0.5 * (s[k] + s[k + 1])))) return true;
   return false;
@@ -197,17 +228,18 @@ bool LevelMoveModel::q1_breaks(Point2 to, unsigned rules) const noexcept {
 
 unsigned LevelMoveModel::active_rules(double y, double xa, double xb) const noexcept {
   unsigned rules = 0;
-  auto tri = [&](double px, double py) { return dist_point_triangle(px, py, ex_, ey_, xa, y, xb, y); };
-  if (ar_ > 0.0 && tri(acx_, acy_) < ar_) rules |= kRuleAreaInner;
+  auto tri2 = [&](double px, double py) { return dist2_point_triangle(px, py, ex_, ey_, xa, y, xb, y); };
+  auto d2 = [](double x, double yy) { return x * x + yy * yy; };
+  if (ar_ > 0.0 && tri2(acx_, acy_) < ar_ * ar_) rules |= kRuleAreaInner;
   if (!has_arm_) return rules;
-  if (tri(bx_, by_) < rho_in_) rules |= kRuleArmInner;
-  if (std::max(std::hypot(xa - bx_, y - by_), std::hypot(xb - bx_, y - by_)) > rho_out_) rules |= kRuleArmOuter;
-  const double eps = 1e-9 * (1.0 + a2_);
+  if (tri2(bx_, by_) < rho_in_ * rho_in_) rules |= kRuleArmInner;
+  if (std::max(d2(xa - bx_, y - by_), d2(xb - bx_, y - by_)) > rho_out_ * rho_out_) rules |= kRuleArmOuter;
+  // The limit circle can only be crossed if it meets the triangle: min distance <= a2 <= max.
+  const double lo2 = std::pow(a2_ - 1e-9 * (1.0 + a2_), 2), hi2 = std::pow(a2_ + 1e-9 * (1.0 + a2_), 2);
   for (int i = 0; i < 2; ++i) {
-    const double dmin = tri(jx_[i], jy_[i]);
-    const double dmax = std::max({std::hypot(ex_ - jx_[i], ey_ - jy_[i]), std::hypot(xa - jx_[i], y - jy_[i]),
-                                  std::hypot(xb - jx_[i], y - jy_[i])});
-    if (dmin <= a2_ + eps && dmax >= a2_ - eps) rules |= i == 0 ? kRuleQ1Low : kRuleQ1High;
+    const double dmax2 =
+        std::max({d2(ex_ - jx_[i], ey_ - jy_[i]), d2(xa - jx_[i], y - jy_[i]), d2(xb - jx_[i], y - jy_[i])});
+    if (dmax2 >= lo2 && tri2(jx_[i], jy_[i]) <= hi2) rules |= i == 0 ? kRuleQ1Low : kRuleQ1High;
   }
   return rules;
 }
@@ -233,7 +265,7 @@ void LevelMoveModel::circle_events(double cx, double cy, double radius, bool tan
     keep(ex_ + t * dx);
   };
   const double wx = ex_ - cx, wy = ey_ - cy;
-  const double d = std::hypot(wx, wy);
+  const double d = norm(wx, wy);
   if (d > radius && d > 0.0) {
     const double ux = wx / d, uy = wy / d;
     const double ca = radius / d;
@@ -261,37 +293,45 @@ void LevelMoveModel::events(unsigned rules, double y, double xa, double xb, Leve
 
 std::string_view to_string(LevelMoveBlock block) noexcept {
   switch (block) {
-    case LevelMoveBlock::None: return "none";
-    case LevelMoveBlock::InnerCircle: return "inner circle";
-    case LevelMoveBlock::JointQ2: return "joint q2 limit";
-    case LevelMoveBlock::JointQ1: return "joint q1 limit";
+    case LevelMoveBlock::None:
+      return "none";
+    case LevelMoveBlock::InnerCircle:
+      return "inner circle";
+    case LevelMoveBlock::JointQ2:
+      return "joint q2 limit";
+    case LevelMoveBlock::JointQ1:
+      return "joint q1 limit";
   }
   return "?";
 }
 
 Validation LevelMoveArm::validate() const {
-  if (auto v = check_range("base.x", base.x, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
-  if (auto v = check_range("base.y", base.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok()) return v;
-  if (auto v = check_range("yaw", yaw, -kTwoPi, kTwoPi, "rad"); !v.ok()) return v;
-  for (int i = 0; i < 2; ++i) {
-    const std::string name = fmt::format("link_lengths[{}]", i);
-    if (auto v = check_range_open_low(name.c_str(), link_lengths[static_cast<std::size_t>(i)], 0.0,
-                                      kinematics::kMaxLinkLength, "mm");
-        !v.ok())
-      return v;
-  }
-  for (const auto& [name, range] : {std::pair{"q1", q1}, std::pair{"q2", q2}}) {
-    const std::string lo = fmt::format("{}.min", name), hi = fmt::format("{}.max", name);
+  if (!detail::in_closed(base.x, -kMaxCoordinate, kMaxCoordinate))
+    return check_range("base.x", base.x, -kMaxCoordinate, kMaxCoordinate, "mm");
+  if (!detail::in_closed(base.y, -kMaxCoordinate, kMaxCoordinate))
+    return check_range("base.y", base.y, -kMaxCoordinate, kMaxCoordinate, "mm");
+  if (!detail::in_closed(yaw, -kTwoPi, kTwoPi)) return check_range("yaw", yaw, -kTwoPi, kTwoPi, "rad");
+  constexpr const char* kLinks[2] = {"link_lengths[0]", "link_lengths[1]"};
+  for (std::size_t i = 0; i < 2; ++i)
+    if (!detail::in_open_low(link_lengths[i], 0.0, kinematics::kMaxLinkLength))
+      return check_range_open_low(kLinks[i], link_lengths[i], 0.0, kinematics::kMaxLinkLength, "mm");
+  struct Range {
+    const char *lo, *hi;
+    const kinematics::JointRange& range;
+  };
+  for (const Range& r : {Range{"q1.min", "q1.max", q1}, Range{"q2.min", "q2.max", q2}}) {
     const double bound = kinematics::kMaxRevoluteRange;
-    if (auto v = check_range(lo.c_str(), range.min, -bound, bound, "rad"); !v.ok()) return v;
-    if (auto v = check_range(hi.c_str(), range.max, -bound, bound, "rad"); !v.ok()) return v;
-    if (!(range.max > range.min))
-      return Validation::invalid(hi, fmt::format("{} must be greater than {} ({:g} rad), got {:g}", hi, lo,
-                                                 range.min, range.max));
+    if (!detail::in_closed(r.range.min, -bound, bound))
+      return check_range(r.lo, r.range.min, -bound, bound, "rad");
+    if (!detail::in_closed(r.range.max, -bound, bound))
+      return check_range(r.hi, r.range.max, -bound, bound, "rad");
+    if (!(r.range.max > r.range.min))
+      return Validation::invalid(r.hi, fmt::format("{} must be greater than {} ({:g} rad), got {:g}", r.hi,
+                                                   r.lo, r.range.min, r.range.max));
   }
-  if (auto v = check_range("q1_hint", q1_hint, -kinematics::kMaxRevoluteRange, kinematics::kMaxRevoluteRange, "rad");
-      !v.ok())
-    return v;
+  if (!detail::in_closed(q1_hint, -kinematics::kMaxRevoluteRange, kinematics::kMaxRevoluteRange))
+    return check_range("q1_hint", q1_hint, -kinematics::kMaxRevoluteRange, kinematics::kMaxRevoluteRange,
+                       "rad");
   return Validation::valid();
 }
 
@@ -319,9 +359,13 @@ LevelMoveArm arm_from_robot(const kinematics::ScaraParameters& robot, const kine
   return a;
 }
 
-Validation validate_level_move_start(const PickArea& area, const std::optional<LevelMoveArm>& arm, Point2 from,
-                                     const char* field) {
-  const detail::LevelMoveModel m(area, arm, from);
+Validation validate_level_move_start(const PickArea& area, const std::optional<LevelMoveArm>& arm,
+                                     Point2 from, const char* field) {
+  return detail::start_validation(detail::LevelMoveModel(area, arm, from), area, arm, from, field);
+}
+
+Validation detail::start_validation(const LevelMoveModel& m, const PickArea& area,
+                                    const std::optional<LevelMoveArm>& arm, Point2 from, const char* field) {
   if (m.start_problem() == detail::StartProblem::None) return Validation::valid();
   const std::string where = fmt::format("{} ({:g}, {:g}) mm", field, from.x, from.y);
   const char* elbow = arm && arm->elbow == kinematics::Elbow::Negative ? "negative" : "positive";
@@ -330,9 +374,10 @@ Validation validate_level_move_start(const PickArea& area, const std::optional<L
       return Validation::valid();
     case detail::StartProblem::InsideInnerCircle:
       return Validation::invalid(
-          field, fmt::format("{} lies inside the inner workspace circle: its distance to area.base is {:g} mm, "
-                             "area.r_min = {:g} mm (a level move must start at or outside it)",
-                             where, std::hypot(from.x - area.base.x, from.y - area.base.y), area.r_min));
+          field,
+          fmt::format("{} lies inside the inner workspace circle: its distance to area.base is {:g} mm, "
+                      "area.r_min = {:g} mm (a level move must start at or outside it)",
+                      where, std::hypot(from.x - area.base.x, from.y - area.base.y), area.r_min));
     case detail::StartProblem::OutOfReach:
       return Validation::invalid(
           field, fmt::format("{} is out of the arm's reach with its {} elbow: distance to arm.base {:g} mm, "
@@ -341,13 +386,15 @@ Validation validate_level_move_start(const PickArea& area, const std::optional<L
                              std::abs(arm->link_lengths[0] - arm->link_lengths[1]),
                              arm->link_lengths[0] + arm->link_lengths[1]));
     case detail::StartProblem::Q1Limit:
-      return Validation::invalid(field, fmt::format("{} needs q1 = {:g} rad with the {} elbow, outside arm.q1 = "
-                                                    "[{:g}, {:g}] rad",
-                                                    where, m.start_q1(), elbow, arm->q1.min, arm->q1.max));
+      return Validation::invalid(field,
+                                 fmt::format("{} needs q1 = {:g} rad with the {} elbow, outside arm.q1 = "
+                                             "[{:g}, {:g}] rad",
+                                             where, m.start_q1(), elbow, arm->q1.min, arm->q1.max));
     case detail::StartProblem::Q2Limit:
-      return Validation::invalid(field, fmt::format("{} needs q2 = {:g} rad with the {} elbow, outside arm.q2 = "
-                                                    "[{:g}, {:g}] rad",
-                                                    where, m.start_q2(), elbow, arm->q2.min, arm->q2.max));
+      return Validation::invalid(field,
+                                 fmt::format("{} needs q2 = {:g} rad with the {} elbow, outside arm.q2 = "
+                                             "[{:g}, {:g}] rad",
+                                             where, m.start_q2(), elbow, arm->q2.min, arm->q2.max));
   }
   return Validation::valid();
 }

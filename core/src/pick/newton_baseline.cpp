@@ -37,9 +37,13 @@ Reach reach(const detail::DoorModel& m, double T) noexcept {
 }  // namespace
 
 PredictionResult predict_ni(const PredictionInput& in) noexcept {
+  return detail::predict_ni(in, detail::LevelMoveModel(in.area, in.arm, in.effector));
+}
+
+PredictionResult detail::predict_ni(const PredictionInput& in, const LevelMoveModel& level) noexcept {
   const detail::DoorModel m(in);
-  const detail::LevelMoveModel level(in.area, in.arm, in.effector);
-  const CriticalPoints cp = detail::find_critical_points(in, m, &level);
+  CriticalPoints& cp = detail::scratch_points();
+  detail::build_critical_points(cp, in, m, &level);
   if (cp.stretches.empty()) return detail::no_pick(cp, Method::Ni, detail::empty_status(cp), 0);
   int iterations = 0;
   const double dx0 = m.xe - m.xd;

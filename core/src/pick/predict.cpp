@@ -93,19 +93,24 @@ PredictionStatus empty_status(const CriticalPoints& cp) noexcept {
 }  // namespace detail
 
 PredictionResult predict(const PredictionInput& input, Method method) {
-  if (Validation v = input.validate(); !v.ok()) {
+  auto invalid = [&](Validation v) {
     PredictionResult r;
     r.status = PredictionStatus::InvalidInput;
     r.method = method;
     r.error = std::move(v);
     return r;
-  }
+  };
+  // PredictionInput::validate(), with the level-move model built once for the check and the method.
+  if (Validation v = detail::validate_fields(input); !v.ok()) return invalid(std::move(v));
+  const detail::LevelMoveModel level(input.area, input.arm, input.effector);
+  if (Validation v = detail::start_validation(level, input.area, input.arm, input.effector, "effector"); !v.ok())
+    return invalid(std::move(v));
   switch (method) {
-    case Method::Ni: return predict_ni(input);
-    case Method::Exhaustive: return predict_exhaustive(input);
+    case Method::Ni: return detail::predict_ni(input, level);
+    case Method::Exhaustive: return detail::predict_exhaustive(input, level);
     case Method::Proposed: break;
   }
-  return predict_proposed(input);
+  return detail::predict_proposed(input, level);
 }
 
 path::DoorPathInput door_path_for(const PredictionInput& input, const PredictionResult& result, double start_z) {

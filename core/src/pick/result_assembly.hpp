@@ -11,6 +11,22 @@ namespace pickline::pick::detail {
 CriticalPoints find_critical_points(const PredictionInput& input, const DoorModel& m,
                                     const LevelMoveModel* level) noexcept;
 
+//! find_critical_points into an existing object (its arrays are reused, not re-initialised).
+void build_critical_points(CriticalPoints& cp, const PredictionInput& input, const DoorModel& m,
+                           const LevelMoveModel* level) noexcept;
+
+//! A thread-local CriticalPoints for the methods: built in place by build_critical_points, so a
+//! prediction neither allocates nor re-initialises the fixed-capacity arrays (~4 kB).
+CriticalPoints& scratch_points() noexcept;
+
+//! PredictionInput::validate() without the last check (validate_level_move_start).
+Validation validate_fields(const PredictionInput& input);
+
+//! The methods with an already built level-move model (input valid, start admissible).
+PredictionResult predict_proposed(const PredictionInput& input, const LevelMoveModel& level) noexcept;
+PredictionResult predict_ni(const PredictionInput& input, const LevelMoveModel& level) noexcept;
+PredictionResult predict_exhaustive(const PredictionInput& input, const LevelMoveModel& level) noexcept;
+
 //! The status that says a pick is blocked by `block` (None: TooLate).
 PredictionStatus blocked_status(LevelMoveBlock block) noexcept;
 

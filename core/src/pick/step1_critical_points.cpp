@@ -95,6 +95,20 @@ char next_label(char c) noexcept {
 CriticalPoints detail::find_critical_points(const PredictionInput& input, const DoorModel& m,
                                             const LevelMoveModel* level) noexcept {
   CriticalPoints cp;
+  build_critical_points(cp, input, m, level);
+  return cp;
+}
+
+CriticalPoints& detail::scratch_points() noexcept {
+  thread_local CriticalPoints cp;
+  return cp;
+}
+
+void detail::build_critical_points(CriticalPoints& cp, const PredictionInput& input, const DoorModel& m,
+                                   const LevelMoveModel* level) noexcept {
+  cp.point_count = cp.interval_count = cp.pick_stretch_count = 0;
+  cp.stretches = {};
+  cp.trajectory_case = TrajectoryCase::None;
   cp.R2 = m.level.r2;
   cp.R3 = m.level.r3;
   cp.R2_radius = m.h_of_s(m.level.r2);
@@ -108,9 +122,9 @@ CriticalPoints detail::find_critical_points(const PredictionInput& input, const 
     cp.stretches.items[cp.stretches.count++] = {std::max(st.x_begin, m.xd), st.x_end};
   }
   cp.workpiece_passed = !all.empty() && cp.stretches.empty();
-  if (cp.stretches.empty()) return cp;
+  if (cp.stretches.empty()) return;
   for (std::size_t k = 0; k < cp.stretches.count; ++k) add_pick_stretches(cp, cp.stretches.items[k], k, m.yd, level);
-  if (cp.pick_stretch_count == 0) return cp;
+  if (cp.pick_stretch_count == 0) return;
   const auto pick_begin = cp.pick_stretches.begin();
   const auto pick_end = cp.pick_stretches.begin() + static_cast<std::ptrdiff_t>(cp.pick_stretch_count);
 
@@ -188,7 +202,6 @@ CriticalPoints detail::find_critical_points(const PredictionInput& input, const 
   if (lowest_part == static_cast<int>(motion::Part::I)) cp.trajectory_case = TrajectoryCase::Alpha;
   else if (lowest_part == static_cast<int>(motion::Part::II)) cp.trajectory_case = TrajectoryCase::Beta;
   else if (lowest_part == static_cast<int>(motion::Part::III)) cp.trajectory_case = TrajectoryCase::Gamma;
-  return cp;
 }
 
 int interval_index_at(const CriticalPoints& points, double x) noexcept {

@@ -284,10 +284,16 @@ struct Found {
   bool at_entry;
 };
 
-// The earliest x with g >= 0, interval by interval from upstream (Figure 8).
-std::optional<Found> solve_intervals(Solver& s, const CriticalPoints& cp) {
+// The earliest x with g >= 0, interval by interval from upstream (Figure 8). Intervals inside
+// one of `skip` (where g < 0 is already known) are passed over.
+std::optional<Found> solve_intervals(Solver& s, const CriticalPoints& cp, const PickStretch* skip = nullptr,
+                                     std::size_t skip_count = 0) {
   for (std::size_t k = 0; k < cp.interval_count; ++k) {
     const PickInterval& iv = cp.intervals[k];
+    bool known = false;
+    for (std::size_t i = 0; i < skip_count && !known; ++i)
+      known = iv.x_begin >= skip[i].x_begin && iv.x_end <= skip[i].x_end;
+    if (known) continue;
     const bool stretch_start = k == 0 || cp.intervals[k - 1].stretch != iv.stretch ||
                                cp.intervals[k - 1].x_end < iv.x_begin;
     if (stretch_start && s.g(iv.x_begin) >= 0.0) return Found{iv.x_begin, true};  // robot waits
@@ -299,9 +305,13 @@ std::optional<Found> solve_intervals(Solver& s, const CriticalPoints& cp) {
 }  // namespace
 
 PredictionResult predict_proposed(const PredictionInput& in) noexcept {
+  return detail::predict_proposed(in, detail::LevelMoveModel(in.area, in.arm, in.effector));
+}
+
+PredictionResult detail::predict_proposed(const PredictionInput& in, const LevelMoveModel& level) noexcept {
   const detail::DoorModel m(in);
-  const detail::LevelMoveModel level(in.area, in.arm, in.effector);
-  const CriticalPoints cp = detail::find_critical_points(in, m, &level);
+  CriticalPoints& cp = detail::scratch_points();
+  detail::build_critical_points(cp, in, m, &level);
   if (cp.stretches.empty()) return detail::no_pick(cp, Method::Proposed, detail::empty_status(cp), 0);
   Solver s{in, m};
   if (const std::optional<Found> f = solve_intervals(s, cp))
@@ -309,14 +319,39 @@ PredictionResult predict_proposed(const PredictionInput& in) noexcept {
   // No feasible pick. Why: the earliest pick in time without the level-move rule, if there is
   // one, is blocked (and so is every later one in time).
   PredictionStatus status = PredictionStatus::TooLate;
-  bool rule_bit = cp.pick_stretch_count != cp.stretches.count;
-  for (std::size_t k = 0; k < cp.pick_stretch_count; ++k)
-    rule_bit = rule_bit || cp.pick_stretches[k].begin != CriticalKind::AreaEntry ||
-               cp.pick_stretches[k].end != CriticalKind::AreaExit;
+  // Only the blocked pieces of the area can hold it. A piece [a, b] holds no pick in time if the
+  // workpiece leaves it before the robot could be at its point nearest E:
+  // t(b) < T_total(h_min) <= T_total(h) for every h in it (T_up + T_down is smallest with the full
+  // corner radius, T_level grows with h).
+  auto may_be_in_time = [&](double a, double b) {
+    const double h_min = (m.xe > a && m.xe < b) ? m.dy : std::min(m.dist(a), m.dist(b));
+    return m.time_at(b) >= m.t_ud_full + m.level.duration(m.s_of_h(h_min));
+  };
+  bool rule_bit = false;
+  for (std::size_t k = 0; k < cp.stretches.count && !rule_bit; ++k) {
+    double cursor = cp.stretches.items[k].x_begin;
+    bool started = false;  // a pick stretch of this area stretch has been passed
+    for (std::size_t i = 0; i < cp.pick_stretch_count && !rule_bit; ++i) {
+      const PickStretch& ps = cp.pick_stretches[i];
+      if (ps.area_stretch != k) continue;
+      if (ps.x_begin > cursor && may_be_in_time(cursor, ps.x_begin)) rule_bit = true;  // blocked gap
+      cursor = ps.x_end;
+      started = true;
+    }
+    const double end = cp.stretches.items[k].x_end;
+    if (!rule_bit && (!started || end > cursor) && may_be_in_time(cursor, end)) rule_bit = true;
+  }
   if (rule_bit) {
-    const CriticalPoints free = detail::find_critical_points(in, m, nullptr);
-    if (const std::optional<Found> f = solve_intervals(s, free))
+    // g < 0 on every pick stretch: only the blocked pieces can hold the earliest pick in time.
+    // The points without the rule are built into the same object (the result keeps only the
+    // trajectory case of the rule's points).
+    const TrajectoryCase tc = cp.trajectory_case;
+    const std::array<PickStretch, kMaxPickStretches> known = cp.pick_stretches;
+    const std::size_t known_count = cp.pick_stretch_count;
+    detail::build_critical_points(cp, in, m, nullptr);
+    if (const std::optional<Found> f = solve_intervals(s, cp, known.data(), known_count))
       status = detail::blocked_status(level.block({f->x, m.yd}));
+    cp.trajectory_case = tc;
   }
   return detail::no_pick(cp, Method::Proposed, status, s.evals);
 }
