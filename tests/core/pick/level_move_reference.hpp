@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "pickline/kinematics/scara.hpp"
 #include "pickline/path/door_path.hpp"
@@ -135,19 +136,40 @@ inline double window_exit_time(const PredictionInput& in) {
   return std::max((in.area.x_max - in.workpiece.x) / in.conveyor_velocity, 0.0);
 }
 
-//! The earliest time at which a pick is in time, ignoring the level-move rule: `samples` samples
-//! of [0, window exit], then bisection to 1e-12 s. -1 if none.
+//! Sample times of [t0, t1] for a scan: `samples` + 1 uniform ones plus the times at which the
+//! workpiece crosses the area's boundaries (window ends, outer and inner circle), so that an area
+//! stretch shorter than a sample step is not stepped over. Sorted.
+inline std::vector<double> scan_times(const PredictionInput& in, double t0, double t1, int samples) {
+  std::vector<double> t;
+  t.reserve(static_cast<std::size_t>(samples) + 8);
+  for (int i = 0; i <= samples; ++i) t.push_back(t0 + (t1 - t0) * i / samples);
+  std::vector<double> xs{in.area.x_min, in.area.x_max};
+  const double dy = in.workpiece.y - in.area.base.y;
+  for (double r : {in.area.r_max, in.area.r_min})
+    if (std::abs(dy) < r) {
+      const double w = std::sqrt(r * r - dy * dy);
+      xs.push_back(in.area.base.x - w);
+      xs.push_back(in.area.base.x + w);
+    }
+  for (double x : xs) {
+    const double tx = (x - in.workpiece.x) / in.conveyor_velocity;
+    if (tx >= t0 && tx <= t1) t.push_back(tx);
+  }
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+//! The earliest time at which a pick is in time, ignoring the level-move rule: a scan of
+//! [0, window exit] (scan_times), then bisection to 1e-12 s. -1 if none.
 inline double earliest_in_time(const PredictionInput& in, int samples = 4000) {
-  const double t_end = window_exit_time(in);
   auto ok = [&](double t) { return inside_area(in, workpiece_at(in, t), 0.0) && time_slack(in, t) >= 0.0; };
   double prev = 0.0;
-  if (ok(0.0)) return 0.0;
-  for (int i = 1; i <= samples; ++i) {
-    const double t = t_end * i / samples;
+  for (const double t : scan_times(in, 0.0, window_exit_time(in), samples)) {
     if (!ok(t)) {
       prev = t;
       continue;
     }
+    if (t <= prev) return t;
     double lo = prev, hi = t;
     for (int k = 0; k < 100 && hi - lo > 1e-12; ++k) (ok(0.5 * (lo + hi)) ? hi : lo) = 0.5 * (lo + hi);
     return hi;
@@ -155,11 +177,10 @@ inline double earliest_in_time(const PredictionInput& in, int samples = 4000) {
   return -1.0;
 }
 
-//! The first of `samples` sampled times in [t0, t1] at which a pick is clearly feasible: F inside
+//! The first sampled time in [t0, t1] (scan_times) at which a pick is clearly feasible: F inside
 //! the area by 1e-6 mm, in time by 1e-9 s, the level move clearly clear. -1 if none.
 inline double first_clearly_feasible(const PredictionInput& in, double t0, double t1, int samples = 2000) {
-  for (int i = 0; i <= samples; ++i) {
-    const double t = t0 + (t1 - t0) * i / samples;
+  for (const double t : scan_times(in, t0, t1, samples)) {
     const Point2 f = workpiece_at(in, t);
     if (!inside_area(in, f, kIndependentRadiusMargin) || !(time_slack(in, t) > 1e-9)) continue;
     if (independent_level_move(in, f).clearly_clear) return t;
