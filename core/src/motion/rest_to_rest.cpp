@@ -82,12 +82,12 @@ RestToRestLaw::Point RestToRestLaw::at(Part p, double u) const noexcept {
   switch (p) {
     case Part::I: {
       const double t_acc = 2.0 * std::sqrt(std::max(u, 0.0) / j);  // eq. (5)
-      return {u * t_acc, 2.0 * t_acc, 1.5 * t_acc,                  // eqs. (6), (14)
+      return {u * t_acc, 2.0 * t_acc, 1.5 * t_acc,                 // eqs. (6), (14)
               u > 0.0 ? t_acc / u : std::numeric_limits<double>::infinity()};
     }
     case Part::I_II:
     case Part::II: {
-      const double t_acc = a / j + u / a;                              // eq. (7)
+      const double t_acc = a / j + u / a;                             // eq. (7)
       return {u * t_acc, 2.0 * t_acc, a / j + 2.0 * u / a, 2.0 / a};  // eqs. (6), (14)
     }
     case Part::III:

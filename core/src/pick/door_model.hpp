@@ -23,9 +23,17 @@ struct DoorModel {
   double t_ud_full;  // T_up + T_down when r_eff = r (h >= 2r)
 
   explicit DoorModel(const PredictionInput& in) noexcept
-      : xe(in.effector.x), ye(in.effector.y), xd(in.workpiece.x), yd(in.workpiece.y),
-        vc(in.conveyor_velocity), dy(std::abs(in.workpiece.y - in.effector.y)), up(in.up_height),
-        down(in.down_height), r(in.blend_radius), level(in.limits.level), vertical(in.limits.vertical_limits()) {
+      : xe(in.effector.x),
+        ye(in.effector.y),
+        xd(in.workpiece.x),
+        yd(in.workpiece.y),
+        vc(in.conveyor_velocity),
+        dy(std::abs(in.workpiece.y - in.effector.y)),
+        up(in.up_height),
+        down(in.down_height),
+        r(in.blend_radius),
+        level(in.limits.level),
+        vertical(in.limits.vertical_limits()) {
     t_ud_full = vertical.duration(up - r) + vertical.duration(down - r);
   }
 

@@ -17,8 +17,10 @@ template <class Pred>
 double bisect(double lo, double hi, Pred&& pred) {
   for (int k = 0; k < 200 && hi - lo > 1e-13 * (1.0 + std::abs(hi)); ++k) {
     const double mid = 0.5 * (lo + hi);
-    if (pred(mid)) hi = mid;
-    else lo = mid;
+    if (pred(mid))
+      hi = mid;
+    else
+      lo = mid;
   }
   return hi;
 }

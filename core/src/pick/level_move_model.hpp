@@ -75,6 +75,7 @@ class LevelMoveModel {
 
 // validate_level_move_start for an already built model.
 [[nodiscard]] Validation start_validation(const LevelMoveModel& m, const PickArea& area,
-                                          const std::optional<LevelMoveArm>& arm, Point2 from, const char* field);
+                                          const std::optional<LevelMoveArm>& arm, Point2 from,
+                                          const char* field);
 
 }  // namespace pickline::pick::detail

@@ -76,7 +76,8 @@ PredictionResult detail::predict_ni(const PredictionInput& in, const LevelMoveMo
         break;
       }
     }
-    if (!converged || T < 0.0) return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
+    if (!converged || T < 0.0)
+      return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
     const double x = m.x_at(T);
     const PickStretch* next_start = nullptr;
     for (std::size_t k = 0; k < cp.pick_stretch_count; ++k) {

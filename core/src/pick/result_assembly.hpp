@@ -35,8 +35,8 @@ PredictionResult no_pick(const CriticalPoints& cp, Method method, PredictionStat
 
 //! Result for a pick at x [mm] (workpiece time (x - x_d)/v_c). at_entry: the pick is at an area
 //! entry where the robot waits.
-PredictionResult pick_at(const PredictionInput& in, const DoorModel& m, const CriticalPoints& cp, Method method,
-                         double x, bool at_entry, int evaluations);
+PredictionResult pick_at(const PredictionInput& in, const DoorModel& m, const CriticalPoints& cp,
+                         Method method, double x, bool at_entry, int evaluations);
 
 //! Status when the path has no future stretch inside the area.
 PredictionStatus empty_status(const CriticalPoints& cp) noexcept;

@@ -7,30 +7,41 @@
 #include <algorithm>
 #include <cmath>
 
-#include "result_assembly.hpp"
 #include "pickline/pick/critical_points.hpp"
+#include "result_assembly.hpp"
 
 namespace pickline::pick {
 
 std::string_view to_string(CriticalKind kind) noexcept {
   switch (kind) {
-    case CriticalKind::AreaEntry: return "entry";
-    case CriticalKind::AreaExit: return "exit";
-    case CriticalKind::CircleR2: return "R2";
-    case CriticalKind::CircleR3: return "R3";
-    case CriticalKind::Closest: return "G";
-    case CriticalKind::LevelMoveClear: return "clear";
-    case CriticalKind::LevelMoveBlocked: return "blocked";
+    case CriticalKind::AreaEntry:
+      return "entry";
+    case CriticalKind::AreaExit:
+      return "exit";
+    case CriticalKind::CircleR2:
+      return "R2";
+    case CriticalKind::CircleR3:
+      return "R3";
+    case CriticalKind::Closest:
+      return "G";
+    case CriticalKind::LevelMoveClear:
+      return "clear";
+    case CriticalKind::LevelMoveBlocked:
+      return "blocked";
   }
   return "?";
 }
 
 std::string_view to_string(TrajectoryCase c) noexcept {
   switch (c) {
-    case TrajectoryCase::None: return "none";
-    case TrajectoryCase::Alpha: return "alpha";
-    case TrajectoryCase::Beta: return "beta";
-    case TrajectoryCase::Gamma: return "gamma";
+    case TrajectoryCase::None:
+      return "none";
+    case TrajectoryCase::Alpha:
+      return "alpha";
+    case TrajectoryCase::Beta:
+      return "beta";
+    case TrajectoryCase::Gamma:
+      return "gamma";
   }
   return "?";
 }
@@ -123,7 +134,8 @@ void detail::build_critical_points(CriticalPoints& cp, const PredictionInput& in
   }
   cp.workpiece_passed = !all.empty() && cp.stretches.empty();
   if (cp.stretches.empty()) return;
-  for (std::size_t k = 0; k < cp.stretches.count; ++k) add_pick_stretches(cp, cp.stretches.items[k], k, m.yd, level);
+  for (std::size_t k = 0; k < cp.stretches.count; ++k)
+    add_pick_stretches(cp, cp.stretches.items[k], k, m.yd, level);
   if (cp.pick_stretch_count == 0) return;
   const auto pick_begin = cp.pick_stretches.begin();
   const auto pick_end = cp.pick_stretches.begin() + static_cast<std::ptrdiff_t>(cp.pick_stretch_count);
@@ -139,7 +151,8 @@ void detail::build_critical_points(CriticalPoints& cp, const PredictionInput& in
     if (n < pts.size()) pts[n++] = {x, kind};
   };
   auto inside = [&](double x) {
-    return std::any_of(pick_begin, pick_end, [&](const PickStretch& st) { return x > st.x_begin && x < st.x_end; });
+    return std::any_of(pick_begin, pick_end,
+                       [&](const PickStretch& st) { return x > st.x_begin && x < st.x_end; });
   };
   for (auto it = pick_begin; it != pick_end; ++it) {
     add(it->x_begin, it->begin);
@@ -199,9 +212,12 @@ void detail::build_critical_points(CriticalPoints& cp, const PredictionInput& in
   }
   // A zero-length pick stretch (the path touches the area in one point) gives its entry and exit
   // at the same x, in that order (stable sort), hence a degenerate interval above.
-  if (lowest_part == static_cast<int>(motion::Part::I)) cp.trajectory_case = TrajectoryCase::Alpha;
-  else if (lowest_part == static_cast<int>(motion::Part::II)) cp.trajectory_case = TrajectoryCase::Beta;
-  else if (lowest_part == static_cast<int>(motion::Part::III)) cp.trajectory_case = TrajectoryCase::Gamma;
+  if (lowest_part == static_cast<int>(motion::Part::I))
+    cp.trajectory_case = TrajectoryCase::Alpha;
+  else if (lowest_part == static_cast<int>(motion::Part::II))
+    cp.trajectory_case = TrajectoryCase::Beta;
+  else if (lowest_part == static_cast<int>(motion::Part::III))
+    cp.trajectory_case = TrajectoryCase::Gamma;
 }
 
 int interval_index_at(const CriticalPoints& points, double x) noexcept {

@@ -100,7 +100,7 @@ struct Solver {
       if (g(xb) < 0.0) return std::nullopt;  // agrees with g unless rounding at a part boundary
       return solve_x(xa, xb);
     }
-    double neg = ua, pos = ub;  // G(neg) < 0 <= G(pos)
+    double neg = ua, pos = ub;                                      // G(neg) < 0 <= G(pos)
     const double tol = p == Part::III ? 1e-13 : 1e-12 * m.level.f;  // [s] or [mm/s]
     double u = (rb.dG != 0.0 && std::isfinite(rb.dG)) ? ub - rb.G / rb.dG : 0.5 * (ua + ub);
     if (!(u > std::min(neg, pos) && u < std::max(neg, pos)))
@@ -111,8 +111,10 @@ struct Solver {
     for (int k = 0; k < 60 && !found; ++k) {
       if (!(u > std::min(neg, pos) && u < std::max(neg, pos))) u = 0.5 * (neg + pos);
       const Residual r = residual(p, approaching, u);
-      if (r.G >= 0.0) pos = u;
-      else neg = u;
+      if (r.G >= 0.0)
+        pos = u;
+      else
+        neg = u;
       double next = (r.dG != 0.0 && std::isfinite(r.dG)) ? u - r.G / r.dG : 0.5 * (neg + pos);
       if (!(next > std::min(neg, pos) && next < std::max(neg, pos))) next = 0.5 * (neg + pos);
       if (r.G == 0.0) {
@@ -139,7 +141,8 @@ struct Solver {
     if (g(xb) < 0.0) return xb;
     std::uintmax_t it = kRootIterations;
     auto fx = [&](double x) { return g(x); };
-    const auto r = boost::math::tools::toms748_solve(fx, xa, xb, boost::math::tools::eps_tolerance<double>(52), it);
+    const auto r =
+        boost::math::tools::toms748_solve(fx, xa, xb, boost::math::tools::eps_tolerance<double>(52), it);
     return g(r.second) >= 0.0 ? r.second : xb;
   }
 
@@ -215,7 +218,7 @@ struct Solver {
     const double slack = 1e-9 * (1.0 + std::abs(xb - xa));
     for (const double u : roots) {
       if (!(u >= -1e-12) || !(h0 + F * u >= 0.0)) continue;
-      const double rel = q + vc * u;  // x_f - x_e
+      const double rel = q + vc * u;                           // x_f - x_e
       if (approaching ? rel > slack : rel < -slack) continue;  // mirror root
       const double x = m.xd + vc * (K + u);
       if (x < xa - slack || x > xb + slack) continue;
@@ -266,9 +269,12 @@ struct Solver {
       const double xm = 0.5 * (xa + xb);
       const double hm = m.dist(xm);
       std::optional<double> x;
-      if (hm < h_blend) x = scan(xa, xb);
-      else if (iv.approaching || hm >= h_mono) x = monotone(iv.part, iv.approaching, xa, xb);
-      else x = march(xa, xb);
+      if (hm < h_blend)
+        x = scan(xa, xb);
+      else if (iv.approaching || hm >= h_mono)
+        x = monotone(iv.part, iv.approaching, xa, xb);
+      else
+        x = march(xa, xb);
       if (x) return x;
     }
     return std::nullopt;
@@ -294,8 +300,8 @@ std::optional<Found> solve_intervals(Solver& s, const CriticalPoints& cp, const 
     for (std::size_t i = 0; i < skip_count && !known; ++i)
       known = iv.x_begin >= skip[i].x_begin && iv.x_end <= skip[i].x_end;
     if (known) continue;
-    const bool stretch_start = k == 0 || cp.intervals[k - 1].stretch != iv.stretch ||
-                               cp.intervals[k - 1].x_end < iv.x_begin;
+    const bool stretch_start =
+        k == 0 || cp.intervals[k - 1].stretch != iv.stretch || cp.intervals[k - 1].x_end < iv.x_begin;
     if (stretch_start && s.g(iv.x_begin) >= 0.0) return Found{iv.x_begin, true};  // robot waits
     if (const std::optional<double> x = s.interval(iv)) return Found{*x, false};
   }

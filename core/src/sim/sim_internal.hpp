@@ -83,7 +83,7 @@ struct PickPlan {
                                  const Workpiece& w, double now, std::size_t place_index);
 
 // The prediction problem for piece w from the robot's present point at time `now` (unscaled
-// limits), and its prediction with the cell's method.
+// limits, the arm with the robot's present joints), and its prediction with the cell's method.
 [[nodiscard]] pick::PredictionInput prediction_input(const cell::Cell& cell, const BeltFrame& frame,
                                                      const RobotState& robot, const Workpiece& w, double now);
 [[nodiscard]] pick::PredictionResult predict_pick(const cell::Cell& cell, const BeltFrame& frame,

@@ -1,11 +1,12 @@
 // The comparison study API: the shipped layout loads, every method runs on every case, the
 // summaries are consistent with the cases, and bad layouts are reported with their JSON field.
+#include "pickline/pick/comparison_study.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
 #include "level_move_reference.hpp"
-#include "pickline/pick/comparison_study.hpp"
 
 namespace pickline::pick {
 namespace {
@@ -46,7 +47,8 @@ TEST(ComparisonStudy, RunsEveryMethodOnEveryCase) {
       // clearly feasible earlier (or at all, when it says unreachable).
       const PredictionResult& res = c.result;
       const double t_end = res.reachable ? res.pick_time - 1e-7 : testing::window_exit_time(c.input);
-      EXPECT_LT(testing::first_clearly_feasible(c.input, 0.0, t_end), 0.0) << c.set << " case " << c.case_index;
+      EXPECT_LT(testing::first_clearly_feasible(c.input, 0.0, t_end), 0.0)
+          << c.set << " case " << c.case_index;
       if (res.reachable) {
         ++reachable;
         EXPECT_GE(testing::time_slack(c.input, res.pick_time), -1e-9) << c.set << " case " << c.case_index;
@@ -54,7 +56,8 @@ TEST(ComparisonStudy, RunsEveryMethodOnEveryCase) {
             << c.set << " case " << c.case_index;
       }
       const double t0 = testing::earliest_in_time(c.input);
-      if (t0 >= 0.0 && testing::independent_level_move(c.input, testing::workpiece_at(c.input, t0)).clearly_blocked)
+      if (t0 >= 0.0 &&
+          testing::independent_level_move(c.input, testing::workpiece_at(c.input, t0)).clearly_blocked)
         ++blocked_by_rule;
       ++references_checked;
     }
@@ -66,9 +69,10 @@ TEST(ComparisonStudy, RunsEveryMethodOnEveryCase) {
   // The layout's lanes y = 120 / 260 mm and place points on the other side of the base: the level
   // move to the earliest pick in time often enters the inner circle (r_min = 150).
   EXPECT_GT(blocked_by_rule, 0u);
-  std::printf("[ info ] %zu of %zu reference picks reachable; the inner circle blocks the earliest pick in time in "
-              "%zu\n",
-              reachable, references_checked, blocked_by_rule);
+  std::printf(
+      "[ info ] %zu of %zu reference picks reachable; the inner circle blocks the earliest pick in time in "
+      "%zu\n",
+      reachable, references_checked, blocked_by_rule);
   for (const ComparisonSummary& s : rep.summaries) {
     EXPECT_EQ(s.cases, 36u);
     EXPECT_LE(s.reachable, s.cases);
@@ -90,10 +94,12 @@ TEST(ComparisonStudy, BadLayoutsNameTheField) {
   const std::string pts = R"("place_points": [[0, -300]], "workpieces": [[-500, 300]])";
   LayoutLoadResult r = parse_comparison_layout("{" + area + ", " + pts + R"(, "sets": []})");
   EXPECT_EQ(r.error.field, "sets");
-  r = parse_comparison_layout("{" + area + ", " + pts +
-                              R"(, "sets": [{"F": 400, "a_max": 1000, "j_max": 30000, "v_c": 500, "l_up": 80, "l_down": 80}]})");
+  r = parse_comparison_layout(
+      "{" + area + ", " + pts +
+      R"(, "sets": [{"F": 400, "a_max": 1000, "j_max": 30000, "v_c": 500, "l_up": 80, "l_down": 80}]})");
   EXPECT_EQ(r.error.field, "sets[0].conveyor_velocity");
-  r = parse_comparison_layout("{" + area + R"(, "place_points": [[0]], "workpieces": [[-500, 300]], "sets": []})");
+  r = parse_comparison_layout("{" + area +
+                              R"(, "place_points": [[0]], "workpieces": [[-500, 300]], "sets": []})");
   EXPECT_EQ(r.error.field, "place_points[0]");
   r = parse_comparison_layout(R"({"area": {"r_min": 700, "r_max": 600, "x_min": -350, "x_max": 350}})");
   EXPECT_EQ(r.error.field, "area.r_min");

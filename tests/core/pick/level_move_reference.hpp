@@ -21,8 +21,8 @@
 namespace pickline::pick::testing {
 
 //! Margins of the independent check.
-inline constexpr double kIndependentRadiusMargin = 1e-6;  //!< [mm] on the inner circle
-inline constexpr double kIndependentAngleMargin = 2e-3;   //!< [rad] on q1, q2 (sampling error < 4e-4 rad)
+inline constexpr double kIndependentRadiusMargin = 1e-6;    //!< [mm] on the inner circle
+inline constexpr double kIndependentAngleMargin = 2e-3;     //!< [rad] on q1, q2 (sampling error < 4e-4 rad)
 inline constexpr double kIndependentSingularMargin = 20.0;  //!< [mm] from r = a1 + a2 and r = |a1 - a2|
 inline constexpr int kIndependentSamples = 256;             //!< samples along the line
 
@@ -40,7 +40,9 @@ inline double segment_distance(Point2 c, Point2 a, Point2 b) {
   return std::hypot(wx - t * vx, wy - t * vy);
 }
 
-inline double wrap_pi(double a) { return a - 2.0 * std::numbers::pi * std::round(a / (2.0 * std::numbers::pi)); }
+inline double wrap_pi(double a) {
+  return a - 2.0 * std::numbers::pi * std::round(a / (2.0 * std::numbers::pi));
+}
 
 //! The level move E -> f of `in`, checked independently.
 inline IndependentVerdict independent_level_move(const PredictionInput& in, Point2 f) {
@@ -67,8 +69,8 @@ inline IndependentVerdict independent_level_move(const PredictionInput& in, Poin
   robot.link_lengths = a.link_lengths;
   robot.joint_limits = {a.q1, a.q2, kinematics::JointRange{-1.0, 1.0}, kinematics::JointRange{-30.0, 30.0}};
   const int k = a.elbow == kinematics::Elbow::Positive ? 0 : 1;
-  const kinematics::IkSolutions s0 =
-      kinematics::inverse_all(robot, kinematics::Pose{e.x, e.y, 0.0, 0.0}, kinematics::JointVector(a.q1_hint, 0, 0, 0));
+  const kinematics::IkSolutions s0 = kinematics::inverse_all(robot, kinematics::Pose{e.x, e.y, 0.0, 0.0},
+                                                             kinematics::JointVector(a.q1_hint, 0, 0, 0));
   double q1 = s0.q[k][0], q2 = s0.q[k][1];
   const double reach_hi = a.link_lengths[0] + a.link_lengths[1];
   const double reach_lo = std::abs(a.link_lengths[0] - a.link_lengths[1]);
@@ -85,8 +87,8 @@ inline IndependentVerdict independent_level_move(const PredictionInput& in, Poin
       break;
     }
     if (r > reach_hi - kIndependentSingularMargin || r < reach_lo + kIndependentSingularMargin) clear = false;
-    const kinematics::IkSolutions s =
-        kinematics::inverse_all(robot, kinematics::Pose{px, py, 0.0, 0.0}, kinematics::JointVector(q1, q2, 0, 0));
+    const kinematics::IkSolutions s = kinematics::inverse_all(robot, kinematics::Pose{px, py, 0.0, 0.0},
+                                                              kinematics::JointVector(q1, q2, 0, 0));
     if (!s.exists[k]) {
       q2_broken = true;
       break;
@@ -99,7 +101,8 @@ inline IndependentVerdict independent_level_move(const PredictionInput& in, Poin
     }
     if (q1 > a.q1.max + kIndependentAngleMargin || q1 < a.q1.min - kIndependentAngleMargin) q1_broken = true;
     if (q2 > a.q2.max - kIndependentAngleMargin || q2 < a.q2.min + kIndependentAngleMargin) q2_near = true;
-    if (q2_near || q1 > a.q1.max - kIndependentAngleMargin || q1 < a.q1.min + kIndependentAngleMargin) clear = false;
+    if (q2_near || q1 > a.q1.max - kIndependentAngleMargin || q1 < a.q1.min + kIndependentAngleMargin)
+      clear = false;
   }
   if (q2_broken || q1_broken) {
     v.clearly_blocked = true;

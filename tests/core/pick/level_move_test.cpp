@@ -104,7 +104,7 @@ TEST(LevelMove, InnerCircleDelaysThePickToWhereTheLineClears) {
   // Too late for the robot in the clear stretch and blocked elsewhere: the reason is the time.
   PredictionInput late = in;
   late.area.x_min = -300.0;
-  late.area.x_max = 350.0;  // clear only on [346.41, 350]
+  late.area.x_max = 350.0;        // clear only on [346.41, 350]
   late.workpiece = {0.0, 300.0};  // reaches x = 346.41 after 3.464 s
   const double t_clear = xb / 100.0;
   ASSERT_GT(t_clear, t_total);  // 3.464 s > 3.329 s: in time, the pick is there (with a wait)
@@ -141,7 +141,8 @@ TEST(LevelMove, QOneLimitDelaysThePick) {
   // x_c = -325 sin 1 + sqrt(275^2 - (400 - 325 cos 1)^2).
   const PredictionInput in = q1_case();
   ASSERT_TRUE(in.validate().ok()) << in.validate().message;
-  const double x_c = -325.0 * std::sin(1.0) + std::sqrt(275.0 * 275.0 - std::pow(400.0 - 325.0 * std::cos(1.0), 2));
+  const double x_c =
+      -325.0 * std::sin(1.0) + std::sqrt(275.0 * 275.0 - std::pow(400.0 - 325.0 * std::cos(1.0), 2));
   EXPECT_NEAR(x_c, -114.516, 1e-3);
   const double t_pick = (x_c + 700.0) / 100.0;
   const double t_total = table1a_k() + (200.0 - x_c) / 450.0;
@@ -228,8 +229,10 @@ TEST(LevelMove, AgreesWithSampledInverseKinematics) {
     arm.q1_hint = q1;
     in.arm = arm;
     in.area.base = arm.base;
-    in.area.r_min = U(0.0, 1.0) < 0.5 ? 0.0 : std::min(U(50.0, 200.0), std::hypot(in.effector.x - arm.base.x,
-                                                                                  in.effector.y - arm.base.y));
+    in.area.r_min =
+        U(0.0, 1.0) < 0.5
+            ? 0.0
+            : std::min(U(50.0, 200.0), std::hypot(in.effector.x - arm.base.x, in.effector.y - arm.base.y));
     in.area.r_max = a1 + a2;
     ASSERT_TRUE(in.validate().ok()) << in.validate().message;
     const double rho = U(0.0, a1 + a2 + 50.0), phi = U(-std::numbers::pi, std::numbers::pi);
@@ -245,11 +248,12 @@ TEST(LevelMove, AgreesWithSampledInverseKinematics) {
       ++by_cause[static_cast<std::size_t>(v.cause)];
       const bool same = v.cause_sure ? got == v.cause : got != LevelMoveBlock::None;
       if (!same && ++mismatches <= 5)
-        ADD_FAILURE() << "rule: " << to_string(got) << ", sampled: " << to_string(v.cause) << " E=(" << in.effector.x
-                      << "," << in.effector.y << ") F=(" << f.x << "," << f.y << ") base=(" << arm.base.x << ","
-                      << arm.base.y << ") yaw=" << arm.yaw << " a=(" << a1 << "," << a2 << ") q1=[" << arm.q1.min
-                      << "," << arm.q1.max << "] q2=[" << arm.q2.min << "," << arm.q2.max << "] elbow "
-                      << (positive ? "+" : "-") << " hint " << arm.q1_hint << " r_min " << in.area.r_min;
+        ADD_FAILURE() << "rule: " << to_string(got) << ", sampled: " << to_string(v.cause) << " E=("
+                      << in.effector.x << "," << in.effector.y << ") F=(" << f.x << "," << f.y << ") base=("
+                      << arm.base.x << "," << arm.base.y << ") yaw=" << arm.yaw << " a=(" << a1 << "," << a2
+                      << ") q1=[" << arm.q1.min << "," << arm.q1.max << "] q2=[" << arm.q2.min << ","
+                      << arm.q2.max << "] elbow " << (positive ? "+" : "-") << " hint " << arm.q1_hint
+                      << " r_min " << in.area.r_min;
     }
   }
   EXPECT_EQ(mismatches, 0u);
@@ -295,7 +299,8 @@ TEST(LevelMove, MirroredArmDescribesTheSameMoves) {
     for (int k = 0; k < 10; ++k) {
       const double rho = U(0.0, area.r_max), phi = U(-std::numbers::pi, std::numbers::pi);
       const Point2 f{area.base.x + rho * std::cos(phi), area.base.y + rho * std::sin(phi)};
-      EXPECT_EQ(check_level_move(area, cell, {p.x, p.y}, f), check_level_move(area_m, mirrored, {-p.x, p.y}, {-f.x, f.y}));
+      EXPECT_EQ(check_level_move(area, cell, {p.x, p.y}, f),
+                check_level_move(area_m, mirrored, {-p.x, p.y}, {-f.x, f.y}));
     }
   }
 }
@@ -314,9 +319,18 @@ TEST(LevelMove, ValidationNamesTheField) {
       {[](PredictionInput& i) { i.arm->q1.max = -2.0; }, "arm.q1.max", "greater than q1.min"},
       {[](PredictionInput& i) { i.arm->q2.min = std::nan(""); }, "arm.q2.min", "got NaN"},
       {[](PredictionInput& i) { i.arm->q1_hint = 20.0; }, "arm.q1_hint", "got 20"},
-      {[](PredictionInput& i) { i.effector = {0.0, 100.0}; }, "effector", "inside the inner workspace circle"},
-      {[](PredictionInput& i) { i.effector = {0.0, 700.0}; }, "effector", "out of the arm's reach"},
-      {[](PredictionInput& i) { i.effector = {-400.0, 100.0}; }, "effector", "needs q1 ="},
+      {[](PredictionInput& i) {
+         i.effector = {0.0, 100.0};
+       },
+       "effector", "inside the inner workspace circle"},
+      {[](PredictionInput& i) {
+         i.effector = {0.0, 700.0};
+       },
+       "effector", "out of the arm's reach"},
+      {[](PredictionInput& i) {
+         i.effector = {-400.0, 100.0};
+       },
+       "effector", "needs q1 ="},
   };
   for (const Case& c : cases) {
     PredictionInput bad = in;

@@ -30,18 +30,19 @@ std::size_t count() { return pickline::testing::property_cases(12000); }
 
 std::string describe(const PredictionInput& in) {
   char buf[1024];
-  int n = std::snprintf(buf, sizeof buf,
-                        "E=(%.17g,%.17g) D=(%.17g,%.17g) vc=%.17g F=%.17g a=%.17g J=%.17g up=%.17g down=%.17g "
-                        "r=%.17g area base=(%g,%g) r=[%.17g,%.17g] x=[%.17g,%.17g]",
-                        in.effector.x, in.effector.y, in.workpiece.x, in.workpiece.y, in.conveyor_velocity,
-                        in.limits.level.max_velocity, in.limits.level.max_acceleration, in.limits.level.max_jerk,
-                        in.up_height, in.down_height, in.blend_radius, in.area.base.x, in.area.base.y,
-                        in.area.r_min, in.area.r_max, in.area.x_min, in.area.x_max);
+  int n =
+      std::snprintf(buf, sizeof buf,
+                    "E=(%.17g,%.17g) D=(%.17g,%.17g) vc=%.17g F=%.17g a=%.17g J=%.17g up=%.17g down=%.17g "
+                    "r=%.17g area base=(%g,%g) r=[%.17g,%.17g] x=[%.17g,%.17g]",
+                    in.effector.x, in.effector.y, in.workpiece.x, in.workpiece.y, in.conveyor_velocity,
+                    in.limits.level.max_velocity, in.limits.level.max_acceleration, in.limits.level.max_jerk,
+                    in.up_height, in.down_height, in.blend_radius, in.area.base.x, in.area.base.y,
+                    in.area.r_min, in.area.r_max, in.area.x_min, in.area.x_max);
   if (in.arm && n > 0 && static_cast<std::size_t>(n) < sizeof buf) {
     const LevelMoveArm& a = *in.arm;
     std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n),
-                  " arm yaw=%.17g a=(%.17g,%.17g) q1=[%.17g,%.17g] q2=[%.17g,%.17g] elbow=%s hint=%.17g", a.yaw,
-                  a.link_lengths[0], a.link_lengths[1], a.q1.min, a.q1.max, a.q2.min, a.q2.max,
+                  " arm yaw=%.17g a=(%.17g,%.17g) q1=[%.17g,%.17g] q2=[%.17g,%.17g] elbow=%s hint=%.17g",
+                  a.yaw, a.link_lengths[0], a.link_lengths[1], a.q1.min, a.q1.max, a.q2.min, a.q2.max,
                   a.elbow == kinematics::Elbow::Positive ? "+" : "-", a.q1_hint);
   }
   return buf;
@@ -54,10 +55,14 @@ bool is_blocked_status(PredictionStatus s) {
 
 PredictionStatus status_of(LevelMoveBlock b) {
   switch (b) {
-    case LevelMoveBlock::InnerCircle: return PredictionStatus::LevelMoveEntersInnerCircle;
-    case LevelMoveBlock::JointQ2: return PredictionStatus::LevelMoveBreaksQ2Limit;
-    case LevelMoveBlock::JointQ1: return PredictionStatus::LevelMoveBreaksQ1Limit;
-    case LevelMoveBlock::None: break;
+    case LevelMoveBlock::InnerCircle:
+      return PredictionStatus::LevelMoveEntersInnerCircle;
+    case LevelMoveBlock::JointQ2:
+      return PredictionStatus::LevelMoveBreaksQ2Limit;
+    case LevelMoveBlock::JointQ1:
+      return PredictionStatus::LevelMoveBreaksQ1Limit;
+    case LevelMoveBlock::None:
+      break;
   }
   return PredictionStatus::TooLate;
 }
@@ -91,13 +96,16 @@ AgreementStats expect_agreement(const std::vector<PredictionInput>& cases) {
     const double t0 = testing::earliest_in_time(in);
     if (t0 >= 0.0) {
       ++st.in_time;
-      const testing::IndependentVerdict v = testing::independent_level_move(in, testing::workpiece_at(in, t0));
+      const testing::IndependentVerdict v =
+          testing::independent_level_move(in, testing::workpiece_at(in, t0));
       if (v.clearly_blocked) {
         ++st.bites;
         ++st.bites_by_cause[static_cast<std::size_t>(v.cause)];
         // Then the prediction is later than t0, or it says why there is none: the rule blocking t0.
-        if (got.reachable) ok = ok && got.pick_time > t0;
-        else ok = ok && (v.cause_sure ? got.status == status_of(v.cause) : is_blocked_status(got.status));
+        if (got.reachable)
+          ok = ok && got.pick_time > t0;
+        else
+          ok = ok && (v.cause_sure ? got.status == status_of(v.cause) : is_blocked_status(got.status));
       } else if (v.clearly_clear) {
         // Not blocked: the rule must not have changed the pick (t0 itself is feasible).
         ok = ok && got.reachable && std::abs(got.pick_time - t0) <= 1e-6;
@@ -124,16 +132,18 @@ TEST(PredictionProperty, ProposedEqualsExhaustive) {
   // The level-move rule must bite in a good share of the cases that have a pick in time: the
   // earliest such pick is blocked (independent check). Measured with the default seed: 36 % of
   // them (inner circle 25 %, q2 5 %, q1 7 %); asserted: >= 20 %, and each rule in >= 1 %.
-  const double share = static_cast<double>(st.bites) / static_cast<double>(std::max<std::size_t>(st.in_time, 1));
+  const double share =
+      static_cast<double>(st.bites) / static_cast<double>(std::max<std::size_t>(st.in_time, 1));
   EXPECT_GE(share, 0.20) << st.bites << " of " << st.in_time;
   for (LevelMoveBlock b : {LevelMoveBlock::InnerCircle, LevelMoveBlock::JointQ2, LevelMoveBlock::JointQ1})
     EXPECT_GE(st.bites_by_cause[static_cast<std::size_t>(b)], st.in_time / 100) << to_string(b);
   EXPECT_GT(st.blocked_status, 0u);
-  std::printf("[ info ] %zu cases (%zu with the arm), %zu reachable, %zu picks after G in part I/II; rule bites in "
-              "%zu of %zu cases with a pick in time (%.1f %%: inner circle %zu, q2 %zu, q1 %zu); %zu unreachable "
-              "because of it\n",
-              cases.size(), st.with_arm, st.reachable, st.lower_near_e, st.bites, st.in_time, 100.0 * share,
-              st.bites_by_cause[1], st.bites_by_cause[2], st.bites_by_cause[3], st.blocked_status);
+  std::printf(
+      "[ info ] %zu cases (%zu with the arm), %zu reachable, %zu picks after G in part I/II; rule bites in "
+      "%zu of %zu cases with a pick in time (%.1f %%: inner circle %zu, q2 %zu, q1 %zu); %zu unreachable "
+      "because of it\n",
+      cases.size(), st.with_arm, st.reachable, st.lower_near_e, st.bites, st.in_time, 100.0 * share,
+      st.bites_by_cause[1], st.bites_by_cause[2], st.bites_by_cause[3], st.blocked_status);
 }
 
 TEST(PredictionProperty, ProposedEqualsExhaustiveWithCornerArcs) {
@@ -153,7 +163,8 @@ TEST(PredictionProperty, PickIsFeasibleAndEarliest) {
       continue;
     }
     if (!r.reachable) {
-      if (r.status == PredictionStatus::NoIntersection || r.status == PredictionStatus::AlreadyPassed) continue;
+      if (r.status == PredictionStatus::NoIntersection || r.status == PredictionStatus::AlreadyPassed)
+        continue;
       // Unreachable: no clearly feasible pick anywhere in the area.
       ++unreachable_checked;
       const double t = testing::first_clearly_feasible(in, 0.0, testing::window_exit_time(in));
@@ -177,8 +188,8 @@ TEST(PredictionProperty, PickIsFeasibleAndEarliest) {
   EXPECT_GT(reachable, cases.size() / 5);
   EXPECT_GT(waits_after_block, 0u);
   EXPECT_GT(unreachable_checked, 0u);
-  std::printf("[ info ] %zu reachable (%zu wait where the level move clears), %zu unreachable checked\n", reachable,
-              waits_after_block, unreachable_checked);
+  std::printf("[ info ] %zu reachable (%zu wait where the level move clears), %zu unreachable checked\n",
+              reachable, waits_after_block, unreachable_checked);
 }
 
 TEST(PredictionProperty, DoorPathPutsEffectorAboveWorkpieceAtPick) {
@@ -218,9 +229,12 @@ TEST(PredictionProperty, NiIsNeverEarlierThanTheOptimumAndRarelyFails) {
       ++ref_reachable;
       ni_iter += ni.iterations;
       pro_iter += pro.iterations;
-      if (!ni.reachable) ++missed;
-      else if (ni.pick_time > ref.pick_time + 1e-6) ++later;
-      else ++same;
+      if (!ni.reachable)
+        ++missed;
+      else if (ni.pick_time > ref.pick_time + 1e-6)
+        ++later;
+      else
+        ++same;
       if (ni.status == PredictionStatus::NoConvergence) ++no_conv;
     }
     if (ni.reachable) {
@@ -237,10 +251,11 @@ TEST(PredictionProperty, NiIsNeverEarlierThanTheOptimumAndRarelyFails) {
   EXPECT_GE(static_cast<double>(no_conv) / n, 0.005) << no_conv << " of " << ref_reachable;
   EXPECT_LE(static_cast<double>(no_conv) / n, 0.035) << no_conv << " of " << ref_reachable;
   EXPECT_GE(static_cast<double>(same) / n, 0.95) << same << " of " << ref_reachable;
-  std::printf("[ info ] ni vs exhaustive on %zu reachable cases: %zu same, %zu later, %zu missed (%zu no "
-              "convergence, %.2f %%); mean evaluations ni %.2f, proposed %.2f\n",
-              ref_reachable, same, later, missed, no_conv, 100.0 * static_cast<double>(no_conv) / n,
-              static_cast<double>(ni_iter) / n, static_cast<double>(pro_iter) / n);
+  std::printf(
+      "[ info ] ni vs exhaustive on %zu reachable cases: %zu same, %zu later, %zu missed (%zu no "
+      "convergence, %.2f %%); mean evaluations ni %.2f, proposed %.2f\n",
+      ref_reachable, same, later, missed, no_conv, 100.0 * static_cast<double>(no_conv) / n,
+      static_cast<double>(ni_iter) / n, static_cast<double>(pro_iter) / n);
 }
 
 }  // namespace

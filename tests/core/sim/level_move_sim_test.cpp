@@ -30,8 +30,8 @@ pc::Cell far_side_cell(pc::BeltDirection direction) {
   const double m = direction == pc::BeltDirection::PositiveX ? 1.0 : -1.0;
   c.robot.base.yaw = m > 0.0 ? 0.0 : std::numbers::pi;
   c.output.center_y = -250.0;
-  c.output.place_points = {{m * 200.0, -250.0, 0.0}, {m * 250.0, -250.0, 0.0}, {m * 300.0, -250.0, 0.0},
-                           {m * 250.0, -200.0, 0.0}};
+  c.output.place_points = {
+      {m * 200.0, -250.0, 0.0}, {m * 250.0, -250.0, 0.0}, {m * 300.0, -250.0, 0.0}, {m * 250.0, -200.0, 0.0}};
   if (m < 0.0) {
     c.conveyor.direction = direction;
     c.conveyor.entry_x = 1200.0;
@@ -56,8 +56,8 @@ double worst_joint_excess(const pk::ScaraParameters& robot, pk::Elbow elbow, pk:
   double worst = 0.0;
   for (int i = 1; i <= 400; ++i) {
     const double t = i / 400.0;
-    const pk::IkResult ik = pk::inverse_with_elbow(robot, pk::Pose{ax + t * (bx - ax), ay + t * (by - ay), 0.0, 0.0},
-                                                   elbow, q);
+    const pk::IkResult ik =
+        pk::inverse_with_elbow(robot, pk::Pose{ax + t * (bx - ax), ay + t * (by - ay), 0.0, 0.0}, elbow, q);
     if (ik.status == pk::IkStatus::OutOfReach || ik.status == pk::IkStatus::InvalidInput) return 1e9;
     for (int j = 0; j < 2; ++j) {
       q[j] += std::remainder(ik.q[j] - q[j], 2.0 * std::numbers::pi);
@@ -90,7 +90,8 @@ void expect_moves_obey_the_rule(const pc::Cell& cell) {
   for (int j = 0; j < pk::kJointCount; ++j)
     mid[j] = 0.5 * (cell.robot.joint_limits[static_cast<std::size_t>(j)].min +
                     cell.robot.joint_limits[static_cast<std::size_t>(j)].max);
-  const pk::IkResult start = pk::inverse(cell.robot, pk::Pose{p0.x, p0.y, p0.z, 0.0}, cell.strategy.elbow_rule, mid);
+  const pk::IkResult start =
+      pk::inverse(cell.robot, pk::Pose{p0.x, p0.y, p0.z, 0.0}, cell.strategy.elbow_rule, mid);
   ASSERT_EQ(start.status, pk::IkStatus::Ok);
   pk::JointVector q = start.q;
   std::vector<const ps::WorkpieceEvent*> picks;
@@ -101,7 +102,8 @@ void expect_moves_obey_the_rule(const pc::Cell& cell) {
   std::size_t crossing_avoided = 0;
   for (const ps::WorkpieceEvent* e : picks) {
     const auto& to = cell.output.place_points[static_cast<std::size_t>(e->place_index)];
-    EXPECT_GE(segment_distance(cell.robot.base.x, cell.robot.base.y, x, y, e->pick_x, e->pick_y), ws.r_min - 1e-6)
+    EXPECT_GE(segment_distance(cell.robot.base.x, cell.robot.base.y, x, y, e->pick_x, e->pick_y),
+              ws.r_min - 1e-6)
         << "pick move of workpiece " << e->id;
     EXPECT_LE(worst_joint_excess(cell.robot, start.elbow, q, x, y, e->pick_x, e->pick_y), 1e-6)
         << "pick move of workpiece " << e->id;
@@ -112,8 +114,10 @@ void expect_moves_obey_the_rule(const pc::Cell& cell) {
         << "place move of workpiece " << e->id;
     // The straight line from the workpiece's position at the decision would often have crossed.
     const double dir = cell.conveyor.direction == pc::BeltDirection::PositiveX ? 1.0 : -1.0;
-    const double x_decision = cell.conveyor.entry_x + dir * cell.conveyor.speed * (e->decision_time - e->arrival_time);
-    if (segment_distance(cell.robot.base.x, cell.robot.base.y, x, y, x_decision, e->y) < ws.r_min) ++crossing_avoided;
+    const double x_decision =
+        cell.conveyor.entry_x + dir * cell.conveyor.speed * (e->decision_time - e->arrival_time);
+    if (segment_distance(cell.robot.base.x, cell.robot.base.y, x, y, x_decision, e->y) < ws.r_min)
+      ++crossing_avoided;
     x = to.x;
     y = to.y;
   }

@@ -22,17 +22,17 @@ namespace pickline::motion {
 
 //! The rest-to-rest law for one set of limits (limits must be valid: each > 0, finite).
 struct RestToRestLaw {
-  double a{0.0};        //!< a_max [mm/s^2]
-  double j{0.0};        //!< J_max [mm/s^3]
-  double f{0.0};        //!< F [mm/s]
-  double c{0.0};        //!< a_max^2 / J_max: peak velocity at which a constant-acceleration phase starts [mm/s]
-  double v1{0.0};       //!< min(c, F): peak velocity at the end of part I [mm/s]
+  double a{0.0};   //!< a_max [mm/s^2]
+  double j{0.0};   //!< J_max [mm/s^3]
+  double f{0.0};   //!< F [mm/s]
+  double c{0.0};   //!< a_max^2 / J_max: peak velocity at which a constant-acceleration phase starts [mm/s]
+  double v1{0.0};  //!< min(c, F): peak velocity at the end of part I [mm/s]
   bool has_part2{false};  //!< F > c: part II exists
-  double r2{0.0};       //!< R2: longest distance of part I [mm]
-  double r3{0.0};       //!< R3: longest distance without cruise (= R2 without part II) [mm]
-  double t_r2{0.0};     //!< duration at L = R2 [s]
-  double t_r3{0.0};     //!< duration at L = R3 [s]
-  double t_acc3{0.0};   //!< t_acc = t_dec of part III [s]
+  double r2{0.0};         //!< R2: longest distance of part I [mm]
+  double r3{0.0};         //!< R3: longest distance without cruise (= R2 without part II) [mm]
+  double t_r2{0.0};       //!< duration at L = R2 [s]
+  double t_r3{0.0};       //!< duration at L = R3 [s]
+  double t_acc3{0.0};     //!< t_acc = t_dec of part III [s]
 
   RestToRestLaw() = default;
   //! Precomputes the constants for `limits` (valid limits).

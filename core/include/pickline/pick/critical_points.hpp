@@ -81,9 +81,10 @@ struct PickStretch {
   std::size_t area_stretch{0};                  //!< index into CriticalPoints::stretches
 };
 
-//! Largest number of pick stretches. The level-move rule adds at most 16 candidate points on a
-//! path (for each of up to 5 circles: 2 path crossings and 2 tangents from E), which cut the at
-//! most 2 area stretches into at most 10 feasible pieces.
+//! Largest number of pick stretches. The level-move rule adds at most 20 candidate points on a
+//! path (for each of up to 5 circles: 2 path crossings, 2 tangents from E, and the tangent at E
+//! when E lies on the circle), which cut the at most 2 area stretches into at most 11 feasible
+//! pieces.
 inline constexpr std::size_t kMaxPickStretches = 12;
 //! Largest number of critical points (2 ends per pick stretch, 2 x 2 circle crossings, G).
 inline constexpr std::size_t kMaxCriticalPoints = 2 * kMaxPickStretches + 5;

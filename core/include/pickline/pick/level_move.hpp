@@ -44,9 +44,9 @@ struct LevelMoveArm {
   //! Rotation of the base frame (q1 = 0 direction) about the vertical [rad], in [-2 pi, 2 pi]
   //! (the wider range admits mirrored frames: yaw' = pi - yaw).
   double yaw{1.5707963267948966};
-  std::array<double, 2> link_lengths{325.0, 275.0};  //!< a1, a2 [mm], each in (0, 1e5]
-  kinematics::JointRange q1{-2.2, 2.2};  //!< q1 range [rad], |bounds| <= 4 pi, max > min
-  kinematics::JointRange q2{-2.6, 2.6};  //!< q2 range [rad], |bounds| <= 4 pi, max > min
+  std::array<double, 2> link_lengths{325.0, 275.0};      //!< a1, a2 [mm], each in (0, 1e5]
+  kinematics::JointRange q1{-2.2, 2.2};                  //!< q1 range [rad], |bounds| <= 4 pi, max > min
+  kinematics::JointRange q2{-2.6, 2.6};                  //!< q2 range [rad], |bounds| <= 4 pi, max > min
   kinematics::Elbow elbow{kinematics::Elbow::Positive};  //!< the elbow in use (sign of q2), held
   //! The present q1 [rad], |.| <= 4 pi: at E the turn of q1 within its limits closest to it is
   //! taken (matters only when the q1 range is wider than 2 pi).
@@ -63,7 +63,8 @@ struct LevelMoveArm {
 //! `mirror_x` the arm is expressed in the mirrored frame x' = -x (a -x belt seen as a +x belt):
 //! base.x' = -base.x, yaw' = pi - yaw, q1' = -q1, q2' = -q2, the elbow flips.
 [[nodiscard]] LevelMoveArm arm_from_robot(const kinematics::ScaraParameters& robot,
-                                          const kinematics::JointVector& present, bool mirror_x = false) noexcept;
+                                          const kinematics::JointVector& present,
+                                          bool mirror_x = false) noexcept;
 
 //! What makes a level move infeasible (in this order of precedence).
 enum class LevelMoveBlock {
@@ -80,8 +81,9 @@ enum class LevelMoveBlock {
 //! Whether the start of a level move is admissible: outside the inner circle (within the slack)
 //! and, with an arm, reachable with its elbow within the q1 / q2 limits. The message names
 //! `field` and says why.
-[[nodiscard]] Validation validate_level_move_start(const PickArea& area, const std::optional<LevelMoveArm>& arm,
-                                                   Point2 from, const char* field = "effector");
+[[nodiscard]] Validation validate_level_move_start(const PickArea& area,
+                                                   const std::optional<LevelMoveArm>& arm, Point2 from,
+                                                   const char* field = "effector");
 
 //! Checks the level move from -> to against the rule above (area must be valid, arm valid, `from`
 //! admissible: see validate_level_move_start).
