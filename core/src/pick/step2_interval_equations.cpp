@@ -58,6 +58,16 @@ struct Solver {
     return memo_g;
   }
 
+  // No pick in time anywhere on the interval: the workpiece leaves it before the robot could be
+  // at its point nearest E (G is never inside an interval, so that is one of its ends). T_up +
+  // T_down is smallest with the full corner radius and T_level grows with the distance, so
+  // T_total(h) >= t_ud_full + T_level(h_min) bounds g = t - T_total from above by its value at the
+  // interval's end. One law evaluation instead of the solve.
+  [[nodiscard]] bool hopeless(const PickInterval& iv) const noexcept {
+    const double h_min = std::min(iv.distance_begin, iv.distance_end);
+    return m.time_at(iv.x_end) < m.t_ud_full + m.level.duration(m.s_of_h(h_min));
+  }
+
   // Distance from E beyond which g is monotone in the lower part of an interval of part p.
   [[nodiscard]] double monotone_distance(Part p) const noexcept {
     const double vc = m.vc;
@@ -299,7 +309,7 @@ std::optional<Found> solve_intervals(Solver& s, const CriticalPoints& cp, const 
     bool known = false;
     for (std::size_t i = 0; i < skip_count && !known; ++i)
       known = iv.x_begin >= skip[i].x_begin && iv.x_end <= skip[i].x_end;
-    if (known) continue;
+    if (known || s.hopeless(iv)) continue;
     const bool stretch_start =
         k == 0 || cp.intervals[k - 1].stretch != iv.stretch || cp.intervals[k - 1].x_end < iv.x_begin;
     if (stretch_start && s.g(iv.x_begin) >= 0.0) return Found{iv.x_begin, true};  // robot waits
