@@ -118,6 +118,26 @@ class MainWindowTest : public QObject {
     QVERIFY(w->model()->parameters().level.distance < 10000.0);
   }
 
+  void aLargeReplanKeepsTheLastPlotUntilItArrives() {
+    // ~20 s at 0.1 ms is beyond the inline budget: planned on the planning thread.
+    auto w = makeWindow();
+    auto* panel = w->parametersPanel();
+    panel->spinBox(ParameterField::SamplePeriod)->setValue(0.0001);
+    panel->spinBox(ParameterField::MaxVelocity)->setValue(150.0);
+    QVERIFY(!w->model()->isPlanning());
+    const auto before = w->profilePlot()->seriesPoints(Q::Velocity);
+    const auto samplesBefore = w->profilePlot()->samplePoints(Q::Velocity).size();
+    panel->spinBox(ParameterField::Distance)->setValue(3000.0);
+    QVERIFY(w->model()->isPlanning());
+    // Until the result arrives, the panel has the new value and the plots the last plan.
+    QCOMPARE(w->model()->parameters().level.distance, 3000.0);
+    QCOMPARE(w->profilePlot()->seriesPoints(Q::Velocity), before);
+    QCOMPARE(w->profilePlot()->samplePoints(Q::Velocity).size(), samplesBefore);
+    QVERIFY(w->model()->waitForPlan(120000));
+    verifyVelocitySeries(*w, w->model()->parameters().level);
+    QVERIFY(w->profilePlot()->samplePoints(Q::Velocity).size() > 200000);
+  }
+
   void draggingDMovesThePredictedPickPoint() {
     auto w = makeWindow();
     w->show();
@@ -143,7 +163,7 @@ class MainWindowTest : public QObject {
     QVERIFY(pick1.reachable);
     QVERIFY(pick1.pick_point.x != pick0.pick_point.x || pick1.pick_time != pick0.pick_time);
     // It is the core's answer for the new D, and the view shows it.
-    const auto expected = pickline::pick::predict(w->model()->scene().input, w->model()->method());
+    const auto expected = pickline::pick::predict(w->model()->plan().input, w->model()->method());
     QCOMPARE(pick1.pick_point.x, expected.pick_point.x);
     QCOMPARE(pick1.t_total, expected.t_total);
     QVERIFY(view->selectedPrediction());
@@ -263,7 +283,7 @@ class MainWindowTest : public QObject {
     QVERIFY(f.open(QIODevice::ReadOnly | QIODevice::Text));
     const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
     QCOMPARE(lines.first(), QString("t_s,j_mm_s3,a_mm_s2,v_mm_s,s_mm"));
-    QCOMPARE(lines.size() - 1, static_cast<qsizetype>(w->model()->scurvePlot().samples.size()));
+    QCOMPARE(lines.size() - 1, static_cast<qsizetype>(w->model()->plan().levelSamples->size()));
     const QStringList last = lines.last().split(',');
     QVERIFY(std::abs(last[4].toDouble() - w->model()->parameters().level.distance) < 1e-6);
   }
