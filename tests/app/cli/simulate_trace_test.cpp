@@ -1,6 +1,7 @@
 // `pickline-cli simulate` on the steppable simulation (issue 8, section 2), on the real binary:
 // the JSON and the event log equal those of the batch simulation before the change (golden files
-// written by main at 9626837, tests/data/sim_golden), and the robot trace of --trace is physical:
+// first written by main at 9626837, rewritten by levelmove, tests/data/sim_golden), and the robot
+// trace of --trace is physical:
 // TCP = forward kinematics of its joints, the tool on the workpiece at the pick instant (computed
 // here from the arrival time, the belt speed and direction), phases in the documented order,
 // joint velocities within the limits. Bad --trace options are refused up front.
