@@ -9,6 +9,25 @@ namespace pickline::motion {
 
 namespace {
 bool in_range(double v, double lo, double hi) noexcept { return v >= lo && v <= hi; }  // false for NaN
+
+
+// The fields of an S-curve input: member name, the symbol and name a user knows, unit.
+constexpr FieldName kMaxVelocity{"max_velocity", "F (max velocity)", "mm/s"};
+constexpr FieldName kMaxAcceleration{"max_acceleration", "a_max (max acceleration)", "mm/s^2"};
+constexpr FieldName kMaxJerk{"max_jerk", "J_max (max jerk)", "mm/s^3"};
+constexpr FieldName kDistance{"distance", "L (distance)", "mm"};
+constexpr FieldName kStartVelocity{"start_velocity", "v_s (start velocity)", "mm/s"};
+constexpr FieldName kEndVelocity{"end_velocity", "v_e (end velocity)", "mm/s"};
+constexpr FieldName kSamplePeriod{"sample_period", "T_s (sample period)", "s"};
+
+// v_s, v_e in [0, F]: the range is given with its meaning.
+Validation check_velocity(const FieldName& name, double value, double f) {
+  const Range r{0.0, f, false, false};
+  if (r.contains(value)) return Validation::valid();
+  return Validation::invalid(name, format_value(value), fmt::format("a finite number in {} mm/s (0 to F)", r.text()),
+                             r.text());
+}
+
 }  // namespace
 
 Validation MotionLimits::validate() const {
@@ -16,14 +35,10 @@ Validation MotionLimits::validate() const {
   if (in_range(max_velocity, kMinLimit, kMaxVelocityLimit) &&
       in_range(max_acceleration, kMinLimit, kMaxAccelerationLimit) && in_range(max_jerk, kMinLimit, kMaxJerkLimit))
     return Validation::valid();
-  if (auto v = check_range("max_velocity (F)", max_velocity, kMinLimit, kMaxVelocityLimit, "mm/s"); !v.ok())
+  if (auto v = check_range(kMaxVelocity, max_velocity, {kMinLimit, kMaxVelocityLimit}); !v.ok()) return v;
+  if (auto v = check_range(kMaxAcceleration, max_acceleration, {kMinLimit, kMaxAccelerationLimit}); !v.ok())
     return v;
-  if (auto v = check_range("max_acceleration (a_max)", max_acceleration, kMinLimit, kMaxAccelerationLimit,
-                           "mm/s^2");
-      !v.ok())
-    return v;
-  if (auto v = check_range("max_jerk (J_max)", max_jerk, kMinLimit, kMaxJerkLimit, "mm/s^3"); !v.ok())
-    return v;
+  if (auto v = check_range(kMaxJerk, max_jerk, {kMinLimit, kMaxJerkLimit}); !v.ok()) return v;
   return Validation::valid();
 }
 
@@ -32,27 +47,22 @@ Validation ScurveInput::validate() const {
   if (in_range(distance, 0.0, kMaxDistance) && in_range(start_velocity, 0.0, limits.max_velocity) &&
       in_range(end_velocity, 0.0, limits.max_velocity))
     return Validation::valid();
-  if (auto v = check_range("distance (L)", distance, 0.0, kMaxDistance, "mm"); !v.ok()) return v;
-  if (auto v = check_range("start_velocity (v_s)", start_velocity, 0.0, limits.max_velocity, "mm/s (0 to F)");
-      !v.ok())
-    return v;
-  if (auto v = check_range("end_velocity (v_e)", end_velocity, 0.0, limits.max_velocity, "mm/s (0 to F)");
-      !v.ok())
-    return v;
+  if (auto v = check_range(kDistance, distance, {0.0, kMaxDistance}); !v.ok()) return v;
+  if (auto v = check_velocity(kStartVelocity, start_velocity, limits.max_velocity); !v.ok()) return v;
+  if (auto v = check_velocity(kEndVelocity, end_velocity, limits.max_velocity); !v.ok()) return v;
   return Validation::valid();
 }
 
 Validation validate_sampling(double duration, double period) {
-  if (!(std::isfinite(period) && period > 0.0))
-    return check_range_open_low("sample_period (T_s)", period, 0.0, 1.0e3, "s");
+  if (!(std::isfinite(period) && period > 0.0)) return check_range(kSamplePeriod, period, {0.0, 1.0e3, true, false});
   if (!(std::isfinite(duration) && duration >= 0.0))
-    return Validation::invalid("duration", fmt::format("duration must be finite and >= 0 s, got {}", duration));
+    return Validation::invalid(FieldName{"duration", "profile duration", "s"}, format_value(duration),
+                               "a finite number >= 0 s");
   const double count = std::floor(duration / period) + 2.0;
   if (count > static_cast<double>(kMaxSamples))
-    return Validation::invalid(
-        "sample_period (T_s)",
-        fmt::format("sample_period (T_s) must be at least {:g} s for a {:g} s profile (at most {} samples), got {:g}",
-                    duration / static_cast<double>(kMaxSamples - 2), duration, kMaxSamples, period));
+    return Validation::invalid(kSamplePeriod, format_value(period),
+                               fmt::format("at least {:g} s for a {:g} s profile (at most {} samples)",
+                                           duration / static_cast<double>(kMaxSamples - 2), duration, kMaxSamples));
   return Validation::valid();
 }
 

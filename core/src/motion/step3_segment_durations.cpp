@@ -64,8 +64,8 @@ PlanResult plan_scurve(const ScurveInput& input) {
   if (length < seg.shortest_distance - slack) {
     result.status = PlanStatus::InfeasibleMonotone;
     result.error = Validation::invalid(
-        "distance (L)",
-        fmt::format("distance (L) = {:g} mm is shorter than the shortest monotone change from v_s = {:g} to "
+        "distance",
+        fmt::format("distance: L = {:g} mm is shorter than the shortest monotone change from v_s = {:g} to "
                     "v_e = {:g} mm/s, which needs {:.9g} mm ({:.9g} s); no monotone profile exists",
                     length, vs, ve, seg.shortest_distance, seg.shortest_time));
     return result;

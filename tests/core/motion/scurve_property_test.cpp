@@ -166,7 +166,7 @@ TEST(ScurveProperty, ShorterThanMinimumIsInfeasibleAndNamesTheDistance) {
     const auto r = plan_scurve(in);
     ASSERT_EQ(r.status, PlanStatus::InfeasibleMonotone);
     ASSERT_NEAR(r.shortest_distance, seg.shortest_distance, 1e-12);
-    ASSERT_EQ(r.error.field, "distance (L)");
+    ASSERT_EQ(r.error.field, "distance");
   }
 }
 

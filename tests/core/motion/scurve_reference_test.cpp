@@ -204,19 +204,19 @@ TEST(ScurveValidation, EveryBadFieldIsNamedWithItsRange) {
     return in;
   };
   const Bad bad[] = {
-      {with([](ScurveInput& i) { i.distance = -1; }), "distance (L)"},
-      {with([&](ScurveInput& i) { i.distance = nan; }), "distance (L)"},
-      {with([&](ScurveInput& i) { i.distance = inf; }), "distance (L)"},
-      {with([](ScurveInput& i) { i.start_velocity = -0.1; }), "start_velocity (v_s)"},
-      {with([](ScurveInput& i) { i.start_velocity = 451; }), "start_velocity (v_s)"},
-      {with([](ScurveInput& i) { i.end_velocity = 451; }), "end_velocity (v_e)"},
-      {with([&](ScurveInput& i) { i.end_velocity = nan; }), "end_velocity (v_e)"},
-      {with([](ScurveInput& i) { i.limits.max_velocity = 0; }), "max_velocity (F)"},
-      {with([&](ScurveInput& i) { i.limits.max_velocity = -inf; }), "max_velocity (F)"},
-      {with([](ScurveInput& i) { i.limits.max_acceleration = 0; }), "max_acceleration (a_max)"},
-      {with([&](ScurveInput& i) { i.limits.max_acceleration = nan; }), "max_acceleration (a_max)"},
-      {with([](ScurveInput& i) { i.limits.max_jerk = -5; }), "max_jerk (J_max)"},
-      {with([&](ScurveInput& i) { i.limits.max_jerk = inf; }), "max_jerk (J_max)"},
+      {with([](ScurveInput& i) { i.distance = -1; }), "distance"},
+      {with([&](ScurveInput& i) { i.distance = nan; }), "distance"},
+      {with([&](ScurveInput& i) { i.distance = inf; }), "distance"},
+      {with([](ScurveInput& i) { i.start_velocity = -0.1; }), "start_velocity"},
+      {with([](ScurveInput& i) { i.start_velocity = 451; }), "start_velocity"},
+      {with([](ScurveInput& i) { i.end_velocity = 451; }), "end_velocity"},
+      {with([&](ScurveInput& i) { i.end_velocity = nan; }), "end_velocity"},
+      {with([](ScurveInput& i) { i.limits.max_velocity = 0; }), "max_velocity"},
+      {with([&](ScurveInput& i) { i.limits.max_velocity = -inf; }), "max_velocity"},
+      {with([](ScurveInput& i) { i.limits.max_acceleration = 0; }), "max_acceleration"},
+      {with([&](ScurveInput& i) { i.limits.max_acceleration = nan; }), "max_acceleration"},
+      {with([](ScurveInput& i) { i.limits.max_jerk = -5; }), "max_jerk"},
+      {with([&](ScurveInput& i) { i.limits.max_jerk = inf; }), "max_jerk"},
   };
   for (const auto& b : bad) {
     const auto r = plan_scurve(b.in);
@@ -226,7 +226,13 @@ TEST(ScurveValidation, EveryBadFieldIsNamedWithItsRange) {
     EXPECT_NE(r.error.message.find("must be a finite number in"), std::string::npos) << r.error.message;
   }
   const auto r = plan_scurve(with([](ScurveInput& i) { i.start_velocity = 451; }));
-  EXPECT_EQ(r.error.message, "start_velocity (v_s) must be a finite number in [0, 450] mm/s (0 to F), got 451");
+  EXPECT_EQ(r.error.message,
+            "start_velocity: v_s (start velocity) must be a finite number in [0, 450] mm/s (0 to F), got 451");
+  // The parts of the one error vocabulary (common/validation.hpp).
+  EXPECT_EQ(r.error.label, "v_s (start velocity)");
+  EXPECT_EQ(r.error.unit, "mm/s");
+  EXPECT_EQ(r.error.range, "[0, 450]");
+  EXPECT_EQ(r.error.value, "451");
 }
 
 }  // namespace
