@@ -92,13 +92,11 @@ bool WorkbenchModel::setParameters(const widgets::ParameterSet& p) {
     // The core allows 50 million samples (for files); four plots of that many points would stall
     // the window, so the GUI asks for a coarser T_s instead.
     v = Validation::invalid(
-        "sample_period (T_s)",
-        QStringLiteral("sample_period (T_s) must be at least %1 s to plot this %2 s profile (the plots show at most "
-                       "%3 samples), got %4")
+        FieldName{"sample_period", "T_s (sample period)", "s"}, format_value(p.samplePeriod),
+        QStringLiteral("at least %1 s to plot this %2 s profile (the plots show at most %3 samples)")
             .arg(plan.profile.duration / kMaxPlotSamples, 0, 'g', 3)
             .arg(plan.profile.duration, 0, 'g', 4)
             .arg(static_cast<qlonglong>(kMaxPlotSamples))
-            .arg(p.samplePeriod, 0, 'g', 4)
             .toStdString());
   }
   if (v.ok()) v = predictionInput(candidate, m_effector, m_workpiece).validate();

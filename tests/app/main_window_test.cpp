@@ -83,7 +83,10 @@ class MainWindowTest : public QObject {
     bad.start_velocity = 900.0;
     const auto expected = pickline::motion::plan_scurve(bad).error;
     QVERIFY(!expected.ok());
-    QCOMPARE(panel->validationMessage(), QString::fromStdString(expected.message));
+    // The panel names v_s as it labels it, with the core's range and the value given.
+    QCOMPARE(panel->validationMessage(),
+             QStringLiteral("v_s (start velocity) must be %1, got 900").arg(QString::fromStdString(expected.rule)));
+    QVERIFY(panel->validationMessage().contains(QStringLiteral("[0, 450] mm/s")));
     QCOMPARE(panel->invalidField(), static_cast<int>(ParameterField::StartVelocity));
     QCOMPARE(w->profilePlot()->seriesPoints(Q::Velocity), before);
     QCOMPARE(w->model()->parameters().level, validInput);
@@ -112,7 +115,7 @@ class MainWindowTest : public QObject {
     const auto plan = pickline::motion::plan_scurve(level);
     QVERIFY(plan.ok());
     QVERIFY(pickline::motion::validate_sampling(plan.profile.duration, 0.0001).ok());
-    QVERIFY(panel->validationMessage().contains(QStringLiteral("sample_period (T_s)")));
+    QVERIFY(panel->validationMessage().contains(QStringLiteral("T_s (sample period) must be at least")));
     QCOMPARE(panel->invalidField(), static_cast<int>(ParameterField::SamplePeriod));
     QVERIFY(w->profilePlot()->samplePoints(Q::Velocity).size() < 3000000);
     QVERIFY(w->model()->parameters().level.distance < 10000.0);

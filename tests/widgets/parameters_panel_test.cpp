@@ -1,5 +1,7 @@
 // ParametersPanel: edits are emitted with before/after, sliders drive the spin boxes, the core's
-// validation message is shown as is and marks the field it names.
+// validation is shown naming the field as the panel labels it (with the core's range, unit and the
+// value given) and marks the field it names; core field names map to rows by an exact table.
+#include "pickline/cell/cell.hpp"
 #include "pickline/motion/scurve.hpp"
 #include "pickline/widgets/ParametersPanel.h"
 
@@ -67,8 +69,23 @@ class ParametersPanelTest : public QObject {
     const auto v = in.validate();
     QVERIFY(!v.ok());
     panel.setValidation(v);
-    QCOMPARE(panel.validationMessage(), QString::fromStdString(v.message));
+    // The panel's label for F, the core's range with its unit, the value given.
+    QCOMPARE(panel.validationMessage(),
+             QStringLiteral("F (level max velocity) must be a finite number in [1e-06, 1e+07] mm/s, got 0"));
     QCOMPARE(panel.invalidField(), static_cast<int>(ParameterField::MaxVelocity));
+    // A cell error names the cell file's pointer too.
+    pickline::cell::Cell cell;
+    cell.conveyor.speed = 1e-320;
+    panel.setValidation(cell.validate());
+    QCOMPARE(panel.validationMessage(),
+             QStringLiteral("v_c (conveyor speed) must be a finite number in [0.001, 5000] mm/s, got 1e-320 "
+                            "(cell file: /conveyor/speed)"));
+    QCOMPARE(panel.invalidField(), static_cast<int>(ParameterField::ConveyorSpeed));
+    // A free-text error is shown as the core wrote it.
+    const auto freeText = pickline::Validation::invalid("/pick_window", "/pick_window: the pick area is empty");
+    panel.setValidation(freeText);
+    QCOMPARE(panel.validationMessage(), QString::fromStdString(freeText.message));
+    QCOMPARE(panel.invalidField(), -1);
     panel.setValidation(pickline::Validation::valid());
     QVERIFY(panel.validationMessage().isEmpty());
     QCOMPARE(panel.invalidField(), -1);
@@ -96,19 +113,57 @@ class ParametersPanelTest : public QObject {
     QVERIFY(yOf(label) > yOf(panel.spinBox(ParameterField::VerticalMaxJerk)));
   }
 
-  void cellAndDoorFieldNamesMapToRows() {
+  void coreFieldNamesMapToRowsByTable() {
     ParameterField f{};
-    QVERIFY(pickline::widgets::fieldFromCoreName("/heights/lift_height", &f));
-    QCOMPARE(f, ParameterField::LiftUp);
-    QVERIFY(pickline::widgets::fieldFromCoreName("/heights/lower_height", &f));
-    QCOMPARE(f, ParameterField::LiftDown);
-    QVERIFY(pickline::widgets::fieldFromCoreName("vertical.max_jerk", &f));
-    QCOMPARE(f, ParameterField::VerticalMaxJerk);
-    QVERIFY(pickline::widgets::fieldFromCoreName("conveyor_velocity", &f));
-    QCOMPARE(f, ParameterField::ConveyorSpeed);
-    QVERIFY(pickline::widgets::fieldFromCoreName("start_velocity (v_s)", &f));
-    QCOMPARE(f, ParameterField::StartVelocity);
-    QVERIFY(!pickline::widgets::fieldFromCoreName("effector.x", &f));
+    const std::pair<const char*, ParameterField> rows[] = {
+        {"/motion/max_velocity", ParameterField::MaxVelocity},
+        {"/motion/max_jerk", ParameterField::MaxJerk},
+        {"/heights/up_height", ParameterField::LiftUp},
+        {"/heights/down_height", ParameterField::LiftDown},
+        {"/heights/arc_radius", ParameterField::ArcRadius},
+        {"/heights/vertical_limits/max_jerk", ParameterField::VerticalMaxJerk},
+        {"/conveyor/speed", ParameterField::ConveyorSpeed},
+        {"/strategy/sample_period", ParameterField::SamplePeriod},
+        {"start_velocity", ParameterField::StartVelocity},
+        {"distance", ParameterField::Distance},
+        {"max_acceleration", ParameterField::MaxAcceleration},
+    };
+    for (const auto& [name, field] : rows) {
+      QVERIFY2(pickline::widgets::fieldFromCoreName(name, &f), name);
+      QCOMPARE(f, field);
+    }
+    // Exact names only: a joint's velocity limit is not F, and no substring matches.
+    for (const char* other : {"/robot/joint_max_velocity/2", "/robot/joint_max_acceleration/0", "effector.x",
+                              "/heights/lift_height", "vertical.max_jerk", "max_velocity (F)", "/conveyor/speed/x",
+                              "/output/speed", ""})
+      QVERIFY2(!pickline::widgets::fieldFromCoreName(other, &f), other);
+  }
+
+  void jointLimitErrorMarksNoPanelField() {
+    // The regression of issue 8: an error on /robot/joint_max_velocity/2 used to highlight F.
+    ParametersPanel panel;
+    pickline::cell::Cell cell;
+    cell.robot.joint_max_velocity[2] = -1.0;
+    const auto v = cell.validate();
+    QCOMPARE(QString::fromStdString(v.field), QStringLiteral("/robot/joint_max_velocity/2"));
+    panel.setValidation(v);
+    QCOMPARE(panel.invalidField(), -1);
+    QCOMPARE(panel.validationMessage(), QString::fromStdString(v.message));
+    QVERIFY(panel.validationMessage().contains(QStringLiteral("q3 max velocity (Z)")));
+  }
+
+  void typedNegativeValueReachesTheCore() {
+    // A spin box with minimum 0 turns a typed "-50" into -0; the panel's boxes go below 0 so that
+    // the core sees (and names) the value typed.
+    ParametersPanel panel;
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    auto* spin = panel.spinBox(ParameterField::MaxVelocity);
+    spin->setFocus();
+    spin->selectAll();
+    QTest::keyClicks(spin, QStringLiteral("-50"));
+    QTest::keyClick(spin, Qt::Key_Return);
+    QCOMPARE(panel.parameters().level.limits.max_velocity, -50.0);
   }
 
   void verticalLimitsFollowTheLevelUntilSeparated() {

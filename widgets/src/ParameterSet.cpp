@@ -1,6 +1,5 @@
 #include "pickline/widgets/ParameterSet.h"
 
-#include <cctype>
 #include <string>
 
 namespace pickline::widgets {
@@ -44,44 +43,43 @@ void setFieldValue(ParameterSet& s, ParameterField f, double v) noexcept {
   }
 }
 
+namespace {
+// Core field names of the values the panel edits: the cell's JSON pointers, and the members of
+// the level move (motion::ScurveInput) and of the plot sampling. Exact names only: a pointer not
+// listed (e.g. /robot/joint_max_velocity/2) belongs to no panel field.
+struct CoreField {
+  std::string_view name;
+  ParameterField field;
+};
+constexpr CoreField kCoreFields[] = {
+    {"/motion/max_velocity", ParameterField::MaxVelocity},
+    {"/motion/max_acceleration", ParameterField::MaxAcceleration},
+    {"/motion/max_jerk", ParameterField::MaxJerk},
+    {"/heights/vertical_limits/max_velocity", ParameterField::VerticalMaxVelocity},
+    {"/heights/vertical_limits/max_acceleration", ParameterField::VerticalMaxAcceleration},
+    {"/heights/vertical_limits/max_jerk", ParameterField::VerticalMaxJerk},
+    {"/conveyor/speed", ParameterField::ConveyorSpeed},
+    {"/heights/up_height", ParameterField::LiftUp},
+    {"/heights/down_height", ParameterField::LiftDown},
+    {"/heights/arc_radius", ParameterField::ArcRadius},
+    {"/strategy/sample_period", ParameterField::SamplePeriod},
+    {"max_velocity", ParameterField::MaxVelocity},
+    {"max_acceleration", ParameterField::MaxAcceleration},
+    {"max_jerk", ParameterField::MaxJerk},
+    {"start_velocity", ParameterField::StartVelocity},
+    {"end_velocity", ParameterField::EndVelocity},
+    {"distance", ParameterField::Distance},
+    {"sample_period", ParameterField::SamplePeriod},
+};
+}  // namespace
+
 bool fieldFromCoreName(std::string_view coreField, ParameterField* field) noexcept {
-  // Core names look like "max_velocity (F)" or "door.vertical_limits.max_jerk (J_max)"; match the
-  // snake_case words, ignoring the parenthesised symbol.
-  std::string name;
-  for (char c : coreField) {
-    if (c == '(') break;
-    name.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-  }
-  const auto has = [&name](std::string_view w) { return name.find(w) != std::string::npos; };
-  const bool vertical = has("vertical");
-  ParameterField f{};
-  if (has("max_velocity") || has("velocity_limit")) {
-    f = vertical ? ParameterField::VerticalMaxVelocity : ParameterField::MaxVelocity;
-  } else if (has("max_acceleration") || has("acceleration_limit")) {
-    f = vertical ? ParameterField::VerticalMaxAcceleration : ParameterField::MaxAcceleration;
-  } else if (has("max_jerk") || has("jerk_limit")) {
-    f = vertical ? ParameterField::VerticalMaxJerk : ParameterField::MaxJerk;
-  } else if (has("start_velocity")) {
-    f = ParameterField::StartVelocity;
-  } else if (has("end_velocity")) {
-    f = ParameterField::EndVelocity;
-  } else if (has("conveyor") || has("belt_speed") || has("v_c")) {
-    f = ParameterField::ConveyorSpeed;
-  } else if (has("lift") || has("up_height") || has("l_up")) {
-    f = ParameterField::LiftUp;
-  } else if (has("lower") || has("down_height") || has("l_down")) {
-    f = ParameterField::LiftDown;
-  } else if (has("radius") || has("arc")) {
-    f = ParameterField::ArcRadius;
-  } else if (has("sample") || has("period")) {
-    f = ParameterField::SamplePeriod;
-  } else if (has("distance")) {
-    f = ParameterField::Distance;
-  } else {
-    return false;
-  }
-  *field = f;
-  return true;
+  for (const CoreField& f : kCoreFields)
+    if (f.name == coreField) {
+      *field = f.field;
+      return true;
+    }
+  return false;
 }
 
 }  // namespace pickline::widgets

@@ -23,6 +23,7 @@ namespace {
 struct RowSpec {
   ParameterField field;
   const char* symbol;     // shown as the label (rich text)
+  const char* label;      // plain name in messages, as the core's field table names it
   const char* tooltip;    // long name
   const char* unit;       // spin-box suffix
   double spinMin;         // the spin box lets the user go past the core's range: the core says why
@@ -35,24 +36,35 @@ struct RowSpec {
   int group;              // 0 level move, 1 door path, 2 vertical limits
 };
 
-// Spin-box ranges are deliberately wider than the core accepts (F = 0, v_s > F, ...): the core's
-// validate() is the one authority and its message is shown under the form.
+// Spin-box ranges are deliberately wider than the core accepts (F = 0, v_s > F, negative values,
+// ...): the core's validate() is the one authority and its message is shown under the form. A
+// minimum of 0 would turn a typed "-50" into -0 and hide the value given.
 constexpr std::array<RowSpec, kParameterFieldCount> kRows{{
-    {ParameterField::MaxVelocity, "F", "Command (cruise) velocity of the level move", " mm/s", 0, 1e5, 10, 3000, 1, 10, true, 0},
-    {ParameterField::MaxAcceleration, "a<sub>max</sub>", "Acceleration limit of the level move", " mm/s²", 0, 1e8, 50, 50000, 0, 100, true, 0},
-    {ParameterField::MaxJerk, "J<sub>max</sub>", "Jerk limit of the level move", " mm/s³", 0, 1e10, 500, 2e6, 0, 1000, true, 0},
-    {ParameterField::StartVelocity, "v<sub>s</sub>", "Start velocity of the level move (0 to F)", " mm/s", 0, 1e5, 0, 3000, 1, 10, false, 0},
-    {ParameterField::EndVelocity, "v<sub>e</sub>", "End velocity of the level move (0 to F)", " mm/s", 0, 1e5, 0, 3000, 1, 10, false, 0},
-    {ParameterField::Distance, "L", "Distance of the level move", " mm", 0, 1e6, 0, 2000, 1, 10, false, 0},
-    {ParameterField::ConveyorSpeed, "v<sub>c</sub>", "Conveyor (belt) speed along +X", " mm/s", 0, 1e5, 0, 1000, 1, 10, false, 1},
-    {ParameterField::LiftUp, "L<sub>up</sub>", "Height of the up move of the door path", " mm", 0, 1e4, 0, 300, 1, 5, false, 1},
-    {ParameterField::LiftDown, "L<sub>down</sub>", "Height of the down move of the door path", " mm", 0, 1e4, 0, 300, 1, 5, false, 1},
-    {ParameterField::ArcRadius, "r", "Corner arc radius of the door path (0: sharp corners)", " mm", 0, 1e4, 0, 100, 1, 1, false, 1},
-    {ParameterField::SamplePeriod, "T<sub>s</sub>", "Sampling period of the plots and the CSV export", " s", 0, 10, 0.0001, 0.05, 4, 0.0005, true, 1},
-    {ParameterField::VerticalMaxVelocity, "F<sub>z</sub>", "Velocity limit of the up/down moves", " mm/s", 0, 1e5, 10, 3000, 1, 10, true, 2},
-    {ParameterField::VerticalMaxAcceleration, "a<sub>z,max</sub>", "Acceleration limit of the up/down moves", " mm/s²", 0, 1e8, 50, 50000, 0, 100, true, 2},
-    {ParameterField::VerticalMaxJerk, "J<sub>z,max</sub>", "Jerk limit of the up/down moves", " mm/s³", 0, 1e10, 500, 2e6, 0, 1000, true, 2},
+    {ParameterField::MaxVelocity, "F", "F (level max velocity)", "Command (cruise) velocity of the level move", " mm/s", -1e5, 1e5, 10, 3000, 1, 10, true, 0},
+    {ParameterField::MaxAcceleration, "a<sub>max</sub>", "a_max (level max acceleration)", "Acceleration limit of the level move", " mm/s²", -1e8, 1e8, 50, 50000, 0, 100, true, 0},
+    {ParameterField::MaxJerk, "J<sub>max</sub>", "J_max (level max jerk)", "Jerk limit of the level move", " mm/s³", -1e10, 1e10, 500, 2e6, 0, 1000, true, 0},
+    {ParameterField::StartVelocity, "v<sub>s</sub>", "v_s (start velocity)", "Start velocity of the level move (0 to F)", " mm/s", -1e5, 1e5, 0, 3000, 1, 10, false, 0},
+    {ParameterField::EndVelocity, "v<sub>e</sub>", "v_e (end velocity)", "End velocity of the level move (0 to F)", " mm/s", -1e5, 1e5, 0, 3000, 1, 10, false, 0},
+    {ParameterField::Distance, "L", "L (level move distance)", "Distance of the level move", " mm", -1e6, 1e6, 0, 2000, 1, 10, false, 0},
+    {ParameterField::ConveyorSpeed, "v<sub>c</sub>", "v_c (conveyor speed)", "Conveyor (belt) speed along its direction of travel", " mm/s", -1e5, 1e5, 0, 1000, 1, 10, false, 1},
+    {ParameterField::LiftUp, "L<sub>up</sub>", "L_up (up height)", "Height of the lift after the grip (place move)", " mm", -1e4, 1e4, 0, 300, 1, 5, false, 1},
+    {ParameterField::LiftDown, "L<sub>down</sub>", "L_down (down height)", "Height of the descent onto the workpiece (pick move)", " mm", -1e4, 1e4, 0, 300, 1, 5, false, 1},
+    {ParameterField::ArcRadius, "r", "r (corner arc radius)", "Corner arc radius of the door path (0: sharp corners)", " mm", -1e4, 1e4, 0, 100, 1, 1, false, 1},
+    {ParameterField::SamplePeriod, "T<sub>s</sub>", "T_s (sample period)", "Sampling period of the plots, the CSV export and the joint checks", " s", -10, 10, 0.0001, 0.05, 4, 0.0005, true, 1},
+    {ParameterField::VerticalMaxVelocity, "F<sub>z</sub>", "F_z (vertical max velocity)", "Velocity limit of the up/down moves", " mm/s", -1e5, 1e5, 10, 3000, 1, 10, true, 2},
+    {ParameterField::VerticalMaxAcceleration, "a<sub>z,max</sub>", "a_z,max (vertical max acceleration)", "Acceleration limit of the up/down moves", " mm/s²", -1e8, 1e8, 50, 50000, 0, 100, true, 2},
+    {ParameterField::VerticalMaxJerk, "J<sub>z,max</sub>", "J_z,max (vertical max jerk)", "Jerk limit of the up/down moves", " mm/s³", -1e10, 1e10, 500, 2e6, 0, 1000, true, 2},
 }};
+
+// The message under the form: the field as the panel labels it, with the core's rule (range and
+// unit) and the value given. Errors without a rule (free text) show the core's message.
+QString panelMessage(const Validation& v, int row) {
+  if (row < 0 || v.rule.empty()) return QString::fromStdString(v.message);
+  QString text = QStringLiteral("%1 must be %2").arg(QString::fromUtf8(kRows[row].label), QString::fromStdString(v.rule));
+  if (!v.value.empty()) text += QStringLiteral(", got %1").arg(QString::fromStdString(v.value));
+  if (!v.field.empty() && v.field.front() == '/') text += QStringLiteral(" (cell file: %1)").arg(QString::fromStdString(v.field));
+  return text;
+}
 
 constexpr int kSliderSteps = 1000;
 
@@ -308,9 +320,10 @@ void ParametersPanel::setValidation(const Validation& validation) {
     d->message->hide();
     return;
   }
-  d->message->setText(QString::fromStdString(validation.message));
   ParameterField field{};
-  if (fieldFromCoreName(validation.field, &field)) {
+  const bool onPanel = fieldFromCoreName(validation.field, &field);
+  d->message->setText(panelMessage(validation, onPanel ? static_cast<int>(field) : -1));
+  if (onPanel) {
     if (Private::isVertical(field) && !d->current.separateVerticalLimits)
       field = field == ParameterField::VerticalMaxVelocity       ? ParameterField::MaxVelocity
               : field == ParameterField::VerticalMaxAcceleration ? ParameterField::MaxAcceleration
@@ -318,7 +331,7 @@ void ParametersPanel::setValidation(const Validation& validation) {
     d->invalid = static_cast<int>(field);
     d->spins[d->invalid]->setStyleSheet(QStringLiteral("QDoubleSpinBox { background: #fde8e8; color: #a40000; }"));
     d->labels[d->invalid]->setStyleSheet(QStringLiteral("color: #a40000; font-weight: bold;"));
-    d->spins[d->invalid]->setToolTip(QString::fromStdString(validation.message));
+    d->spins[d->invalid]->setToolTip(d->message->text());
   }
   d->placeMessage(d->invalid);
   d->message->show();

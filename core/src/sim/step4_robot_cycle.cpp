@@ -46,7 +46,7 @@ double percentile(std::vector<double> values, double q) {
 SimulationResult simulate(const cell::Cell& cell, const SimulationConfig& config) {
   SimulationResult result;
   if (auto v = cell.validate(); !v.ok()) {
-    result.error = Validation::invalid("cell" + v.field, v.message);
+    result.error = v;  // the cell file's pointer, as every cell error
     return result;
   }
   if (auto v = config.validate(); !v.ok()) {

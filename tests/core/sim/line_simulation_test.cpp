@@ -309,7 +309,7 @@ TEST(LineSimulation, BadInputIsReported) {
   cell.robot.link_lengths[0] = NAN;
   const auto r = ps::simulate(cell, config(10, 6.0));
   EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.error.field, "cell/robot/link_lengths/0");
+  EXPECT_EQ(r.error.field, "/robot/link_lengths/0");
 }
 
 // Property: for random cells (speeds, limits, windows, latency, misses) and random streams,

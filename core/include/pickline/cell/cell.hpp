@@ -5,7 +5,9 @@
 //! built-in default cell (the paper's Figure 1 layout with Table 1 (a) parameters), also shipped
 //! as resources/default_cell.json.
 //!
-//! Frame: the cell frame, z up, conveyor I surface at z = 0. Units: mm, s, rad.
+//! Frame: every coordinate is in the cell frame (z up, conveyor I's surface at
+//! conveyor.surface_z); cell/frames.hpp names the frames and converts between them, and
+//! cell/pick_problem.hpp maps a cell and a state to the pick prediction. Units: mm, s, rad.
 
 #include <optional>
 #include <string>
@@ -22,15 +24,16 @@
 
 namespace pickline::cell {
 
-//! Version written by save and the newest one load accepts.
-inline constexpr int kCellFormatVersion = 1;
+//! Version written by save and the newest one load accepts (load also reads older versions and
+//! migrates them: docs/cell-format.md, "Versions").
+inline constexpr int kCellFormatVersion = 2;
 //! Value of the "format" member that identifies a cell file.
 inline constexpr std::string_view kCellFormatName = "pickline-cell";
 
 //! Heights and corner arcs of the door path (paper Figure 3), plus the vertical-axis limits.
 struct Heights {
-  double up_height{80.0};    //!< L_up: rise from the start point before the level move [mm], in (0, 1000]
-  double down_height{80.0};  //!< L_down: descent onto the target after the level move [mm], in (0, 1000]
+  double up_height{80.0};    //!< L_up: lift after the grip [mm], in [1e-3, 1000]
+  double down_height{80.0};  //!< L_down: descent onto the workpiece [mm], in [1e-3, 1000]
   double arc_radius{0.0};     //!< corner arc radius r [mm], in [0, min(L_up, L_down)]
   //! Limits of the vertical moves; empty = the level limits (paper: one set of limits).
   std::optional<motion::MotionLimits> vertical_limits;
@@ -48,8 +51,8 @@ enum class BeltDirection {
 
 //! Conveyor I, carrying the workpieces past the camera into the pick window.
 struct ConveyorIn {
-  double speed{100.0};       //!< v_c [mm/s], in (0, 5000]
-  double belt_width{200.0};  //!< usable width across the belt [mm], in (0, 5000]
+  double speed{100.0};       //!< v_c [mm/s], in [1e-3, 5000] and < /motion/max_velocity
+  double belt_width{200.0};  //!< usable width across the belt [mm], in [1e-3, 5000]
   double center_y{400.0};    //!< y of the belt's centre line [mm], |.| <= 1e6
   double surface_z{0.0};     //!< z of the belt surface = tool z at a pick [mm], |.| <= 1e6
   double entry_x{-1200.0};   //!< x where workpieces enter the belt (upstream end) [mm], |.| <= 1e6
@@ -61,7 +64,7 @@ struct ConveyorIn {
 struct Camera {
   double fov_x_min{-900.0};        //!< field of view along the belt, lower x [mm]
   double fov_x_max{-700.0};        //!< field of view along the belt, upper x [mm], > fov_x_min
-  double frame_rate{30.0};         //!< frames per second [1/s], in (0, 10000]
+  double frame_rate{30.0};         //!< frames per second [1/s], in [1e-3, 10000]
   double detection_latency{0.05};  //!< image capture to position available [s], in [0, 10]
   double miss_probability{0.0};    //!< chance a workpiece is never detected [-], in [0, 1]
   bool operator==(const Camera&) const = default;
@@ -87,7 +90,7 @@ struct PlacePoint {
 //! is indexed between cycles, so its motion does not enter the robot's timing.
 struct ConveyorOut {
   double speed{50.0};        //!< belt speed [mm/s], in [0, 5000] (informational, see above)
-  double belt_width{100.0};  //!< [mm], in (0, 5000]
+  double belt_width{100.0};  //!< [mm], in [1e-3, 5000]
   double center_y{200.0};    //!< y of the belt's centre line [mm]
   BeltDirection direction{BeltDirection::PositiveX};  //!< direction of travel
   //! Place points, used round-robin; at least one, at most 1000.
@@ -121,7 +124,7 @@ struct PickStrategy {
 
 //! The whole cell. Default-constructed = the built-in default cell.
 struct Cell {
-  int version{kCellFormatVersion};                                  //!< file format version, 1
+  int version{kCellFormatVersion};                                  //!< file format version (always the current one)
   std::string name{"default: paper Figure 1 layout, Table 1 (a)"};  //!< free text
   kinematics::ScaraParameters robot;                                //!< SCARA geometry and joint limits
   motion::MotionLimits motion{450.0, 1000.0,
@@ -133,8 +136,9 @@ struct Cell {
   ConveyorOut output;                    //!< conveyor II / pallet with place points
   PickStrategy strategy;                 //!< method, policy, joint-limit handling
 
-  //! Checks everything. `field` is the JSON pointer of the offending value (e.g.
-  //! "/robot/link_lengths/0") and the message names it with its allowed range.
+  //! Checks everything: each value against its range in the field table (cell_fields.hpp), then
+  //! the rules across members. `field` is the JSON pointer of the offending value (e.g.
+  //! "/robot/link_lengths/0"); label, unit, range and value are set (common/validation.hpp).
   [[nodiscard]] Validation validate() const;
   bool operator==(const Cell&) const = default;
 };
@@ -167,8 +171,10 @@ struct MoveHeights {
   double down{0.0};  //!< descent onto the target [mm]
 };
 
-//! Pick move, place point -> belt: down = L_down (approach onto the workpiece),
-//! up = L_down + surface_z - place.z (back to the approach height).
+//! Pick move from a tool height `start_z` [mm] (cell frame) onto the belt: down = L_down (approach
+//! onto the workpiece), up = L_down + surface_z - start_z (to the approach height).
+[[nodiscard]] MoveHeights pick_move_heights(const Cell& cell, double start_z) noexcept;
+//! Pick move from a place point: pick_move_heights(cell, from.z).
 [[nodiscard]] MoveHeights pick_move_heights(const Cell& cell, const PlacePoint& from) noexcept;
 
 //! Place move, belt -> place point: up = L_up (lift after the grip),

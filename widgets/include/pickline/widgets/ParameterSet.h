@@ -55,8 +55,9 @@ inline constexpr int kParameterFieldCount = 14;
 //! Sets one field [its unit].
 void setFieldValue(ParameterSet& set, ParameterField field, double value) noexcept;
 
-//! The field whose core name (e.g. "max_velocity (F)", "limits.max_jerk") matches `coreField`;
-//! vertical limits are recognised by a "vertical" in the name. False if none matches.
+//! The field a core Validation::field names, by a table of exact names: the cell's JSON pointers
+//! ("/motion/max_velocity", "/heights/vertical_limits/max_jerk", ...) and the level move's
+//! members ("start_velocity", "distance", "sample_period"). False for any other field.
 [[nodiscard]] bool fieldFromCoreName(std::string_view coreField, ParameterField* field) noexcept;
 
 //! A named parameter set (the paper's Table 1 (a)-(e), Table 2, a file's values).
