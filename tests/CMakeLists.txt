@@ -80,7 +80,11 @@ if(PICKLINE_BUILD_GUI)
     target_link_libraries(${target} PRIVATE pickline::widgets Qt6::Test pickline::warnings)
     if(layer STREQUAL "app" AND TARGET pickline_gui_lib)
       target_link_libraries(${target} PRIVATE pickline_gui_lib)
+      # App tests may run the real CLI next to the GUI model.
+      target_compile_definitions(${target} PRIVATE PICKLINE_CLI="$<TARGET_FILE:pickline_cli>")
+      add_dependencies(${target} pickline_cli)
     endif()
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_compile_definitions(${target} PRIVATE PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
     add_test(NAME ${layer}.${name} COMMAND ${target})

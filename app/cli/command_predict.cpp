@@ -6,8 +6,11 @@
 //     prints one JSON object: reachable, reason, pick, t_total, t_up, t_level, t_down,
 //     level_distance, part, interval, iterations, critical points and intervals. Unreachable is
 //     a result (exit 0, "reachable": false); bad input is a usage error (exit 2) naming the option.
-//   predict --cell FILE --effector X,Y --workpiece X,Y [flags]: the cell supplies limits, heights,
-//     arc radius, v_c, the workspace annulus (kinematics::workspace) and the pick window.
+//   predict --cell FILE --effector X,Y[,Z] --workpiece X,Y [flags]: the cell supplies limits,
+//     heights, arc radius, v_c, the workspace annulus (kinematics::workspace) and the pick window;
+//     the problem is the one mapping of cell/pick_problem.hpp (either belt direction, any base
+//     pose). Without --cell the built-in default cell is the cell. E, D, --base and the window are
+//     cell-frame coordinates; pick, critical points and intervals are printed in the cell frame.
 //   predict-batch --in FILE.csv [--out FILE.csv]
 //     columns xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,r_min,r_max,x_min,x_max in
 //     any order, optional method (default proposed) and radius; other columns passed through.
@@ -21,11 +24,15 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "command_registry.hpp"
 #include "csv_table.hpp"
 #include "pickline/cell/cell.hpp"
+#include "pickline/cell/cell_fields.hpp"
 #include "pickline/cell/cell_json.hpp"
+#include "pickline/cell/pick_problem.hpp"
 #include "pickline/kinematics/scara.hpp"
 #include "predict_common.hpp"
 
@@ -65,53 +72,100 @@ struct PredictOptions {
   std::string cell;
 };
 
-// Prediction input from a cell: limits, heights, arc radius, belt speed, workspace annulus around
-// the robot base and the pick window. Flags given as well override these values.
-PredictionInput input_from_cell(const cell::Cell& c) {
-  if (c.conveyor.direction != cell::BeltDirection::PositiveX)
-    throw UsageError{"--cell: conveyor.direction must be +x for predict (the prediction assumes the belt moves "
-                     "towards +x), got -x"};
-  return cell::prediction_input(c, {}, {});
-}
-
 // The cell of --cell, or the built-in default cell when none is given.
 cell::Cell cell_option(const std::string& file) {
   if (file.empty()) return cell::default_cell();
   cell::CellLoadResult loaded = cell::load_cell_file(file);
-  if (!loaded.ok())
-    throw UsageError{fmt::format("--cell: {}{}{}", loaded.error.field, loaded.error.field.empty() ? "" : ": ",
-                                 loaded.error.message)};
+  // The message names the file and the pointer (cell_json.hpp).
+  if (!loaded.ok()) throw UsageError{"--cell: " + loaded.error.message};
   return std::move(loaded.cell);
 }
 
-void run_predict(const PredictOptions& o) {
-  PredictionInput in = input_from_cell(cell_option(o.cell));
-  in.effector = point_option("--effector", o.effector);
-  in.workpiece = point_option("--workpiece", o.workpiece);
-  if (!o.vc.empty()) in.conveyor_velocity = number_option("--vc", o.vc);
-  const Method method = method_option("--method", o.method);
-  if (!o.vmax.empty()) in.limits.level.max_velocity = number_option("--vmax", o.vmax);
-  if (!o.amax.empty()) in.limits.level.max_acceleration = number_option("--amax", o.amax);
-  if (!o.jmax.empty()) in.limits.level.max_jerk = number_option("--jmax", o.jmax);
-  if (!o.vmax_z.empty() || !o.amax_z.empty() || !o.jmax_z.empty()) {
-    motion::MotionLimits v = in.limits.level;
-    if (!o.vmax_z.empty()) v.max_velocity = number_option("--vmax-z", o.vmax_z);
-    if (!o.amax_z.empty()) v.max_acceleration = number_option("--amax-z", o.amax_z);
-    if (!o.jmax_z.empty()) v.max_jerk = number_option("--jmax-z", o.jmax_z);
-    in.limits.vertical = v;
+// E as X,Y or X,Y,Z [mm], cell frame; Z defaults to the first place point's z (where the
+// simulation's robot starts).
+cell::CellPoint effector_option(const std::string& text, const cell::Cell& c) {
+  const auto first = text.find(',');
+  const auto second = first == std::string::npos ? std::string::npos : text.find(',', first + 1);
+  if (second == std::string::npos) {
+    const pick::Point2 p = point_option("--effector", text);
+    return {p.x, p.y, c.output.place_points.front().z};
   }
+  const auto x = parse_double(std::string_view(text).substr(0, first));
+  const auto y = parse_double(std::string_view(text).substr(first + 1, second - first - 1));
+  const auto z = parse_double(std::string_view(text).substr(second + 1));
+  if (!x || !y || !z) throw UsageError{fmt::format("--effector: expected X,Y or X,Y,Z in mm, got '{}'", text)};
+  return {*x, *y, *z};
+}
+
+// The options that set a value of the cell (they override the cell's; an error names the option
+// and the cell's JSON pointer). --lup, --ldown, --r-min and --r-max set the prediction problem
+// instead: the pick move's heights and the workspace radii are derived, not cell values.
+struct CellOption {
+  const char* option;
+  std::string PredictOptions::*text;
+  const char* pointer;
+};
+constexpr std::array<CellOption, 8> kCellOptions{{
+    {"--vc", &PredictOptions::vc, "/conveyor/speed"},
+    {"--vmax", &PredictOptions::vmax, "/motion/max_velocity"},
+    {"--amax", &PredictOptions::amax, "/motion/max_acceleration"},
+    {"--jmax", &PredictOptions::jmax, "/motion/max_jerk"},
+    {"--vmax-z", &PredictOptions::vmax_z, "/heights/vertical_limits/max_velocity"},
+    {"--amax-z", &PredictOptions::amax_z, "/heights/vertical_limits/max_acceleration"},
+    {"--jmax-z", &PredictOptions::jmax_z, "/heights/vertical_limits/max_jerk"},
+    {"--radius", &PredictOptions::radius, "/heights/arc_radius"},
+}};
+
+void run_predict(const PredictOptions& o) {
+  cell::Cell c = cell_option(o.cell);
+  const Method method = method_option("--method", o.method);
+  std::vector<std::pair<std::string, std::string>> given;  // pointer -> option
+  for (const CellOption& f : kCellOptions) {
+    const std::string& text = o.*f.text;
+    if (text.empty()) continue;
+    const double v = number_option(f.option, text);
+    if (std::string_view(f.pointer).starts_with("/heights/vertical_limits") && !c.heights.vertical_limits)
+      c.heights.vertical_limits = c.motion;  // the unset vertical limits follow the level ones
+    cell::find_cell_field(f.pointer)->set(c, 0, v);
+    given.emplace_back(f.pointer, f.option);
+  }
+  if (!o.base.empty()) {
+    const pick::Point2 b = point_option("--base", o.base);
+    c.robot.base.x = b.x;
+    c.robot.base.y = b.y;
+    given.emplace_back("/robot/base/x", "--base");
+    given.emplace_back("/robot/base/y", "--base");
+  }
+  if (!o.x_min.empty()) {
+    c.pick_window.x_min = number_option("--x-min", o.x_min);
+    given.emplace_back("/pick_window/x_min", "--x-min");
+  }
+  if (!o.x_max.empty()) {
+    c.pick_window.x_max = number_option("--x-max", o.x_max);
+    given.emplace_back("/pick_window/x_max", "--x-max");
+  }
+  const cell::EffectorState effector{effector_option(o.effector, c)};
+  const pick::Point2 d = point_option("--workpiece", o.workpiece);
+  const cell::WorkpieceState workpiece{{d.x, d.y, c.conveyor.surface_z}};
+
+  if (Validation v = cell::validate_pick_problem(c, effector, workpiece); !v.ok()) {
+    std::string option = v.field.starts_with("effector.")    ? "--effector"
+                         : v.field.starts_with("workpiece.") ? "--workpiece"
+                                                             : "";
+    for (const auto& [pointer, opt] : given)
+      if (v.field == pointer) option = opt;
+    if (option.empty() && !o.cell.empty()) option = "--cell";
+    throw UsageError{with_option(std::move(v), option).message};
+  }
+  PredictionInput in = cell::prediction_input(c, effector, workpiece);
   if (!o.lup.empty()) in.up_height = number_option("--lup", o.lup);
   if (!o.ldown.empty()) in.down_height = number_option("--ldown", o.ldown);
-  if (!o.radius.empty()) in.blend_radius = number_option("--radius", o.radius);
-  if (!o.base.empty()) in.area.base = point_option("--base", o.base);
   if (!o.r_min.empty()) in.area.r_min = number_option("--r-min", o.r_min);
   if (!o.r_max.empty()) in.area.r_max = number_option("--r-max", o.r_max);
-  if (!o.x_min.empty()) in.area.x_min = number_option("--x-min", o.x_min);
-  if (!o.x_max.empty()) in.area.x_max = number_option("--x-max", o.x_max);
   const PredictionResult r = pick::predict(in, method);
   if (r.status == pick::PredictionStatus::InvalidInput)
-    throw UsageError{predict_option_for_field(r.error.field) + ": " + r.error.message};
-  std::cout << prediction_json(in, r).dump() << '\n';
+    throw UsageError{with_option(r.error, predict_option_for_field(r.error.field)).message};
+  std::cout << prediction_json(in, r, &c).dump() << '\n';
 }
 
 // ---- predict-batch -------------------------------------------------------------------------
@@ -211,9 +265,11 @@ void run_predict_batch(const std::string& in_path, const std::string& out_path) 
 const CommandRegistration kPredict{[](CLI::App& root) {
   auto o = std::make_shared<PredictOptions>();
   auto* cmd = root.add_subcommand("predict", "Predict where and when the robot picks a moving workpiece (JSON)");
-  cmd->add_option("--effector", o->effector, "effector position E as X,Y [mm]")->required();
-  cmd->add_option("--workpiece", o->workpiece, "current workpiece position D as X,Y [mm]")->required();
-  cmd->add_option("--vc", o->vc, "conveyor velocity v_c along +X [mm/s] (default: the cell's, 100 in the built-in cell)");
+  cmd->add_option("--effector", o->effector,
+                  "effector position E as X,Y or X,Y,Z [mm], cell frame (Z default: the first place point's z)")
+      ->required();
+  cmd->add_option("--workpiece", o->workpiece, "current workpiece position D as X,Y [mm], cell frame")->required();
+  cmd->add_option("--vc", o->vc, "conveyor speed v_c [mm/s], sets /conveyor/speed (default: the cell's, 100 in the built-in cell)");
   cmd->add_option("--method", o->method, "proposed | ni | exhaustive (default proposed)");
   cmd->add_option("--vmax", o->vmax, "level command velocity F [mm/s] (default: the cell's)");
   cmd->add_option("--amax", o->amax, "level max acceleration [mm/s^2] (default: the cell's)");
@@ -221,14 +277,14 @@ const CommandRegistration kPredict{[](CLI::App& root) {
   cmd->add_option("--vmax-z", o->vmax_z, "vertical command velocity [mm/s] (default: level)");
   cmd->add_option("--amax-z", o->amax_z, "vertical max acceleration [mm/s^2] (default: level)");
   cmd->add_option("--jmax-z", o->jmax_z, "vertical max jerk [mm/s^3] (default: level)");
-  cmd->add_option("--lup", o->lup, "up height L_up [mm] (default: the cell's)");
-  cmd->add_option("--ldown", o->ldown, "down height L_down [mm] (default: the cell's)");
+  cmd->add_option("--lup", o->lup, "up height of the pick move [mm] (default: from the cell, L_down + surface_z - z of E)");
+  cmd->add_option("--ldown", o->ldown, "down height of the pick move [mm] (default: the cell's L_down)");
   cmd->add_option("--radius", o->radius, "corner arc radius r [mm] (default: the cell's)");
-  cmd->add_option("--base", o->base, "robot base X,Y [mm] (default: the cell's)");
+  cmd->add_option("--base", o->base, "robot base X,Y [mm], cell frame (default: the cell's)");
   cmd->add_option("--r-min", o->r_min, "inner workspace radius [mm] (default: from the cell's arm and joint limits)");
   cmd->add_option("--r-max", o->r_max, "outer workspace radius [mm] (default: from the cell's arm and joint limits)");
-  cmd->add_option("--x-min", o->x_min, "upstream end of the pick window [mm] (default: the cell's)");
-  cmd->add_option("--x-max", o->x_max, "downstream end of the pick window [mm] (default: the cell's)");
+  cmd->add_option("--x-min", o->x_min, "smaller-x end of the pick window [mm], cell frame (default: the cell's)");
+  cmd->add_option("--x-max", o->x_max, "larger-x end of the pick window [mm], cell frame (default: the cell's)");
   cmd->add_option("--cell", o->cell,
                   "cell JSON: limits, heights, arc radius, belt speed, workspace and window from the cell "
                   "(default: the built-in default cell; flags given as well override it)");

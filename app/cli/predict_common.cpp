@@ -1,6 +1,8 @@
 // Rendering of pick predictions for the CLI (see predict_common.hpp).
 #include "predict_common.hpp"
 
+#include "pickline/cell/pick_problem.hpp"
+
 #include <array>
 #include <utility>
 
@@ -56,9 +58,12 @@ std::string predict_column_for_field(const std::string& field) {
   return f ? f->column : field;
 }
 
-nlohmann::json prediction_json(const pick::PredictionInput& input, const pick::PredictionResult& r) {
+nlohmann::json prediction_json(const pick::PredictionInput& input, const pick::PredictionResult& result,
+                               const cell::Cell* cell) {
   using nlohmann::json;
+  const pick::PredictionResult r = cell ? cell::in_cell_frame(*cell, result) : result;
   json j;
+  j["frame"] = cell ? "cell" : "problem";
   j["method"] = std::string(pick::to_string(r.method));
   j["reachable"] = r.reachable;
   j["reason"] = std::string(r.reason());
@@ -85,7 +90,8 @@ nlohmann::json prediction_json(const pick::PredictionInput& input, const pick::P
   j["iterations"] = r.iterations;
   j["trajectory_case"] = std::string(pick::to_string(r.trajectory_case));
   if (input.validate().ok()) {
-    const pick::CriticalPoints cp = pick::find_critical_points(input);
+    const pick::CriticalPoints found = pick::find_critical_points(input);
+    const pick::CriticalPoints cp = cell ? cell::in_cell_frame(*cell, found) : found;
     json pts = json::array();
     for (std::size_t i = 0; i < cp.point_count; ++i) {
       const auto& p = cp.points[i];

@@ -31,8 +31,13 @@ void applyParameters(const widgets::ParameterSet& p, cell::Cell& c) {
   c.strategy.sample_period = p.samplePeriod;
 }
 
-pick::PredictionInput predictionInput(const cell::Cell& c, pick::Point2 effector, pick::Point2 workpiece) {
-  return cell::prediction_input(c, effector, workpiece);
+cell::EffectorState effectorState(const cell::Cell& c, pick::Point2 effector) {
+  const double z = c.output.place_points.empty() ? c.conveyor.surface_z : c.output.place_points.front().z;
+  return {{effector.x, effector.y, z}};
+}
+
+cell::WorkpieceState workpieceState(const cell::Cell& c, pick::Point2 workpiece) {
+  return {{workpiece.x, workpiece.y, c.conveyor.surface_z}};
 }
 
 std::vector<widgets::ParameterPreset> presetsFromLayout(const pick::ComparisonLayout& layout,

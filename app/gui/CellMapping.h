@@ -1,7 +1,9 @@
 #pragma once
-//! \file The workbench's numbers <-> the cell model, and the prediction problem of a cell.
+//! \file The workbench's numbers <-> the cell model, and the state (E, D) of the one pick
+//! mapping (cell/pick_problem.hpp). E and D are cell-frame points in the GUI.
 
 #include "pickline/cell/cell.hpp"
+#include "pickline/cell/pick_problem.hpp"
 #include "pickline/pick/comparison_study.hpp"
 #include "pickline/pick/prediction_input.hpp"
 #include "pickline/widgets/ParameterSet.h"
@@ -17,17 +19,19 @@ namespace pickline::gui {
 //! Writes the panel's numbers into `cell` (limits, heights, arc, vertical limits, v_c, T_s).
 void applyParameters(const widgets::ParameterSet& parameters, cell::Cell& cell);
 
-//! The prediction problem of the cell for effector E and workpiece D [mm]: the pick area is the
-//! robot's workspace annulus intersected with the cell's pick window.
-[[nodiscard]] pick::PredictionInput predictionInput(const cell::Cell& cell, pick::Point2 effector, pick::Point2 workpiece);
+//! The effector state of E = (x, y) [mm, cell frame]: at the height of the first place point (where
+//! the simulation's robot starts), so the pick move's heights are the simulation's.
+[[nodiscard]] cell::EffectorState effectorState(const cell::Cell& cell, pick::Point2 effector);
+//! The workpiece state of D = (x, y) [mm, cell frame] on conveyor I.
+[[nodiscard]] cell::WorkpieceState workpieceState(const cell::Cell& cell, pick::Point2 workpiece);
 
 //! Presets from the comparison layout's parameter sets (Table 1, Table 2), each applied on top of
 //! `current` (fields a set does not give keep their current values).
 [[nodiscard]] std::vector<widgets::ParameterPreset> presetsFromLayout(const pick::ComparisonLayout& layout,
                                                                       const widgets::ParameterSet& current);
 
-//! Default positions: E at the first place point, D at the downstream end of the camera's view
-//! on the belt's centre line [mm].
+//! Default positions [mm, cell frame]: E at the first place point, D at the downstream end of the
+//! camera's view (either belt direction) on the belt's centre line.
 [[nodiscard]] pick::Point2 defaultEffector(const cell::Cell& cell);
 [[nodiscard]] pick::Point2 defaultWorkpiece(const cell::Cell& cell);
 

@@ -99,7 +99,9 @@ bool WorkbenchModel::setParameters(const widgets::ParameterSet& p) {
             .arg(static_cast<qlonglong>(kMaxPlotSamples))
             .toStdString());
   }
-  if (v.ok()) v = predictionInput(candidate, m_effector, m_workpiece).validate();
+  if (v.ok())
+    v = cell::validate_pick_problem(candidate, effectorState(candidate, m_effector),
+                                    workpieceState(candidate, m_workpiece));
   if (!v.ok()) {
     setValidation(v);  // the last valid plan stays
     return false;
@@ -123,39 +125,32 @@ void WorkbenchModel::setValidation(const Validation& v) {
 }
 
 void WorkbenchModel::replanPicks() {
-  const pick::PredictionInput input = predictionInput(m_cell, m_effector, m_workpiece);
+  // The one mapping (cell/pick_problem.hpp): the problem in the belt frame; the scene and the
+  // door path in the cell frame.
+  const cell::EffectorState effector = effectorState(m_cell, m_effector);
+  m_problem = cell::prediction_input(m_cell, effector, workpieceState(m_cell, m_workpiece));
   widgets::WorkspaceScene scene;
   scene.cell = m_cell;
-  scene.input = input;
+  scene.input = cell::in_cell_frame(m_cell, m_problem);
   scene.selected = m_method;
-  const Validation v = input.validate();
+  const Validation v = m_problem.validate();
   if (v.ok()) {
     scene.criticalValid = true;
-    scene.critical = pick::find_critical_points(input);
+    scene.critical = cell::in_cell_frame(m_cell, pick::find_critical_points(m_problem));
     for (auto m : {pick::Method::Proposed, pick::Method::Ni, pick::Method::Exhaustive})
-      scene.predictions.push_back(pick::predict(input, m));
+      scene.predictions.push_back(cell::in_cell_frame(m_cell, pick::predict(m_problem, m)));
   } else {
     scene.message = v.message;
   }
   m_scene = std::move(scene);
 
-  // The door path of the pick cycle (or of a plain level move of length L from E).
+  // The door path of the pick cycle (or of a plain pick-height move of length L from E along x).
   const auto& sel = selectedPrediction();
-  path::DoorPathInput door;
-  if (sel.reachable) {
-    door = pick::door_path_for(input, sel);
-  } else {
-    door.start = {m_effector.x, m_effector.y, 0.0};
-    door.target_x = m_effector.x + std::max(m_parameters.level.distance, 1.0);
-    door.target_y = m_effector.y;
-    door.up_height = m_cell.heights.up_height;
-    door.down_height = m_cell.heights.down_height;
-    door.blend_radius = m_cell.heights.arc_radius;
-    door.shrink_blend_to_fit = true;
-    door.limits.level = m_cell.motion;
-    door.limits.vertical = m_cell.heights.vertical_limits;
-  }
-  const auto result = path::plan_door_path(door);
+  const cell::CellPoint target = sel.reachable
+                                     ? cell::CellPoint{sel.pick_point.x, sel.pick_point.y, m_cell.conveyor.surface_z}
+                                     : cell::CellPoint{m_effector.x + std::max(m_parameters.level.distance, 1.0),
+                                                       m_effector.y, m_cell.conveyor.surface_z};
+  const auto result = path::plan_door_path(cell::pick_move_input(m_cell, effector, target, cell::door_path_limits(m_cell)));
   if (result.ok()) {
     m_doorPath = result.path;
     m_doorIsPick = sel.reachable;

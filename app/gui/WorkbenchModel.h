@@ -33,6 +33,7 @@ class WorkbenchModel : public QObject {
   //! The last valid cell (what File Save writes).
   [[nodiscard]] const cell::Cell& cell() const { return m_cell; }
 
+  //! E and D [mm] in the cell frame (E at the first place point's height, D on conveyor I).
   void setEffector(pick::Point2 position);
   void setWorkpiece(pick::Point2 position);
   void setMethod(pick::Method method);
@@ -43,13 +44,16 @@ class WorkbenchModel : public QObject {
   //! The level S-curve (v_s -> v_e over L) of the last valid parameters.
   [[nodiscard]] const motion::PlanResult& levelPlan() const { return m_levelPlan; }
   [[nodiscard]] const widgets::ProfilePlotData& scurvePlot() const { return m_scurvePlot; }
-  //! The door path of one pick cycle: E -> pick point of the selected method, or E -> E + (L, 0)
-  //! when the selected method has no pick.
+  //! The door path of one pick cycle in the cell frame (cell::pick_move_input): E -> pick point of
+  //! the selected method, or E -> E + (L, 0) when the selected method has no pick.
   [[nodiscard]] const widgets::ProfilePlotData& doorPlot() const { return m_doorPlot; }
   [[nodiscard]] const path::DoorPath& doorPath() const { return m_doorPath; }
   [[nodiscard]] bool doorPathIsPickCycle() const { return m_doorIsPick; }
+  //! What the workspace view draws, in the cell frame (E, D, area, critical points, pick points).
   [[nodiscard]] const widgets::WorkspaceScene& scene() const { return m_scene; }
-  //! The prediction of the selected method.
+  //! The prediction problem of the cell for E and D: cell::prediction_input, in the belt frame.
+  [[nodiscard]] const pick::PredictionInput& problem() const { return m_problem; }
+  //! The prediction of the selected method, its pick point in the cell frame.
   [[nodiscard]] const pick::PredictionResult& selectedPrediction() const;
   //! Wall time of the last full replan [us].
   [[nodiscard]] double lastPlanMicroseconds() const { return m_planUs; }
@@ -76,6 +80,7 @@ class WorkbenchModel : public QObject {
   widgets::ProfilePlotData m_doorPlot;
   path::DoorPath m_doorPath;
   bool m_doorIsPick{false};
+  pick::PredictionInput m_problem;
   widgets::WorkspaceScene m_scene;
   pick::PredictionResult m_noPrediction;
   double m_planUs{0.0};

@@ -4,6 +4,7 @@
 #include "ParameterCommand.h"
 #include "MainWindow.h"
 #include "WorkbenchModel.h"
+#include "cell_pick_scan.hpp"
 #include "pickline/cell/cell_json.hpp"
 #include "pickline/motion/scurve.hpp"
 #include "pickline/pick/prediction.hpp"
@@ -145,12 +146,19 @@ class MainWindowTest : public QObject {
     const auto& pick1 = w->model()->selectedPrediction();
     QVERIFY(pick1.reachable);
     QVERIFY(pick1.pick_point.x != pick0.pick_point.x || pick1.pick_time != pick0.pick_time);
-    // It is the core's answer for the new D, and the view shows it.
-    const auto expected = pickline::pick::predict(w->model()->scene().input, w->model()->method());
-    QCOMPARE(pick1.pick_point.x, expected.pick_point.x);
-    QCOMPARE(pick1.t_total, expected.t_total);
+    // It is the pick an independent scan in the cell frame finds for the new D (E at the first
+    // place point, at its height), and the view shows it.
+    const auto& cell = w->model()->cell();
+    const auto& e = w->model()->effector();
+    const auto expected = pickline::testing::scan_pick_in_cell(cell, e.x, e.y, cell.output.place_points.front().z,
+                                                              d1.x, d1.y);
+    QVERIFY(expected.has_value());
+    QVERIFY2(std::abs(pick1.pick_point.x - expected->x) < 1e-6,
+             qPrintable(QStringLiteral("%1 vs %2").arg(pick1.pick_point.x, 0, 'g', 17).arg(expected->x, 0, 'g', 17)));
+    QCOMPARE(pick1.pick_point.y, expected->y);
+    QVERIFY(std::abs(pick1.pick_time - expected->t) < 1e-8);
     QVERIFY(view->selectedPrediction());
-    QCOMPARE(view->selectedPrediction()->pick_point.x, expected.pick_point.x);
+    QCOMPARE(view->selectedPrediction()->pick_point.x, pick1.pick_point.x);
   }
 
   void undoRedoRoundTrips() {

@@ -108,8 +108,14 @@ struct DoorPathView3D::Private {
     const auto& a = scene.input.area;
     const double zBelt = c.conveyor.surface_z;
     const auto span = cell::belt_span(c.conveyor);
-    const double xa = std::min(c.conveyor.entry_x, c.camera.fov_x_min - 100.0);
-    const double xb = std::max(a.x_max, a.base.x + a.r_max) + 200.0;
+    // Conveyor I from its entry past the camera and the pick area (either direction of travel);
+    // xEnd is its downstream end.
+    const bool forward = c.conveyor.direction == cell::BeltDirection::PositiveX;
+    const double xa = forward ? std::min(c.conveyor.entry_x, c.camera.fov_x_min - 100.0)
+                              : std::min(a.x_min, a.base.x - a.r_max) - 200.0;
+    const double xb = forward ? std::max(a.x_max, a.base.x + a.r_max) + 200.0
+                              : std::max(c.conveyor.entry_x, c.camera.fov_x_max + 100.0);
+    const double xEnd = forward ? xb : xa;
     renderer->AddActor(box(xa, xb, span.y_min, span.y_max, zBelt - 20.0, zBelt, 0.72, 0.72, 0.68));
     double px0 = 1e300, px1 = -1e300;
     for (const auto& p : c.output.place_points) {
@@ -163,7 +169,7 @@ struct DoorPathView3D::Private {
     {
       vtkNew<vtkLineSource> line;
       line->SetPoint1(d.x, d.y, zBelt + 1.0);
-      line->SetPoint2(xb, d.y, zBelt + 1.0);
+      line->SetPoint2(xEnd, d.y, zBelt + 1.0);
       auto act = actorFor(line->GetOutputPort(), 0.3, 0.3, 0.3);
       act->GetProperty()->SetLineStipplePattern(0xf0f0);
       renderer->AddActor(act);

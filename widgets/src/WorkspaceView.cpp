@@ -84,10 +84,17 @@ struct WorkspaceView::Private {
   struct Bounds {
     double x0, x1, y0, y1;
   };
-  [[nodiscard]] double beltInX0() const { return std::min(scene.cell.conveyor.entry_x, scene.cell.camera.fov_x_min - 100.0); }
+  // Conveyor I from its entry past the camera and the pick area (either direction of travel).
+  [[nodiscard]] bool beltForward() const { return scene.cell.conveyor.direction == cell::BeltDirection::PositiveX; }
+  [[nodiscard]] double beltInX0() const {
+    const auto& a = scene.input.area;
+    return beltForward() ? std::min(scene.cell.conveyor.entry_x, scene.cell.camera.fov_x_min - 100.0)
+                         : std::min(a.x_min, a.base.x - a.r_max) - 200.0;
+  }
   [[nodiscard]] double beltInX1() const {
     const auto& a = scene.input.area;
-    return std::max(a.x_max, a.base.x + a.r_max) + 200.0;
+    return beltForward() ? std::max(a.x_max, a.base.x + a.r_max) + 200.0
+                         : std::max(scene.cell.conveyor.entry_x, scene.cell.camera.fov_x_max + 100.0);
   }
   [[nodiscard]] std::pair<double, double> beltOutX() const {
     double lo = 1e300, hi = -1e300;
@@ -282,7 +289,9 @@ void WorkspaceView::Private::paint(QPainter& p) {
   // Workpiece path, intervals by part, critical points.
   const QPointF dPx = toPx(in.workpiece);
   {
-    const double xEnd = std::max(beltInX1(), in.workpiece.x + 10.0);
+    // Downstream of D to the end of the belt.
+    const double xEnd = beltForward() ? std::max(beltInX1(), in.workpiece.x + 10.0)
+                                      : std::min(beltInX0(), in.workpiece.x - 10.0);
     p.setPen(QPen(QColor(0x50, 0x50, 0x50), 1.2, Qt::DashLine));
     p.drawLine(dPx, toPx(xEnd, in.workpiece.y));
   }

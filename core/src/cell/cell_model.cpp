@@ -182,24 +182,6 @@ path::DoorPathLimits door_path_limits(const Cell& cell) {
   return limits;
 }
 
-pick::PredictionInput prediction_input(const Cell& cell, pick::Point2 effector, pick::Point2 workpiece) {
-  pick::PredictionInput in;
-  in.effector = effector;
-  in.workpiece = workpiece;
-  in.limits = door_path_limits(cell);
-  in.conveyor_velocity = cell.conveyor.speed;
-  in.up_height = cell.heights.up_height;
-  in.down_height = cell.heights.down_height;
-  in.blend_radius = cell.heights.arc_radius;
-  const kinematics::Workspace ws = kinematics::workspace(cell.robot);
-  in.area.base = {cell.robot.base.x, cell.robot.base.y};
-  in.area.r_min = ws.r_min;
-  in.area.r_max = ws.r_max;
-  in.area.x_min = cell.pick_window.x_min;
-  in.area.x_max = cell.pick_window.x_max;
-  return in;
-}
-
 MoveHeights pick_move_heights(const Cell& cell, double start_z) noexcept {
   const double down = cell.heights.down_height;
   return {down + cell.conveyor.surface_z - start_z, down};

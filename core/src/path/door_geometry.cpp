@@ -111,4 +111,18 @@ Point3 DoorPath::point_at_length(double s) const noexcept {
   return add(p8, -(s - s_d), up);
 }
 
+DoorPathInput door_move_input(const Point3& start, double target_x, double target_y, double up_height,
+                              double down_height, double blend_radius, const DoorPathLimits& limits) {
+  DoorPathInput d;
+  d.start = start;
+  d.target_x = target_x;
+  d.target_y = target_y;
+  d.up_height = up_height;
+  d.down_height = down_height;
+  d.blend_radius = blend_radius;
+  d.shrink_blend_to_fit = true;
+  d.limits = limits;
+  return d;
+}
+
 }  // namespace pickline::path

@@ -93,16 +93,9 @@ PredictionResult predict(const PredictionInput& input, Method method) {
 }
 
 path::DoorPathInput door_path_for(const PredictionInput& input, const PredictionResult& result, double start_z) {
-  path::DoorPathInput d;
-  d.start = {input.effector.x, input.effector.y, start_z};
-  d.target_x = result.pick_point.x;
-  d.target_y = result.pick_point.y;
-  d.up_height = input.up_height;
-  d.down_height = input.down_height;
-  d.blend_radius = input.blend_radius;
-  d.shrink_blend_to_fit = true;
-  d.limits = input.limits;
-  return d;
+  return path::door_move_input({input.effector.x, input.effector.y, start_z}, result.pick_point.x,
+                               result.pick_point.y, input.up_height, input.down_height, input.blend_radius,
+                               input.limits);
 }
 
 }  // namespace pickline::pick

@@ -4,10 +4,13 @@
 #include <vector>
 
 #include "pickline/cell/cell.hpp"
+#include "pickline/cell/frames.hpp"
+#include "pickline/cell/pick_problem.hpp"
 #include "pickline/kinematics/joint_feasibility.hpp"
 #include "pickline/path/door_path.hpp"
 #include "pickline/pick/prediction.hpp"
 #include "pickline/sim/line_simulation.hpp"
+#include "pickline/sim/pick_planning.hpp"
 
 namespace pickline::sim::detail {
 
@@ -17,23 +20,30 @@ namespace pickline::sim::detail {
 // Uniform in [0, 1) with 53 random bits.
 [[nodiscard]] double random_unit(std::uint64_t seed, std::uint64_t stream, std::uint64_t k) noexcept;
 
-// A generated workpiece in the belt frame (u along the direction of travel).
+// A generated workpiece: it enters conveyor I at its entry at arrival_time and rides it.
 struct Workpiece {
   WorkpieceKind kind{WorkpieceKind::WhiteRound};
   double arrival_time{0.0};  // centre at the entry [s]
-  double y{0.0};             // [mm]
-  double orientation{0.0};   // [rad]
+  double y{0.0};             // centre across the belt [mm], cell frame
+  double orientation{0.0};   // [rad], cell frame
   bool detected{false};
   double detection_time{0.0};  // frame time + latency [s]
 };
 
-// Belt-frame geometry: u = dir * x, so the belt always moves towards +u.
+// Conveyor I as the simulation moves workpieces on it. Geometry comes from the one belt frame
+// (cell/frames.hpp): in it the belt always moves towards +x.
 struct BeltFrame {
-  double dir{1.0};      // +1 for a +x belt, -1 for a -x belt
-  double entry_u{0.0};  // [mm]
-  double speed{0.0};    // [mm/s]
+  cell::BeltFrame frame;  // cell <-> belt
+  double entry_x{0.0};    // belt-frame x of the entry [mm]
+  double speed{0.0};      // v_c [mm/s]
+  double surface_z{0.0};  // [mm]
+  // Belt-frame x of the workpiece's centre at time t [mm].
   [[nodiscard]] double u_at(const Workpiece& w, double t) const noexcept {
-    return entry_u + speed * (t - w.arrival_time);
+    return entry_x + speed * (t - w.arrival_time);
+  }
+  // The workpiece's centre at time t in the cell frame [mm] (on the belt surface).
+  [[nodiscard]] cell::CellPoint position_in_cell(const Workpiece& w, double t) const noexcept {
+    return {frame.x_to_cell(u_at(w, t)), w.y, surface_z};
   }
 };
 
@@ -50,6 +60,10 @@ struct RobotState {
   kinematics::JointVector q{kinematics::JointVector::Zero()};
   std::size_t place_index{0};  // place point the robot is at / used last
 };
+
+// The robot at rest at place point `index`: joints by the cell's elbow rule, q4 in mid-range
+// (the state the simulation starts in).
+[[nodiscard]] RobotState robot_at_place(const cell::Cell& cell, std::size_t index);
 
 // Result of checking one door move in joint space.
 struct MoveCheck {
@@ -80,15 +94,19 @@ struct PickPlan {
 
 [[nodiscard]] PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
                                  const Workpiece& w, double now, std::size_t place_index);
+// The same for piece w whose centre is now at `position` (cell frame): the plan above with
+// position = frame.position_in_cell(w, now).
+[[nodiscard]] PickPlan plan_pick(const cell::Cell& cell, const RobotState& robot, const Workpiece& w,
+                                 const cell::CellPoint& position, std::size_t place_index);
 
 // The prediction problem for piece w from the robot's present point at time `now` (unscaled
-// limits), and its prediction with the cell's method.
+// limits; cell::prediction_input, the one mapping), and its prediction with the cell's method.
 [[nodiscard]] pick::PredictionInput prediction_input(const cell::Cell& cell, const BeltFrame& frame,
                                                      const RobotState& robot, const Workpiece& w, double now);
 [[nodiscard]] pick::PredictionResult predict_pick(const cell::Cell& cell, const BeltFrame& frame,
                                                   const RobotState& robot, const Workpiece& w, double now);
 
-// The pick area of the cell in the belt frame (annulus from the kinematics, window mirrored).
+// The pick area of the cell in the belt frame (the one mapping's area).
 [[nodiscard]] pick::PickArea pick_area(const cell::Cell& cell, const BeltFrame& frame) noexcept;
 
 // Time at which the workpiece leaves the pick area (end of its last stretch) [s]; -inf if its

@@ -106,9 +106,10 @@ double random_unit(std::uint64_t seed, std::uint64_t stream, std::uint64_t k) no
 
 BeltFrame belt_frame(const cell::Cell& cell) noexcept {
   BeltFrame f;
-  f.dir = cell.conveyor.direction == cell::BeltDirection::PositiveX ? 1.0 : -1.0;
-  f.entry_u = f.dir * cell.conveyor.entry_x;
+  f.frame = cell::belt_frame(cell.conveyor);
+  f.entry_x = f.frame.x_to_belt(cell.conveyor.entry_x);
   f.speed = cell.conveyor.speed;
+  f.surface_z = cell.conveyor.surface_z;
   return f;
 }
 
@@ -159,8 +160,9 @@ std::vector<Workpiece> generate_workpieces(const cell::Cell& cell, const Simulat
   // Camera: the piece is reported at the first frame at which it lies wholly in the field of
   // view (centre in [fov_lo + R, fov_hi - R]); if the view is narrower than the piece, at the
   // first frame with its centre in the view. A fast belt can carry it through between frames.
-  double fov_lo = std::min(frame.dir * cell.camera.fov_x_min, frame.dir * cell.camera.fov_x_max);
-  double fov_hi = std::max(frame.dir * cell.camera.fov_x_min, frame.dir * cell.camera.fov_x_max);
+  const cell::AxisInterval fov = frame.frame.x_range_to_belt(cell.camera.fov_x_min, cell.camera.fov_x_max);
+  const double fov_lo = fov.lo;
+  const double fov_hi = fov.hi;
   const double frame_period = 1.0 / cell.camera.frame_rate;
 
   for (std::size_t i = 0; i < config.count; ++i) {
@@ -182,7 +184,7 @@ std::vector<Workpiece> generate_workpieces(const cell::Cell& cell, const Simulat
       lo = fov_lo;
       hi = fov_hi;
     }
-    const double t_enter = w.arrival_time + (lo - frame.entry_u) / frame.speed;
+    const double t_enter = w.arrival_time + (lo - frame.entry_x) / frame.speed;
     const double frame_time = std::ceil(t_enter / frame_period - 1e-12) * frame_period;
     const bool in_view = frame.u_at(w, frame_time) <= hi + 1e-9;
     w.detected = !camera_miss && in_view;

@@ -134,37 +134,21 @@ MoveCheck check_door_move(const cell::Cell& cell, const path::DoorPath& door, do
   return out;
 }
 
-pick::PickArea pick_area(const cell::Cell& cell, const BeltFrame& frame) noexcept {
-  const pk::Workspace ws = pk::workspace(cell.robot);
-  pick::PickArea area;
-  area.base = {frame.dir * cell.robot.base.x, cell.robot.base.y};
-  area.r_min = ws.r_min;
-  area.r_max = ws.r_max;
-  area.x_min = std::min(frame.dir * cell.pick_window.x_min, frame.dir * cell.pick_window.x_max);
-  area.x_max = std::max(frame.dir * cell.pick_window.x_min, frame.dir * cell.pick_window.x_max);
-  return area;
+pick::PickArea pick_area(const cell::Cell& cell, const BeltFrame& /*frame*/) noexcept {
+  return cell::belt_pick_area(cell);
 }
 
 double area_exit_time(const pick::PickArea& area, const BeltFrame& frame, const Workpiece& w) noexcept {
-  const auto stretches = pick::area_stretches(area, w.y);
+  const auto stretches = pick::area_stretches(area, frame.frame.y_to_belt(w.y));
   if (stretches.empty()) return -std::numeric_limits<double>::infinity();
   const double x_end = stretches.items[stretches.count - 1].x_end;
-  return w.arrival_time + (x_end - frame.entry_u) / frame.speed;
+  return w.arrival_time + (x_end - frame.entry_x) / frame.speed;
 }
 
-pick::PredictionInput prediction_input(const cell::Cell& cell, const BeltFrame& frame,
-                                       const RobotState& robot, const Workpiece& w, double now) {
-  const cell::MoveHeights pick_h = cell::pick_move_heights(cell, cell.output.place_points[robot.place_index]);
-  pick::PredictionInput in;
-  in.effector = {frame.dir * robot.x, robot.y};
-  in.workpiece = {frame.u_at(w, now), w.y};
-  in.conveyor_velocity = cell.conveyor.speed;
-  in.up_height = pick_h.up;
-  in.down_height = pick_h.down;
-  in.blend_radius = cell.heights.arc_radius;
-  in.area = pick_area(cell, frame);
-  in.limits = cell::door_path_limits(cell);
-  return in;
+pick::PredictionInput prediction_input(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
+                                       const Workpiece& w, double now) {
+  return cell::prediction_input(cell, cell::EffectorState{{robot.x, robot.y, robot.z}},
+                                cell::WorkpieceState{frame.position_in_cell(w, now)});
 }
 
 pick::PredictionResult predict_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
@@ -174,37 +158,27 @@ pick::PredictionResult predict_pick(const cell::Cell& cell, const BeltFrame& fra
 
 PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
                    const Workpiece& w, double now, std::size_t place_index) {
+  return plan_pick(cell, robot, w, frame.position_in_cell(w, now), place_index);
+}
+
+PickPlan plan_pick(const cell::Cell& cell, const RobotState& robot, const Workpiece& w,
+                   const cell::CellPoint& position, std::size_t place_index) {
   PickPlan plan;
-  const cell::PlacePoint& from = cell.output.place_points[robot.place_index];
   const cell::PlacePoint& to = cell.output.place_points[place_index];
-  const cell::MoveHeights pick_h = cell::pick_move_heights(cell, from);
-  const cell::MoveHeights place_h = cell::place_move_heights(cell, to);
+  const cell::EffectorState effector{{robot.x, robot.y, robot.z}};
   const path::DoorPathLimits base_limits = cell::door_path_limits(cell);
   const bool slow_down = cell.strategy.joint_limit_handling == pk::JointLimitHandling::SlowDown;
   const double symmetry = shape_of(w.kind).symmetry;
   constexpr double kMinScale = 0.05;
   constexpr int kMaxRounds = 6;
 
-  pick::PredictionInput in = prediction_input(cell, frame, robot, w, now);
+  pick::PredictionInput in = cell::prediction_input(cell, effector, cell::WorkpieceState{position});
 
   auto scaled = [&](double s) {
     path::DoorPathLimits l;
     l.level = pk::scale_limits(base_limits.level, s);
     if (base_limits.vertical) l.vertical = pk::scale_limits(*base_limits.vertical, s);
     return l;
-  };
-  auto door_input = [&](path::Point3 start, double tx, double ty, cell::MoveHeights h,
-                        const path::DoorPathLimits& l) {
-    path::DoorPathInput d;
-    d.start = start;
-    d.target_x = tx;
-    d.target_y = ty;
-    d.up_height = h.up;
-    d.down_height = h.down;
-    d.blend_radius = cell.heights.arc_radius;
-    d.shrink_blend_to_fit = true;
-    d.limits = l;
-    return d;
   };
 
   // Pick move: predict, plan the door path, check; slow down and predict again if allowed.
@@ -219,12 +193,11 @@ PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotSt
       plan.outcome = round == 0 ? PlanOutcome::Unreachable : PlanOutcome::JointLimit;
       return plan;
     }
-    plan.pick_x = frame.dir * plan.prediction.pick_point.x;
-    plan.pick_y = plan.prediction.pick_point.y;
-    plan.pick_rotation = choose_rotation(cell, robot.q, plan.pick_x, plan.pick_y, cell.conveyor.surface_z,
-                                         w.orientation, symmetry);
-    const auto door = path::plan_door_path(
-        door_input({robot.x, robot.y, robot.z}, plan.pick_x, plan.pick_y, pick_h, in.limits));
+    const cell::CellPoint pick = cell::pick_point_in_cell(cell, plan.prediction);
+    plan.pick_x = pick.x;
+    plan.pick_y = pick.y;
+    plan.pick_rotation = choose_rotation(cell, robot.q, pick.x, pick.y, pick.z, w.orientation, symmetry);
+    const auto door = path::plan_door_path(cell::pick_move_input(cell, effector, pick, in.limits));
     if (!door.ok()) {
       plan.outcome = PlanOutcome::Unreachable;
       return plan;
@@ -250,10 +223,10 @@ PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotSt
   // the pallet (orientation 0 up to its symmetry).
   const double grip_offset = plan.pick_rotation - w.orientation;  // tool minus piece [rad]
   plan.place_rotation = choose_rotation(cell, plan.pick_joints, to.x, to.y, to.z, grip_offset, symmetry);
-  const path::Point3 pick_point{plan.pick_x, plan.pick_y, cell.conveyor.surface_z};
+  const cell::CellPoint pick_point{plan.pick_x, plan.pick_y, cell.conveyor.surface_z};
   double sp = 1.0;
   for (int round = 0; round < kMaxRounds; ++round) {
-    const auto door = path::plan_door_path(door_input(pick_point, to.x, to.y, place_h, scaled(sp)));
+    const auto door = path::plan_door_path(cell::place_move_input(cell, pick_point, to, scaled(sp)));
     if (!door.ok()) {
       plan.outcome = PlanOutcome::JointLimit;
       return plan;
@@ -276,4 +249,47 @@ PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotSt
   return plan;
 }
 
+RobotState robot_at_place(const cell::Cell& cell, std::size_t index) {
+  RobotState robot;
+  const auto& p = cell.output.place_points[index];
+  robot.x = p.x;
+  robot.y = p.y;
+  robot.z = p.z;
+  robot.place_index = index;
+  kinematics::JointVector mid;
+  for (int j = 0; j < kinematics::kJointCount; ++j)
+    mid[j] = 0.5 * (cell.robot.joint_limits[j].min + cell.robot.joint_limits[j].max);
+  // Tool rotation with q4 in the middle of its range.
+  const auto ik =
+      kinematics::inverse(cell.robot, kinematics::Pose{p.x, p.y, p.z, 0.0}, cell.strategy.elbow_rule, mid);
+  robot.q = ik.q;  // reachable: Cell::validate() checked the place points
+  robot.q[3] = mid[3];
+  robot.rotation = cell.robot.base.yaw + robot.q[0] + robot.q[1] + robot.q[3];
+  return robot;
+}
+
 }  // namespace pickline::sim::detail
+
+namespace pickline::sim {
+
+PickPlanSummary plan_pick_from_place(const cell::Cell& cell, std::size_t place_index,
+                                     const cell::CellPoint& workpiece, WorkpieceKind kind) {
+  const detail::RobotState robot = detail::robot_at_place(cell, place_index);
+  detail::Workpiece w;
+  w.kind = kind;
+  w.y = workpiece.y;
+  w.detected = true;
+  const std::size_t next = (place_index + 1) % cell.output.place_points.size();
+  const detail::PickPlan plan =
+      detail::plan_pick(cell, robot, w, {workpiece.x, workpiece.y, cell.conveyor.surface_z}, next);
+  PickPlanSummary out;
+  out.status = plan.outcome == detail::PlanOutcome::Planned       ? PickPlanStatus::Planned
+               : plan.outcome == detail::PlanOutcome::JointLimit ? PickPlanStatus::JointLimit
+                                                                 : PickPlanStatus::Unreachable;
+  out.prediction = plan.prediction;
+  out.pick = {plan.pick_x, plan.pick_y, cell.conveyor.surface_z};
+  out.time_scale = plan.time_scale;
+  return out;
+}
+
+}  // namespace pickline::sim

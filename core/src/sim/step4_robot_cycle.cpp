@@ -82,22 +82,7 @@ SimulationResult simulate(const cell::Cell& cell, const SimulationConfig& config
   });
 
   // The robot starts at the first place point, elbow by the cell's rule.
-  RobotState robot;
-  {
-    const auto& p0 = cell.output.place_points.front();
-    robot.x = p0.x;
-    robot.y = p0.y;
-    robot.z = p0.z;
-    kinematics::JointVector mid;
-    for (int j = 0; j < kinematics::kJointCount; ++j)
-      mid[j] = 0.5 * (cell.robot.joint_limits[j].min + cell.robot.joint_limits[j].max);
-    // Tool rotation with q4 in the middle of its range.
-    const auto ik = kinematics::inverse(cell.robot, kinematics::Pose{p0.x, p0.y, p0.z, 0.0},
-                                        cell.strategy.elbow_rule, mid);
-    robot.q = ik.q;  // reachable: Cell::validate() checked the place points
-    robot.q[3] = mid[3];
-    robot.rotation = cell.robot.base.yaw + robot.q[0] + robot.q[1] + robot.q[3];
-  }
+  RobotState robot = detail::robot_at_place(cell, 0);
 
   const cell::SchedulingPolicy policy = cell.strategy.policy;
   std::vector<QueueEntry> queue;

@@ -15,6 +15,8 @@
 
 #include "pickline/cell/cell.hpp"
 #include "pickline/cell/cell_fields.hpp"
+#include "pickline/cell/pick_problem.hpp"
+#include "pickline/sim/line_simulation.hpp"
 
 namespace pc = pickline::cell;
 using nlohmann::ordered_json;
@@ -397,7 +399,8 @@ TEST(CellFields, EveryRowIsDocumented) {
   const std::string doc = read_file(std::filesystem::path(PICKLINE_SOURCE_DIR) / "docs" / "cell-format.md");
   for (const auto& f : pc::cell_fields()) {
     std::string p(f.pointer);
-    if (const auto star = p.find('*'); star != std::string::npos) p.replace(star, 1, "i");
+    for (char& ch : p)
+      if (ch == '*') ch = 'i';  // the docs write the list index as i
     const std::string quoted = std::string(1, '`').append(p).append(1, '`');
     EXPECT_NE(doc.find(quoted), std::string::npos) << p << " is not in docs/cell-format.md";
   }
@@ -422,4 +425,32 @@ TEST(CellFields, PointersFindTheirRow) {
   EXPECT_EQ(pc::find_cell_field("/output/place_points/2/y")->get(c, 2), 210.5);
   const auto v = pc::check_field(c, *pc::find_cell_field("/motion/max_jerk"));
   EXPECT_TRUE(v.ok());
+}
+
+TEST(CellFields, EveryAcceptedCellAtALowerBoundGivesFiniteResults) {
+  // Set each number to its lower bound (one at a time); when the cell is still valid, the pick
+  // prediction of its problem and a short simulation are finite.
+  for (const auto& f : pc::cell_fields()) {
+    if (f.kind != pc::FieldKind::Number || f.pointer.find('*') != std::string_view::npos ||
+        f.pointer.rfind("/heights/vertical_limits", 0) == 0)
+      continue;
+    pc::Cell c;
+    f.set(c, 0, f.range.lo);
+    if (!c.validate().ok()) continue;
+    const auto& p0 = c.output.place_points.front();
+    const pc::EffectorState e{{p0.x, p0.y, p0.z}};
+    const pc::WorkpieceState d{{c.pick_window.x_min - 50.0, c.conveyor.center_y, c.conveyor.surface_z}};
+    if (!pc::validate_pick_problem(c, e, d).ok()) continue;
+    const auto r = pickline::pick::predict(pc::prediction_input(c, e, d));
+    if (r.reachable) {
+      EXPECT_TRUE(std::isfinite(r.pick_time) && std::isfinite(r.pick_point.x) && std::isfinite(r.t_total)) << f.pointer;
+    }
+    pickline::sim::SimulationConfig config;
+    config.count = 5;
+    const auto s = pickline::sim::simulate(c, config);
+    ASSERT_TRUE(s.ok()) << f.pointer << ": " << s.error.message;
+    EXPECT_TRUE(std::isfinite(s.stats.duration)) << f.pointer;
+    EXPECT_TRUE(std::isfinite(s.stats.picks_per_minute)) << f.pointer;
+    EXPECT_TRUE(std::isfinite(s.stats.cycle_mean)) << f.pointer;
+  }
 }

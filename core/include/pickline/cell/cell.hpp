@@ -159,12 +159,6 @@ struct BeltSpan {
 //! The door-path limits of the cell: level = motion, vertical = heights.vertical_limits.
 [[nodiscard]] path::DoorPathLimits door_path_limits(const Cell& cell);
 
-//! The prediction problem of a cell (conveyor I moving +x): its limits, heights, arc radius, belt
-//! speed, the workspace annulus around the base and the pick window, for effector E and workpiece D
-//! [mm]. A -x belt is mirrored by the simulation; callers of this function check the direction.
-[[nodiscard]] pick::PredictionInput prediction_input(const Cell& cell, pick::Point2 effector,
-                                                     pick::Point2 workpiece);
-
 //! Heights of one door move (P4.z = P1.z + up - down, see path/door_path.hpp).
 struct MoveHeights {
   double up{0.0};    //!< rise from the start point [mm]

@@ -144,6 +144,12 @@ struct DoorPathResult {
   [[nodiscard]] bool ok() const noexcept { return status == DoorPathStatus::Ok; }
 };
 
+//! The door move from `start` to (target_x, target_y) with heights L_up, L_down and arc radius r
+//! shrunk to fit short level moves: the one place every executed pick and place move is set up
+//! (pick::door_path_for, cell::pick_move_input, cell::place_move_input).
+[[nodiscard]] DoorPathInput door_move_input(const Point3& start, double target_x, double target_y, double up_height,
+                                            double down_height, double blend_radius, const DoorPathLimits& limits);
+
 //! Plans the door path and its eq. (1) timing. Never throws for bad input.
 [[nodiscard]] DoorPathResult plan_door_path(const DoorPathInput& input);
 

@@ -14,7 +14,8 @@ namespace pickline::pick {
 //! Largest coordinate magnitude / radius accepted by validate() [mm].
 inline constexpr double kMaxCoordinate = 1.0e6;
 
-//! A point in the horizontal plane of the robot frame (x along the belt, +X downstream).
+//! A point in the horizontal plane of the belt frame (x along the belt, +X downstream;
+//! docs/frames.md).
 struct Point2 {
   double x{0.0};  //!< x [mm]
   double y{0.0};  //!< y [mm]

@@ -7,6 +7,10 @@
 //! pickline/path/door_path.hpp in T_total(|EF|) (eq. (1)); a pick at T is possible iff
 //! T >= T_total(|E F(T)|).
 //!
+//! Frame: the belt frame of conveyor I (+X downstream; docs/frames.md). A cell's problem is made
+//! by the one mapping cell::prediction_input (cell/pick_problem.hpp), which maps E, D, the base and
+//! the window from the cell frame; its answer goes back with cell::pick_point_in_cell.
+//!
 //! Units: mm, s, mm/s, mm/s^2, mm/s^3.
 
 #include "pickline/common/validation.hpp"

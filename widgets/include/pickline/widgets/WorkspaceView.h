@@ -17,13 +17,14 @@
 
 namespace pickline::widgets {
 
-//! Everything the workspace view draws (computed by the app layer).
+//! Everything the workspace view draws (computed by the app layer). Every position is in the
+//! cell frame: the app maps the belt-frame prediction with cell::in_cell_frame (pick_problem.hpp).
 struct WorkspaceScene {
   cell::Cell cell;                          //!< conveyors, camera, window, place points, robot base
-  pick::PredictionInput input;              //!< E, D, v_c and the pick area (annulus + window)
+  pick::PredictionInput input;              //!< E, D, v_c and the pick area (annulus + window), cell frame
   bool criticalValid{false};                //!< false when the input is invalid
-  pick::CriticalPoints critical;            //!< critical points and intervals of the input
-  std::vector<pick::PredictionResult> predictions;  //!< one per method (any order)
+  pick::CriticalPoints critical;            //!< critical points and intervals, cell frame
+  std::vector<pick::PredictionResult> predictions;  //!< one per method (any order), pick points in the cell frame
   pick::Method selected{pick::Method::Proposed};    //!< drawn solid; the others ghosted
   std::string message;                      //!< shown when not empty (e.g. an invalid input)
 };
