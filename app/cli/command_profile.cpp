@@ -75,11 +75,11 @@ struct ProfileOptions {
 void run_profile(const ProfileOptions& o) {
   const auto result = motion::plan_scurve(o.input);
   if (result.status == PlanStatus::InvalidInput)
-    throw UsageError{option_for_field(result.error.field) + ": " + result.error.message};
+    throw UsageError{with_option(result.error, option_for_field(result.error.field)).message};
   if (result.status == PlanStatus::InfeasibleMonotone) throw CommandFailure{result.error.message};
   // T_s itself is always checked; the sample count only matters when samples are written.
   if (auto v = motion::validate_sampling(o.samples.empty() ? 0.0 : result.profile.duration, o.ts); !v.ok())
-    throw UsageError{"--ts: " + v.message};
+    throw UsageError{with_option(v, "--ts").message};
   if (!o.samples.empty()) write_samples(result.profile, o.ts, o.samples);
   std::cout << profile_json(result.profile).dump() << '\n';
 }
