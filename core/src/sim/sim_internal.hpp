@@ -20,15 +20,8 @@ namespace pickline::sim::detail {
 // Uniform in [0, 1) with 53 random bits.
 [[nodiscard]] double random_unit(std::uint64_t seed, std::uint64_t stream, std::uint64_t k) noexcept;
 
-// A generated workpiece: it enters conveyor I at its entry at arrival_time and rides it.
-struct Workpiece {
-  WorkpieceKind kind{WorkpieceKind::WhiteRound};
-  double arrival_time{0.0};  // centre at the entry [s]
-  double y{0.0};             // centre across the belt [mm], cell frame
-  double orientation{0.0};   // [rad], cell frame
-  bool detected{false};
-  double detection_time{0.0};  // frame time + latency [s]
-};
+// A generated workpiece (the public one of workpiece_stream.hpp).
+using Workpiece = sim::Workpiece;
 
 // Conveyor I as the simulation moves workpieces on it. Geometry comes from the one belt frame
 // (cell/frames.hpp): in it the belt always moves towards +x.
@@ -48,10 +41,6 @@ struct BeltFrame {
 };
 
 [[nodiscard]] BeltFrame belt_frame(const cell::Cell& cell) noexcept;
-
-// Step 1: the stream (arrival times, kinds, y, orientation) and step 2: camera detection.
-[[nodiscard]] std::vector<Workpiece> generate_workpieces(const cell::Cell& cell,
-                                                         const SimulationConfig& config);
 
 // Tool state of the robot between moves.
 struct RobotState {
@@ -90,6 +79,8 @@ struct PickPlan {
   double place_scale{1.0};
   kinematics::JointVector pick_joints{kinematics::JointVector::Zero()};
   kinematics::JointVector place_joints{kinematics::JointVector::Zero()};
+  path::DoorPath pick_path;   // the checked pick move (Planned only)
+  path::DoorPath place_path;  // the checked place move (Planned only)
 };
 
 [[nodiscard]] PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
@@ -113,5 +104,10 @@ struct PickPlan {
 // path misses the area.
 [[nodiscard]] double area_exit_time(const pick::PickArea& area, const BeltFrame& frame,
                                     const Workpiece& w) noexcept;
+
+// Step 5: the figures of a run from the event log (only the decided workpieces count as picked
+// or missed; all of them as generated) and the robot's busy time [s].
+[[nodiscard]] Statistics statistics(const std::vector<WorkpieceEvent>& events, const std::vector<char>& decided,
+                                    double busy_time);
 
 }  // namespace pickline::sim::detail
