@@ -72,8 +72,8 @@ std::string_view to_string(MissCause cause) noexcept {
 Validation StreamConfig::validate() const {
   if (auto v = check_range_open_low("stream.rate", rate, 0.0, 60000.0, "workpieces/min"); !v.ok()) return v;
   if (burst_size < 1 || burst_size > 1000)
-    return Validation::invalid("stream.burst_size",
-                               fmt::format("stream.burst_size must be in [1, 1000], got {}", burst_size));
+    return Validation::invalid(FieldName{"stream.burst_size", "burst size", ""}, std::to_string(burst_size),
+                               "an integer in [1, 1000]", "[1, 1000]");
   if (auto v = check_range("stream.burst_spacing", burst_spacing, 0.0, 60.0, "s"); !v.ok()) return v;
   if (kinds.empty())
     return Validation::invalid("stream.kinds", "stream.kinds must name at least one workpiece kind");
