@@ -72,8 +72,8 @@ std::string_view to_string(MissCause cause) noexcept {
 Validation StreamConfig::validate() const {
   if (auto v = check_range_open_low("stream.rate", rate, 0.0, 60000.0, "workpieces/min"); !v.ok()) return v;
   if (burst_size < 1 || burst_size > 1000)
-    return Validation::invalid("stream.burst_size",
-                               fmt::format("stream.burst_size must be in [1, 1000], got {}", burst_size));
+    return Validation::invalid(FieldName{"stream.burst_size", "burst size", ""}, std::to_string(burst_size),
+                               "an integer in [1, 1000]", "[1, 1000]");
   if (auto v = check_range("stream.burst_spacing", burst_spacing, 0.0, 60.0, "s"); !v.ok()) return v;
   if (kinds.empty())
     return Validation::invalid("stream.kinds", "stream.kinds must name at least one workpiece kind");
@@ -106,9 +106,10 @@ double random_unit(std::uint64_t seed, std::uint64_t stream, std::uint64_t k) no
 
 BeltFrame belt_frame(const cell::Cell& cell) noexcept {
   BeltFrame f;
-  f.dir = cell.conveyor.direction == cell::BeltDirection::PositiveX ? 1.0 : -1.0;
-  f.entry_u = f.dir * cell.conveyor.entry_x;
+  f.frame = cell::belt_frame(cell.conveyor);
+  f.entry_x = f.frame.x_to_belt(cell.conveyor.entry_x);
   f.speed = cell.conveyor.speed;
+  f.surface_z = cell.conveyor.surface_z;
   return f;
 }
 
@@ -158,8 +159,9 @@ std::vector<Workpiece> generate_valid(const cell::Cell& cell, const StreamConfig
   // Camera: the piece is reported at the first frame at which it lies wholly in the field of
   // view (centre in [fov_lo + R, fov_hi - R]); if the view is narrower than the piece, at the
   // first frame with its centre in the view. A fast belt can carry it through between frames.
-  double fov_lo = std::min(frame.dir * cell.camera.fov_x_min, frame.dir * cell.camera.fov_x_max);
-  double fov_hi = std::max(frame.dir * cell.camera.fov_x_min, frame.dir * cell.camera.fov_x_max);
+  const cell::AxisInterval fov = frame.frame.x_range_to_belt(cell.camera.fov_x_min, cell.camera.fov_x_max);
+  const double fov_lo = fov.lo;
+  const double fov_hi = fov.hi;
   const double frame_period = 1.0 / cell.camera.frame_rate;
 
   for (std::size_t i = 0; i < count; ++i) {
@@ -181,7 +183,7 @@ std::vector<Workpiece> generate_valid(const cell::Cell& cell, const StreamConfig
       lo = fov_lo;
       hi = fov_hi;
     }
-    const double t_enter = w.arrival_time + (lo - frame.entry_u) / frame.speed;
+    const double t_enter = w.arrival_time + (lo - frame.entry_x) / frame.speed;
     const double frame_time = std::ceil(t_enter / frame_period - 1e-12) * frame_period;
     const bool in_view = frame.u_at(w, frame_time) <= hi + 1e-9;
     w.detected = !camera_miss && in_view;
@@ -198,12 +200,13 @@ WorkpieceStream generate_workpieces(const cell::Cell& cell, const StreamConfig& 
                                     std::uint64_t seed) {
   WorkpieceStream result;
   if (auto v = cell.validate(); !v.ok()) {
-    result.error = Validation::invalid("cell" + v.field, v.message);
+    result.error = v;  // the cell file's pointer, as every cell error
     return result;
   }
   if (count < 1 || count > kMaxWorkpieces) {
-    result.error =
-        Validation::invalid("count", fmt::format("count must be in [1, {}], got {}", kMaxWorkpieces, count));
+    result.error = Validation::invalid(FieldName{"count", "workpiece count", ""}, std::to_string(count),
+                                       fmt::format("an integer in [1, {}]", kMaxWorkpieces),
+                                       fmt::format("[1, {}]", kMaxWorkpieces));
     return result;
   }
   if (auto v = stream.validate(); !v.ok()) {
@@ -215,8 +218,9 @@ WorkpieceStream generate_workpieces(const cell::Cell& cell, const StreamConfig& 
 }
 
 path::Point3 belt_position(const cell::ConveyorIn& conveyor, const Workpiece& workpiece, double t) noexcept {
-  const double dir = conveyor.direction == cell::BeltDirection::PositiveX ? 1.0 : -1.0;
-  return {conveyor.entry_x + dir * conveyor.speed * (t - workpiece.arrival_time), workpiece.y,
-          conveyor.surface_z};
+  // Along the belt frame's +x (cell/frames.hpp), back to the cell frame.
+  const cell::BeltFrame frame = cell::belt_frame(conveyor);
+  const double x = frame.x_to_cell(frame.x_to_belt(conveyor.entry_x) + conveyor.speed * (t - workpiece.arrival_time));
+  return {x, workpiece.y, conveyor.surface_z};
 }
 }  // namespace pickline::sim
