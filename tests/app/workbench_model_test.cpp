@@ -98,9 +98,10 @@ class WorkbenchModelTest : public QObject {
     QVERIFY(!m.isPlanning());
     QCOMPARE(m.plan().generation, m.latestGeneration());
     QVERIFY(sameStates(*m.plan().levelSamples, coreSamples(p)));
-    const auto input = pickline::gui::predictionInput(m.cell(), m.effector(), m.workpiece());
+    const auto input = pickline::cell::prediction_input(m.cell(), pickline::gui::effectorState(m.cell(), m.effector()),
+                                                        pickline::gui::workpieceState(m.cell(), m.workpiece()));
     for (const auto& r : m.plan().predictions) {
-      const auto expected = pickline::pick::predict(input, r.method);
+      const auto expected = pickline::cell::in_cell_frame(m.cell(), pickline::pick::predict(input, r.method));
       QCOMPARE(r.pick_time, expected.pick_time);
       QCOMPARE(r.pick_point.x, expected.pick_point.x);
     }

@@ -366,35 +366,39 @@ Validation validate_level_move_start(const PickArea& area, const std::optional<L
 
 Validation detail::start_validation(const LevelMoveModel& m, const PickArea& area,
                                     const std::optional<LevelMoveArm>& arm, Point2 from, const char* field) {
+  // One error vocabulary (docs/errors.md): "<field>: E (start of the level move) must be <rule>,
+  // got (x, y)", values by format_value.
   if (m.start_problem() == detail::StartProblem::None) return Validation::valid();
-  const std::string where = fmt::format("{} ({:g}, {:g}) mm", field, from.x, from.y);
+  const FieldName name{field, "E (start of the level move)", "mm"};
+  const std::string value = fmt::format("({}, {})", format_value(from.x), format_value(from.y));
   const char* elbow = arm && arm->elbow == kinematics::Elbow::Negative ? "negative" : "positive";
+  auto f = [](double v) { return format_value(v); };
   switch (m.start_problem()) {
     case detail::StartProblem::None:
       return Validation::valid();
     case detail::StartProblem::InsideInnerCircle:
       return Validation::invalid(
-          field,
-          fmt::format("{} lies inside the inner workspace circle: its distance to area.base is {:g} mm, "
-                      "area.r_min = {:g} mm (a level move must start at or outside it)",
-                      where, std::hypot(from.x - area.base.x, from.y - area.base.y), area.r_min));
+          name, value,
+          fmt::format("at or outside the inner workspace circle (distance to area.base >= area.r_min = {} mm; "
+                      "it is {} mm)",
+                      f(area.r_min), f(std::hypot(from.x - area.base.x, from.y - area.base.y))));
     case detail::StartProblem::OutOfReach:
       return Validation::invalid(
-          field, fmt::format("{} is out of the arm's reach with its {} elbow: distance to arm.base {:g} mm, "
-                             "reach [{:g}, {:g}] mm",
-                             where, elbow, std::hypot(from.x - arm->base.x, from.y - arm->base.y),
-                             std::abs(arm->link_lengths[0] - arm->link_lengths[1]),
-                             arm->link_lengths[0] + arm->link_lengths[1]));
+          name, value,
+          fmt::format("within the arm's reach with its {} elbow (distance to arm.base in [{}, {}] mm; it is {} mm)",
+                      elbow, f(std::abs(arm->link_lengths[0] - arm->link_lengths[1])),
+                      f(arm->link_lengths[0] + arm->link_lengths[1]),
+                      f(std::hypot(from.x - arm->base.x, from.y - arm->base.y))));
     case detail::StartProblem::Q1Limit:
-      return Validation::invalid(field,
-                                 fmt::format("{} needs q1 = {:g} rad with the {} elbow, outside arm.q1 = "
-                                             "[{:g}, {:g}] rad",
-                                             where, m.start_q1(), elbow, arm->q1.min, arm->q1.max));
+      return Validation::invalid(name, value,
+                                 fmt::format("reachable with q1 in arm.q1 = [{}, {}] rad with the {} elbow (it "
+                                             "needs q1 = {} rad)",
+                                             f(arm->q1.min), f(arm->q1.max), elbow, f(m.start_q1())));
     case detail::StartProblem::Q2Limit:
-      return Validation::invalid(field,
-                                 fmt::format("{} needs q2 = {:g} rad with the {} elbow, outside arm.q2 = "
-                                             "[{:g}, {:g}] rad",
-                                             where, m.start_q2(), elbow, arm->q2.min, arm->q2.max));
+      return Validation::invalid(name, value,
+                                 fmt::format("reachable with q2 in arm.q2 = [{}, {}] rad with the {} elbow (it "
+                                             "needs q2 = {} rad)",
+                                             f(arm->q2.min), f(arm->q2.max), elbow, f(m.start_q2())));
   }
   return Validation::valid();
 }

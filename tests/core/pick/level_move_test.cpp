@@ -322,11 +322,11 @@ TEST(LevelMove, ValidationNamesTheField) {
       {[](PredictionInput& i) {
          i.effector = {0.0, 100.0};
        },
-       "effector", "inside the inner workspace circle"},
+       "effector", "must be at or outside the inner workspace circle"},
       {[](PredictionInput& i) {
          i.effector = {0.0, 700.0};
        },
-       "effector", "out of the arm's reach"},
+       "effector", "must be within the arm's reach"},
       {[](PredictionInput& i) {
          i.effector = {-400.0, 100.0};
        },

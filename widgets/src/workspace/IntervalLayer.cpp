@@ -13,7 +13,10 @@ class IntervalLayer final : public WorkspaceLayer {
  public:
   void paint(QPainter& p, const LayerContext& ctx) const override {
     const auto& in = ctx.scene.input;
-    const double xEnd = std::max(inputBeltEndX(ctx.scene), in.workpiece.x + 10.0);
+    // Downstream of D to the end of the belt (either direction of travel).
+    const bool forward = ctx.scene.cell.conveyor.direction == cell::BeltDirection::PositiveX;
+    const double xEnd = forward ? std::max(inputBeltDownstreamX(ctx.scene), in.workpiece.x + 10.0)
+                                : std::min(inputBeltDownstreamX(ctx.scene), in.workpiece.x - 10.0);
     p.setPen(QPen(QColor(0x50, 0x50, 0x50), 1.2, Qt::DashLine));
     p.drawLine(ctx.px(in.workpiece), ctx.px(xEnd, in.workpiece.y));
     if (!ctx.scene.criticalValid) return;

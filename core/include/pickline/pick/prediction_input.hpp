@@ -9,6 +9,10 @@
 //! it stays outside the inner workspace circle and, when `arm` is given, within q1's and q2's
 //! limits with the elbow held).
 //!
+//! Frame: the belt frame of conveyor I (+X downstream; docs/frames.md). A cell's problem is made
+//! by the one mapping cell::prediction_input (cell/pick_problem.hpp), which maps E, D, the base and
+//! the window from the cell frame; its answer goes back with cell::pick_point_in_cell.
+//!
 //! Units: mm, s, mm/s, mm/s^2, mm/s^3.
 
 #include "pickline/common/validation.hpp"
