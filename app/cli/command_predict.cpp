@@ -144,11 +144,15 @@ void run_predict(const PredictOptions& o) {
     c.pick_window.x_max = number_option("--x-max", o.x_max);
     given.emplace_back("/pick_window/x_max", "--x-max");
   }
-  const cell::EffectorState effector{effector_option(o.effector, c)};
+  const cell::EffectorState effector{effector_option(o.effector, c), std::nullopt};
   const pick::Point2 d = point_option("--workpiece", o.workpiece);
   const cell::WorkpieceState workpiece{{d.x, d.y, c.conveyor.surface_z}};
 
-  if (Validation v = cell::validate_pick_problem(c, effector, workpiece); !v.ok()) {
+  // --r-min / --r-max replace the arm (below): the level move's start is then checked by the
+  // prediction against the given circle, not against the cell's arm here.
+  const bool own_annulus = !o.r_min.empty() || !o.r_max.empty();
+  if (Validation v = cell::validate_pick_problem(c, effector, workpiece);
+      !v.ok() && !(own_annulus && v.field == "effector")) {
     std::string option = v.field.starts_with("effector.")    ? "--effector"
                          : v.field.starts_with("workpiece.") ? "--workpiece"
                                                              : "";
@@ -164,7 +168,7 @@ void run_predict(const PredictOptions& o) {
   if (!o.r_max.empty()) in.area.r_max = number_option("--r-max", o.r_max);
   // A workspace annulus given by hand replaces the cell's arm: the level-move rule then checks the
   // given inner circle only (the arm's q2 limits would put the cell's circle back).
-  if (!o.r_min.empty() || !o.r_max.empty()) in.arm.reset();
+  if (own_annulus) in.arm.reset();
   const PredictionResult r = pick::predict(in, method);
   if (r.status == pick::PredictionStatus::InvalidInput)
     throw UsageError{with_option(r.error, predict_option_for_field(r.error.field)).message};
