@@ -153,9 +153,9 @@ void run_predict(const PredictOptions& o) {
   const bool own_annulus = !o.r_min.empty() || !o.r_max.empty();
   if (Validation v = cell::validate_pick_problem(c, effector, workpiece);
       !v.ok() && !(own_annulus && v.field == "effector")) {
-    std::string option = v.field.starts_with("effector.")    ? "--effector"
-                         : v.field.starts_with("workpiece.") ? "--workpiece"
-                                                             : "";
+    std::string option = v.field == "effector" || v.field.starts_with("effector.") ? "--effector"
+                         : v.field == "workpiece" || v.field.starts_with("workpiece.") ? "--workpiece"
+                                                                                        : "";
     for (const auto& [pointer, opt] : given)
       if (v.field == pointer) option = opt;
     if (option.empty() && !o.cell.empty()) option = "--cell";

@@ -65,7 +65,7 @@ TEST(CliPredict, PrintsOneJsonObjectWithTheResultFields) {
 }
 
 TEST(CliPredict, UnreachableIsAResultNotAnError) {
-  const auto r = run_cli("predict --effector 0,-300 --workpiece 380,300 --x-min -400 --x-max 400");
+  const auto r = run_cli("predict --effector 20,-300 --workpiece 380,300 --x-min -400 --x-max 400");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j.at("reachable").get<bool>());
@@ -74,11 +74,12 @@ TEST(CliPredict, UnreachableIsAResultNotAnError) {
 }
 
 TEST(CliPredict, BlockedLevelMoveIsTheReason) {
-  // The default cell's inner circle (r_min = 167.6 mm): every line from E = (0, -300) to the lane
-  // y = 300 with |x| < 404 mm passes closer to the base (300 |x| / sqrt(x^2 + 600^2) = 167.6 at
-  // |x| = 404), so nothing in the window [-300, 300] can be picked, although the robot would be in
-  // time at x = -181.8 (tests/core/pick/level_move_test.cpp).
-  const auto r = run_cli("predict --effector 0,-300 --workpiece -500,300 --x-min -300 --x-max 300");
+  // The default cell's inner circle (r_min = 167.6 mm): every line from E = (20, -300) to the lane
+  // y = 300 passes the base at 300 |x + 20| / sqrt((x - 20)^2 + 600^2), at most 145 mm for x in the
+  // window [-300, 300] (at x = 300), so nothing in the window can be picked, although the robot
+  // would be in time. (E = (0, -300), the hand case, is outside the default robot's q1 limits:
+  // q1 = +-2.234 rad > 2.2 rad with either elbow, so the cell mapping refuses it.)
+  const auto r = run_cli("predict --effector 20,-300 --workpiece -500,300 --x-min -300 --x-max 300");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j.at("reachable").get<bool>());
@@ -87,7 +88,7 @@ TEST(CliPredict, BlockedLevelMoveIsTheReason) {
 }
 
 TEST(CliPredict, BadInputIsAUsageErrorNamingTheOption) {
-  const std::string base = "predict --effector 0,-300 --workpiece -500,300 ";
+  const std::string base = "predict --effector 20,-300 --workpiece -500,300 ";
   expect_usage_error(base + "--vc nan", "--vc");
   expect_usage_error(base + "--vc -3", "--vc");
   expect_usage_error(base + "--vc 450", "--vc");  // v_c >= F
@@ -199,14 +200,14 @@ namespace pickline {
 namespace {
 TEST(CliPredict, WithoutCellUsesTheBuiltInDefaultCell) {
   // The default cell's pick window is [-350, 350]: a workpiece at x = 380 has already passed it.
-  const auto r = pickline::testing::run_cli("predict --effector 0,-300 --workpiece 380,300");
+  const auto r = pickline::testing::run_cli("predict --effector 20,-300 --workpiece 380,300");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j.at("reachable").get<bool>());
   // Same answer as with the shipped default cell file.
-  const auto f = pickline::testing::run_cli(std::string("predict --effector 0,-300 --workpiece -500,300 --cell '") +
+  const auto f = pickline::testing::run_cli(std::string("predict --effector 20,-300 --workpiece -500,300 --cell '") +
                                             PICKLINE_SOURCE_DIR + "/resources/default_cell.json'");
-  const auto d = pickline::testing::run_cli("predict --effector 0,-300 --workpiece -500,300");
+  const auto d = pickline::testing::run_cli("predict --effector 20,-300 --workpiece -500,300");
   ASSERT_EQ(f.status, 0) << f.err;
   ASSERT_EQ(d.status, 0) << d.err;
   EXPECT_EQ(nlohmann::json::parse(f.out), nlohmann::json::parse(d.out));

@@ -201,9 +201,10 @@ TEST(PickProblem, TurningTheWholeCellTurnsThePick) {
     if (!r.reachable) continue;
     ++reachable;
     const pc::CellPoint f = pc::pick_point_in_cell(c, r), ft = pc::pick_point_in_cell(t, rt);
-    EXPECT_EQ(ft.x, -f.x);
-    EXPECT_EQ(ft.y, -f.y);
-    EXPECT_EQ(rt.pick_time, r.pick_time);
+    // The same problem up to rounding (the arm's joints come from a second inverse kinematics).
+    EXPECT_NEAR(ft.x, -f.x, 1e-9);
+    EXPECT_NEAR(ft.y, -f.y, 1e-9);
+    EXPECT_NEAR(rt.pick_time, r.pick_time, 1e-12);
   }
   EXPECT_GT(reachable, n / 4);
 }
