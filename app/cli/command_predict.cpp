@@ -144,14 +144,18 @@ void run_predict(const PredictOptions& o) {
     c.pick_window.x_max = number_option("--x-max", o.x_max);
     given.emplace_back("/pick_window/x_max", "--x-max");
   }
-  const cell::EffectorState effector{effector_option(o.effector, c)};
+  const cell::EffectorState effector{effector_option(o.effector, c), std::nullopt};
   const pick::Point2 d = point_option("--workpiece", o.workpiece);
   const cell::WorkpieceState workpiece{{d.x, d.y, c.conveyor.surface_z}};
 
-  if (Validation v = cell::validate_pick_problem(c, effector, workpiece); !v.ok()) {
-    std::string option = v.field.starts_with("effector.")    ? "--effector"
-                         : v.field.starts_with("workpiece.") ? "--workpiece"
-                                                             : "";
+  // --r-min / --r-max replace the arm (below): the level move's start is then checked by the
+  // prediction against the given circle, not against the cell's arm here.
+  const bool own_annulus = !o.r_min.empty() || !o.r_max.empty();
+  if (Validation v = cell::validate_pick_problem(c, effector, workpiece);
+      !v.ok() && !(own_annulus && v.field == "effector")) {
+    std::string option = v.field == "effector" || v.field.starts_with("effector.") ? "--effector"
+                         : v.field == "workpiece" || v.field.starts_with("workpiece.") ? "--workpiece"
+                                                                                        : "";
     for (const auto& [pointer, opt] : given)
       if (v.field == pointer) option = opt;
     if (option.empty() && !o.cell.empty()) option = "--cell";
@@ -162,6 +166,9 @@ void run_predict(const PredictOptions& o) {
   if (!o.ldown.empty()) in.down_height = number_option("--ldown", o.ldown);
   if (!o.r_min.empty()) in.area.r_min = number_option("--r-min", o.r_min);
   if (!o.r_max.empty()) in.area.r_max = number_option("--r-max", o.r_max);
+  // A workspace annulus given by hand replaces the cell's arm: the level-move rule then checks the
+  // given inner circle only (the arm's q2 limits would put the cell's circle back).
+  if (own_annulus) in.arm.reset();
   const PredictionResult r = pick::predict(in, method);
   if (r.status == pick::PredictionStatus::InvalidInput)
     throw UsageError{with_option(r.error, predict_option_for_field(r.error.field)).message};
@@ -281,7 +288,9 @@ const CommandRegistration kPredict{[](CLI::App& root) {
   cmd->add_option("--ldown", o->ldown, "down height of the pick move [mm] (default: the cell's L_down)");
   cmd->add_option("--radius", o->radius, "corner arc radius r [mm] (default: the cell's)");
   cmd->add_option("--base", o->base, "robot base X,Y [mm], cell frame (default: the cell's)");
-  cmd->add_option("--r-min", o->r_min, "inner workspace radius [mm] (default: from the cell's arm and joint limits)");
+  cmd->add_option("--r-min", o->r_min,
+                  "inner workspace radius [mm] (default: from the cell's arm and joint limits; given, it "
+                  "replaces the arm's q1/q2 check of the level move)");
   cmd->add_option("--r-max", o->r_max, "outer workspace radius [mm] (default: from the cell's arm and joint limits)");
   cmd->add_option("--x-min", o->x_min, "smaller-x end of the pick window [mm], cell frame (default: the cell's)");
   cmd->add_option("--x-max", o->x_max, "larger-x end of the pick window [mm], cell frame (default: the cell's)");

@@ -35,9 +35,30 @@ pick::PredictionInput prediction_input(const Cell& cell, const EffectorState& ef
   in.blend_radius = cell.heights.arc_radius;
   in.limits = door_path_limits(cell);
   in.area = belt_pick_area(cell);
-  // The arm for the level-move feasibility (joint limits, inner circle) goes here, in the belt
-  // frame: the base pose is frame.base_to_belt(cell.robot.base), the joint limits are the cell's.
+  in.arm = belt_level_move_arm(cell, effector_joints(cell, effector));
   return in;
+}
+
+kinematics::JointVector effector_joints(const Cell& cell, const EffectorState& effector) noexcept {
+  if (effector.joints) return *effector.joints;
+  kinematics::JointVector mid;
+  for (int j = 0; j < kinematics::kJointCount; ++j)
+    mid[j] = 0.5 * (cell.robot.joint_limits[j].min + cell.robot.joint_limits[j].max);
+  const CellPoint& e = effector.position;
+  kinematics::JointVector q =
+      kinematics::inverse(cell.robot, kinematics::Pose{e.x, e.y, e.z, 0.0}, cell.strategy.elbow_rule, mid).q;
+  q[3] = mid[3];
+  return q;
+}
+
+pick::LevelMoveArm belt_level_move_arm(const Cell& cell, const kinematics::JointVector& q) noexcept {
+  // The arm in the cell frame, then its base pose in the belt frame: a rotation about z keeps q1,
+  // q2 and the elbow (frames.hpp), only the base axis and the q1 = 0 direction turn.
+  pick::LevelMoveArm arm = pick::arm_from_robot(cell.robot, q);
+  const BeltFrame frame = belt_frame(cell.conveyor);
+  arm.base = frame.to_belt_xy(CellPoint{arm.base.x, arm.base.y, 0.0});
+  arm.yaw = frame.yaw_to_belt(arm.yaw);
+  return arm;
 }
 
 namespace {
@@ -69,8 +90,18 @@ Validation validate_pick_problem(const Cell& cell, const EffectorState& effector
                     "/heights/arc_radius = {} mm (the pick move rises from E to the approach height)",
                     format_value(cell.conveyor.surface_z + cell.heights.down_height),
                     format_value(cell.heights.arc_radius)));
-  // A valid cell and state give a valid problem; a rule missed above is still reported.
+  // The level move must be able to start at E (inner circle, reach and joint limits of the arm):
+  // named as the state's effector, with its cell-frame coordinates.
   const pick::PredictionInput in = prediction_input(cell, effector, workpiece);
+  if (in.area.validate().ok() && (!in.arm || in.arm->validate().ok())) {
+    if (Validation v = pick::validate_level_move_start(in.area, in.arm, in.effector, "effector"); !v.ok()) {
+      v.label = "E (effector)";
+      v.value = fmt::format("({}, {})", format_value(e.x), format_value(e.y));
+      v.render();
+      return v;
+    }
+  }
+  // A valid cell and state give a valid problem; a rule missed above is still reported.
   if (auto v = in.validate(); !v.ok()) return with_prefix("problem.", v);
   return Validation::valid();
 }

@@ -4,10 +4,12 @@
 // i.e. T_0 = T_total(L_DE)):
 //   f(T) = L_DE^2 + (v_c T)^2 - 2 (x_e - x_d) v_c T - L(T)^2 = |E F(T)|^2 - L(T)^2 = 0
 // where L(T) is the horizontal distance the door path covers in T: the level S-curve gets
-// T - T_up - T_down (L = 0 before that), inverted in closed form (motion::rest_to_rest_distance).
-// After convergence: a root inside the area is the pick (whether or not it is the earliest); a
-// root upstream of an area entry means the robot waits at that entry if it can be there first,
-// else the iteration restarts from the entry; a root downstream of the area is "too late".
+// T - T_up - T_down (L = 0 before that), inverted in closed form (motion::RestToRestLaw::reach).
+// After convergence: a root inside a pick stretch (the area where the level move is feasible) is
+// the pick (whether or not it is the earliest); a root upstream of a pick stretch (outside the
+// area, or where the level move is blocked) means the robot waits at the stretch's start if it
+// can be there first, else the iteration restarts from there; a root downstream of the last
+// stretch is "too late" (or, when a root was blocked by the level-move rule, that rule's status).
 // With a corner radius r > 0, L(T) uses the full radius (valid for |EF| >= 2r) and the pick is
 // re-checked with the exact time model.
 #include <cmath>
@@ -26,33 +28,22 @@ struct Reach {
 Reach reach(const detail::DoorModel& m, double T) noexcept {
   const double tl = T - m.t_ud_full;
   if (!(tl > 0.0)) return {0.0, 0.0};
-  const double a = m.a, j = m.j, f = m.f;
-  // Threshold times of the level S-curve.
-  const double t_r2 = 4.0 * std::sqrt(m.v1 / j);
-  const double t_r3 = 2.0 * m.t_acc3;
-  double s = 0.0, ds = 0.0;
-  if (m.has_part2 ? tl >= t_r3 : tl >= t_r2) {
-    s = m.R3 + f * (tl - t_r3);
-    ds = f;
-  } else if (m.has_part2 && tl > t_r2) {
-    const double v = a * (0.5 * tl - a / j);
-    s = v * (a / j + v / a);
-    ds = 0.5 * (m.c + 2.0 * v);
-  } else {
-    const double u = 0.25 * tl;
-    s = 2.0 * j * u * u * u;
-    ds = 1.5 * j * u * u;
-  }
-  const double L = m.h_of_s(s);
-  const double dLds = (m.r > 0.0 && s < std::numbers::pi * m.r) ? 2.0 / std::numbers::pi : 1.0;
-  return {L, ds * dLds};
+  const motion::RestToRestLaw::Reach lr = m.level.reach(tl);  // the level S-curve, inverted
+  const double L = m.h_of_s(lr.distance);
+  const double dLds = (m.r > 0.0 && lr.distance < std::numbers::pi * m.r) ? 2.0 / std::numbers::pi : 1.0;
+  return {L, lr.rate * dLds};
 }
 
 }  // namespace
 
 PredictionResult predict_ni(const PredictionInput& in) noexcept {
+  return detail::predict_ni(in, detail::LevelMoveModel(in.area, in.arm, in.effector));
+}
+
+PredictionResult detail::predict_ni(const PredictionInput& in, const LevelMoveModel& level) noexcept {
   const detail::DoorModel m(in);
-  const CriticalPoints cp = detail::find_critical_points(in, m);
+  CriticalPoints& cp = detail::scratch_points();
+  detail::build_critical_points(cp, in, m, &level);
   if (cp.stretches.empty()) return detail::no_pick(cp, Method::Ni, detail::empty_status(cp), 0);
   int iterations = 0;
   const double dx0 = m.xe - m.xd;
@@ -63,6 +54,9 @@ PredictionResult predict_ni(const PredictionInput& in) noexcept {
     df = 2.0 * m.vc * (ldf - dx0) - 2.0 * r.L * r.dL;
     return l_de2 + ldf * ldf - 2.0 * dx0 * ldf - r.L * r.L;  // eq. (10)
   };
+  // Why the picks were given up: the level-move rule blocking the first root found in the area.
+  PredictionStatus give_up = PredictionStatus::TooLate;
+  auto too_late = [&] { return detail::no_pick(cp, Method::Ni, give_up, iterations); };
   double T = m.t_total(std::sqrt(l_de2));  // F_0 = D
   const double t_limit = m.time_at(cp.stretches.items[cp.stretches.count - 1].x_end);
   std::size_t restarts = 0;
@@ -82,25 +76,29 @@ PredictionResult predict_ni(const PredictionInput& in) noexcept {
         break;
       }
     }
-    if (!converged || T < 0.0) return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
+    if (!converged || T < 0.0)
+      return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
     const double x = m.x_at(T);
-    const AreaStretch* next_entry = nullptr;
-    for (const AreaStretch& st : cp.stretches) {
+    const PickStretch* next_start = nullptr;
+    for (std::size_t k = 0; k < cp.pick_stretch_count; ++k) {
+      const PickStretch& st = cp.pick_stretches[k];
       if (x >= st.x_begin && x <= st.x_end) {
         if (m.slack(x) >= -1e-9) return detail::pick_at(in, m, cp, Method::Ni, x, false, iterations);
         return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
       }
       if (x < st.x_begin) {
-        next_entry = &st;
+        next_start = &st;
         break;
       }
     }
-    if (next_entry == nullptr || T > t_limit)
-      return detail::no_pick(cp, Method::Ni, PredictionStatus::TooLate, iterations);
-    if (m.slack(next_entry->x_begin) >= 0.0)
-      return detail::pick_at(in, m, cp, Method::Ni, next_entry->x_begin, true, iterations);
-    if (++restarts > cp.stretches.count) return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
-    T = m.time_at(next_entry->x_begin);  // restart from the entry
+    if (give_up == PredictionStatus::TooLate && in.area.contains({x, m.yd}))
+      give_up = detail::blocked_status(level.block({x, m.yd}));  // a root in the area, blocked
+    if (next_start == nullptr || T > t_limit) return too_late();
+    if (m.slack(next_start->x_begin) >= 0.0)
+      return detail::pick_at(in, m, cp, Method::Ni, next_start->x_begin, true, iterations);
+    if (++restarts > cp.pick_stretch_count)
+      return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
+    T = m.time_at(next_start->x_begin);  // restart from the stretch's start
   }
 }
 

@@ -30,6 +30,12 @@ std::string_view to_string(PredictionStatus status) noexcept {
     case PredictionStatus::AlreadyPassed: return "workpiece has left the pick area";
     case PredictionStatus::TooLate: return "robot cannot reach the workpiece before it leaves the pick area";
     case PredictionStatus::NoConvergence: return "no convergence";
+    case PredictionStatus::LevelMoveEntersInnerCircle:
+      return "level move to every pick in time enters the inner workspace circle (r_min)";
+    case PredictionStatus::LevelMoveBreaksQ2Limit:
+      return "level move to every pick in time breaks joint q2's limit (elbow held)";
+    case PredictionStatus::LevelMoveBreaksQ1Limit:
+      return "level move to every pick in time breaks joint q1's limit (elbow held)";
   }
   return "?";
 }
@@ -62,12 +68,22 @@ PredictionResult pick_at(const PredictionInput& in, const DoorModel& m, const Cr
   r.t_down = t.t_down;
   r.t_total = t.t_total;
   r.wait_time = std::max(r.pick_time - r.t_total, 0.0);
-  r.part = m.part_of_s(t.level_length);
+  r.part = m.level.part(t.level_length);
   r.interval = interval_index_at(cp, x);
   r.at_entry = at_entry;
   r.iterations = evaluations;
   r.trajectory_case = cp.trajectory_case;
   return r;
+}
+
+PredictionStatus blocked_status(LevelMoveBlock block) noexcept {
+  switch (block) {
+    case LevelMoveBlock::InnerCircle: return PredictionStatus::LevelMoveEntersInnerCircle;
+    case LevelMoveBlock::JointQ2: return PredictionStatus::LevelMoveBreaksQ2Limit;
+    case LevelMoveBlock::JointQ1: return PredictionStatus::LevelMoveBreaksQ1Limit;
+    case LevelMoveBlock::None: break;
+  }
+  return PredictionStatus::TooLate;
 }
 
 PredictionStatus empty_status(const CriticalPoints& cp) noexcept {
@@ -77,19 +93,24 @@ PredictionStatus empty_status(const CriticalPoints& cp) noexcept {
 }  // namespace detail
 
 PredictionResult predict(const PredictionInput& input, Method method) {
-  if (Validation v = input.validate(); !v.ok()) {
+  auto invalid = [&](Validation v) {
     PredictionResult r;
     r.status = PredictionStatus::InvalidInput;
     r.method = method;
     r.error = std::move(v);
     return r;
-  }
+  };
+  // PredictionInput::validate(), with the level-move model built once for the check and the method.
+  if (Validation v = detail::validate_fields(input); !v.ok()) return invalid(std::move(v));
+  const detail::LevelMoveModel level(input.area, input.arm, input.effector);
+  if (Validation v = detail::start_validation(level, input.area, input.arm, input.effector, "effector"); !v.ok())
+    return invalid(std::move(v));
   switch (method) {
-    case Method::Ni: return predict_ni(input);
-    case Method::Exhaustive: return predict_exhaustive(input);
+    case Method::Ni: return detail::predict_ni(input, level);
+    case Method::Exhaustive: return detail::predict_exhaustive(input, level);
     case Method::Proposed: break;
   }
-  return predict_proposed(input);
+  return detail::predict_proposed(input, level);
 }
 
 path::DoorPathInput door_path_for(const PredictionInput& input, const PredictionResult& result, double start_z) {

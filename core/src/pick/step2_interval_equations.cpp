@@ -58,16 +58,26 @@ struct Solver {
     return memo_g;
   }
 
+  // No pick in time anywhere on the interval: the workpiece leaves it before the robot could be
+  // at its point nearest E (G is never inside an interval, so that is one of its ends). T_up +
+  // T_down is smallest with the full corner radius and T_level grows with the distance, so
+  // T_total(h) >= t_ud_full + T_level(h_min) bounds g = t - T_total from above by its value at the
+  // interval's end. One law evaluation instead of the solve.
+  [[nodiscard]] bool hopeless(const PickInterval& iv) const noexcept {
+    const double h_min = std::min(iv.distance_begin, iv.distance_end);
+    return m.time_at(iv.x_end) < m.t_ud_full + m.level.duration(m.s_of_h(h_min));
+  }
+
   // Distance from E beyond which g is monotone in the lower part of an interval of part p.
   [[nodiscard]] double monotone_distance(Part p) const noexcept {
     const double vc = m.vc;
     double s_star = 0.0;
     if (p == Part::I) {
       const double v = 2.0 * vc / 3.0;
-      s_star = v >= m.v1 ? m.R2 : 2.0 * v * std::sqrt(v / m.j);
+      s_star = v >= m.level.v1 ? m.level.r2 : m.level.at(Part::I, v).distance;
     } else if (p == Part::II) {
-      const double v = vc - 0.5 * m.c;
-      s_star = v <= m.c ? 0.0 : (v >= m.f ? m.R3 : v * (m.a / m.j + v / m.a));
+      const double v = vc - 0.5 * m.level.c;
+      s_star = v <= m.level.c ? 0.0 : (v >= m.level.f ? m.level.r3 : m.level.at(Part::II, v).distance);
     }
     return m.h_of_s(s_star);
   }
@@ -78,31 +88,8 @@ struct Solver {
   };
   Residual residual(Part p, bool approaching, double u) {
     ++evals;
-    double s, t, ds, dt;
-    switch (p) {
-      case Part::I: {
-        const double t_acc = 2.0 * std::sqrt(std::max(u, 0.0) / m.j);  // eq. (5)
-        s = u * t_acc;                                                // eq. (6)
-        t = 2.0 * t_acc;                                              // eq. (14)
-        ds = 1.5 * t_acc;
-        dt = u > 0.0 ? t_acc / u : 1e300;
-        break;
-      }
-      case Part::II: {
-        const double t_acc = m.a / m.j + u / m.a;  // eq. (7)
-        s = u * t_acc;                             // eq. (6)
-        t = 2.0 * t_acc;                           // eq. (14)
-        ds = m.a / m.j + 2.0 * u / m.a;
-        dt = 2.0 / m.a;
-        break;
-      }
-      default: {
-        s = m.f * m.t_acc3 + m.f * u;  // eq. (9)
-        t = 2.0 * m.t_acc3 + u;        // eq. (14)
-        ds = m.f;
-        dt = 1.0;
-      }
-    }
+    const motion::RestToRestLaw::Point lp = m.level.at(p, u);  // eqs. (5)-(9), (14)
+    const double s = lp.distance, t = lp.duration, ds = lp.d_distance, dt = lp.d_duration;
     const double h = m.h_of_s(s);
     const double w = std::sqrt(std::max(h * h - m.dy * m.dy, 0.0));
     const double xr = approaching ? m.xe - w : m.xe + w;
@@ -116,15 +103,15 @@ struct Solver {
   // unknown of part p. The first iterate is the downstream end: G there (= g(xb)) says whether
   // the interval holds a root at all, and its derivative gives the first Newton step.
   std::optional<double> solve_unknown(Part p, bool approaching, double xa, double xb, double ga) {
-    const double ua = m.unknown_of_s(p, m.s_of_h(m.dist(xa)));
-    const double ub = m.unknown_of_s(p, m.s_of_h(m.dist(xb)));
+    const double ua = m.level.unknown(p, m.s_of_h(m.dist(xa)));
+    const double ub = m.level.unknown(p, m.s_of_h(m.dist(xb)));
     const Residual rb = residual(p, approaching, ub);
     if (rb.G < 0.0) {
       if (g(xb) < 0.0) return std::nullopt;  // agrees with g unless rounding at a part boundary
       return solve_x(xa, xb);
     }
-    double neg = ua, pos = ub;  // G(neg) < 0 <= G(pos)
-    const double tol = p == Part::III ? 1e-13 : 1e-12 * m.f;  // [s] or [mm/s]
+    double neg = ua, pos = ub;                                      // G(neg) < 0 <= G(pos)
+    const double tol = p == Part::III ? 1e-13 : 1e-12 * m.level.f;  // [s] or [mm/s]
     double u = (rb.dG != 0.0 && std::isfinite(rb.dG)) ? ub - rb.G / rb.dG : 0.5 * (ua + ub);
     if (!(u > std::min(neg, pos) && u < std::max(neg, pos)))
       u = ua + (ub - ua) * (-ga / (rb.G - ga));  // regula falsi
@@ -134,8 +121,10 @@ struct Solver {
     for (int k = 0; k < 60 && !found; ++k) {
       if (!(u > std::min(neg, pos) && u < std::max(neg, pos))) u = 0.5 * (neg + pos);
       const Residual r = residual(p, approaching, u);
-      if (r.G >= 0.0) pos = u;
-      else neg = u;
+      if (r.G >= 0.0)
+        pos = u;
+      else
+        neg = u;
       double next = (r.dG != 0.0 && std::isfinite(r.dG)) ? u - r.G / r.dG : 0.5 * (neg + pos);
       if (!(next > std::min(neg, pos) && next < std::max(neg, pos))) next = 0.5 * (neg + pos);
       if (r.G == 0.0) {
@@ -151,7 +140,7 @@ struct Solver {
       u = next;
     }
     if (!found) return solve_x(xa, xb);
-    const double h = m.h_of_s(m.level_of_unknown(p, root).s);
+    const double h = m.h_of_s(m.level.at(p, root).distance);
     double x = std::clamp(m.x_at_distance(h, approaching), xa, xb);
     if (g(x) < 0.0) x = polish_x(x, xb);
     return x;
@@ -162,7 +151,8 @@ struct Solver {
     if (g(xb) < 0.0) return xb;
     std::uintmax_t it = kRootIterations;
     auto fx = [&](double x) { return g(x); };
-    const auto r = boost::math::tools::toms748_solve(fx, xa, xb, boost::math::tools::eps_tolerance<double>(52), it);
+    const auto r =
+        boost::math::tools::toms748_solve(fx, xa, xb, boost::math::tools::eps_tolerance<double>(52), it);
     return g(r.second) >= 0.0 ? r.second : xb;
   }
 
@@ -221,9 +211,9 @@ struct Solver {
   // (its two roots are F and the mirror image of F about G). Returns x of the root on this
   // interval's side of G inside [xa, xb], if any.
   std::optional<double> part3_closed_form(bool approaching, double xa, double xb) {
-    const double F = m.f, vc = m.vc;
-    const double h0 = m.R3 - (m.r > 0.0 ? (std::numbers::pi - 2.0) * m.r : 0.0);
-    const double K = m.t_ud_full + 2.0 * m.t_acc3;
+    const double F = m.level.f, vc = m.vc;
+    const double h0 = m.level.r3 - (m.r > 0.0 ? (std::numbers::pi - 2.0) * m.r : 0.0);
+    const double K = m.t_ud_full + 2.0 * m.level.t_acc3;
     const double q = m.xd - m.xe + vc * K;
     const double A = F * F - vc * vc;
     const double B = h0 * F - q * vc;
@@ -238,7 +228,7 @@ struct Solver {
     const double slack = 1e-9 * (1.0 + std::abs(xb - xa));
     for (const double u : roots) {
       if (!(u >= -1e-12) || !(h0 + F * u >= 0.0)) continue;
-      const double rel = q + vc * u;  // x_f - x_e
+      const double rel = q + vc * u;                           // x_f - x_e
       if (approaching ? rel > slack : rel < -slack) continue;  // mirror root
       const double x = m.xd + vc * (K + u);
       if (x < xa - slack || x > xb + slack) continue;
@@ -289,9 +279,12 @@ struct Solver {
       const double xm = 0.5 * (xa + xb);
       const double hm = m.dist(xm);
       std::optional<double> x;
-      if (hm < h_blend) x = scan(xa, xb);
-      else if (iv.approaching || hm >= h_mono) x = monotone(iv.part, iv.approaching, xa, xb);
-      else x = march(xa, xb);
+      if (hm < h_blend)
+        x = scan(xa, xb);
+      else if (iv.approaching || hm >= h_mono)
+        x = monotone(iv.part, iv.approaching, xa, xb);
+      else
+        x = march(xa, xb);
       if (x) return x;
     }
     return std::nullopt;
@@ -300,21 +293,83 @@ struct Solver {
 
 }  // namespace
 
-PredictionResult predict_proposed(const PredictionInput& in) noexcept {
-  const detail::DoorModel m(in);
-  const CriticalPoints cp = detail::find_critical_points(in, m);
-  if (cp.stretches.empty()) return detail::no_pick(cp, Method::Proposed, detail::empty_status(cp), 0);
-  Solver s{in, m};
+namespace {
+
+struct Found {
+  double x;
+  bool at_entry;
+};
+
+// The earliest x with g >= 0, interval by interval from upstream (Figure 8). Intervals inside
+// one of `skip` (where g < 0 is already known) are passed over.
+std::optional<Found> solve_intervals(Solver& s, const CriticalPoints& cp, const PickStretch* skip = nullptr,
+                                     std::size_t skip_count = 0) {
   for (std::size_t k = 0; k < cp.interval_count; ++k) {
     const PickInterval& iv = cp.intervals[k];
-    const bool stretch_start = k == 0 || cp.intervals[k - 1].stretch != iv.stretch ||
-                               cp.intervals[k - 1].x_end < iv.x_begin;
-    if (stretch_start && s.g(iv.x_begin) >= 0.0)
-      return detail::pick_at(in, m, cp, Method::Proposed, iv.x_begin, true, s.evals);  // robot waits
-    if (const std::optional<double> x = s.interval(iv))
-      return detail::pick_at(in, m, cp, Method::Proposed, *x, false, s.evals);
+    bool known = false;
+    for (std::size_t i = 0; i < skip_count && !known; ++i)
+      known = iv.x_begin >= skip[i].x_begin && iv.x_end <= skip[i].x_end;
+    if (known || s.hopeless(iv)) continue;
+    const bool stretch_start =
+        k == 0 || cp.intervals[k - 1].stretch != iv.stretch || cp.intervals[k - 1].x_end < iv.x_begin;
+    if (stretch_start && s.g(iv.x_begin) >= 0.0) return Found{iv.x_begin, true};  // robot waits
+    if (const std::optional<double> x = s.interval(iv)) return Found{*x, false};
   }
-  return detail::no_pick(cp, Method::Proposed, PredictionStatus::TooLate, s.evals);
+  return std::nullopt;
+}
+
+}  // namespace
+
+PredictionResult predict_proposed(const PredictionInput& in) noexcept {
+  return detail::predict_proposed(in, detail::LevelMoveModel(in.area, in.arm, in.effector));
+}
+
+PredictionResult detail::predict_proposed(const PredictionInput& in, const LevelMoveModel& level) noexcept {
+  const detail::DoorModel m(in);
+  CriticalPoints& cp = detail::scratch_points();
+  detail::build_critical_points(cp, in, m, &level);
+  if (cp.stretches.empty()) return detail::no_pick(cp, Method::Proposed, detail::empty_status(cp), 0);
+  Solver s{in, m};
+  if (const std::optional<Found> f = solve_intervals(s, cp))
+    return detail::pick_at(in, m, cp, Method::Proposed, f->x, f->at_entry, s.evals);
+  // No feasible pick. Why: the earliest pick in time without the level-move rule, if there is
+  // one, is blocked (and so is every later one in time).
+  PredictionStatus status = PredictionStatus::TooLate;
+  // Only the blocked pieces of the area can hold it. A piece [a, b] holds no pick in time if the
+  // workpiece leaves it before the robot could be at its point nearest E:
+  // t(b) < T_total(h_min) <= T_total(h) for every h in it (T_up + T_down is smallest with the full
+  // corner radius, T_level grows with h).
+  auto may_be_in_time = [&](double a, double b) {
+    const double h_min = (m.xe > a && m.xe < b) ? m.dy : std::min(m.dist(a), m.dist(b));
+    return m.time_at(b) >= m.t_ud_full + m.level.duration(m.s_of_h(h_min));
+  };
+  bool rule_bit = false;
+  for (std::size_t k = 0; k < cp.stretches.count && !rule_bit; ++k) {
+    double cursor = cp.stretches.items[k].x_begin;
+    bool started = false;  // a pick stretch of this area stretch has been passed
+    for (std::size_t i = 0; i < cp.pick_stretch_count && !rule_bit; ++i) {
+      const PickStretch& ps = cp.pick_stretches[i];
+      if (ps.area_stretch != k) continue;
+      if (ps.x_begin > cursor && may_be_in_time(cursor, ps.x_begin)) rule_bit = true;  // blocked gap
+      cursor = ps.x_end;
+      started = true;
+    }
+    const double end = cp.stretches.items[k].x_end;
+    if (!rule_bit && (!started || end > cursor) && may_be_in_time(cursor, end)) rule_bit = true;
+  }
+  if (rule_bit) {
+    // g < 0 on every pick stretch: only the blocked pieces can hold the earliest pick in time.
+    // The points without the rule are built into the same object (the result keeps only the
+    // trajectory case of the rule's points).
+    const TrajectoryCase tc = cp.trajectory_case;
+    const std::array<PickStretch, kMaxPickStretches> known = cp.pick_stretches;
+    const std::size_t known_count = cp.pick_stretch_count;
+    detail::build_critical_points(cp, in, m, nullptr);
+    if (const std::optional<Found> f = solve_intervals(s, cp, known.data(), known_count))
+      status = detail::blocked_status(level.block({f->x, m.yd}));
+    cp.trajectory_case = tc;
+  }
+  return detail::no_pick(cp, Method::Proposed, status, s.evals);
 }
 
 }  // namespace pickline::pick

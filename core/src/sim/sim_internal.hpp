@@ -79,6 +79,7 @@ struct PickPlan {
   double place_scale{1.0};
   kinematics::JointVector pick_joints{kinematics::JointVector::Zero()};
   kinematics::JointVector place_joints{kinematics::JointVector::Zero()};
+  pick::LevelMoveBlock place_blocked{pick::LevelMoveBlock::None};  // the place move's level line
   path::DoorPath pick_path;   // the checked pick move (Planned only)
   path::DoorPath place_path;  // the checked place move (Planned only)
 };
@@ -91,11 +92,19 @@ struct PickPlan {
                                  const cell::CellPoint& position, std::size_t place_index);
 
 // The prediction problem for piece w from the robot's present point at time `now` (unscaled
-// limits; cell::prediction_input, the one mapping), and its prediction with the cell's method.
+// limits; cell::prediction_input, the one mapping, with the robot's present joints for the arm of
+// the level-move rule), and its prediction with the cell's method.
 [[nodiscard]] pick::PredictionInput prediction_input(const cell::Cell& cell, const BeltFrame& frame,
                                                      const RobotState& robot, const Workpiece& w, double now);
 [[nodiscard]] pick::PredictionResult predict_pick(const cell::Cell& cell, const BeltFrame& frame,
                                                   const RobotState& robot, const Workpiece& w, double now);
+
+// The level-move rule for a place move from (from_x, from_y) at the joints `pick_joints` to
+// (to_x, to_y), cell frame [mm]: the inner circle of the workspace and the joint limits with the
+// elbow of `pick_joints` held.
+[[nodiscard]] pick::LevelMoveBlock check_place_level_move(const cell::Cell& cell,
+                                                          const kinematics::JointVector& pick_joints, double from_x,
+                                                          double from_y, double to_x, double to_y);
 
 // The pick area of the cell in the belt frame (the one mapping's area).
 [[nodiscard]] pick::PickArea pick_area(const cell::Cell& cell, const BeltFrame& frame) noexcept;

@@ -24,6 +24,10 @@ QString kindName(pick::CriticalKind k) {
       return QObject::tr("crosses the R3 circle (part II | III)");
     case pick::CriticalKind::Closest:
       return QObject::tr("closest approach to E (G)");
+    case pick::CriticalKind::LevelMoveClear:
+      return QObject::tr("level move from E becomes feasible");
+    case pick::CriticalKind::LevelMoveBlocked:
+      return QObject::tr("level move from E becomes blocked");
   }
   return {};
 }

@@ -8,8 +8,12 @@
 #include "pickline/cell/cell.hpp"
 #include "pickline/cell/frames.hpp"
 #include "pickline/common/validation.hpp"
+#include <optional>
+
+#include "pickline/kinematics/scara.hpp"
 #include "pickline/path/door_path.hpp"
 #include "pickline/pick/critical_points.hpp"
+#include "pickline/pick/level_move.hpp"
 #include "pickline/pick/prediction.hpp"
 #include "pickline/pick/prediction_input.hpp"
 
@@ -19,6 +23,11 @@ namespace pickline::cell {
 struct EffectorState {
   CellPoint position;  //!< tool point [mm], cell frame; its z sets the pick move's heights
                        //!< (pick_move_heights): below surface_z + L_down - arc_radius
+  //! The robot's present joints [rad, rad, mm, rad] at `position`: their elbow (sign of q2) is held
+  //! during the level move and q1 picks the turn (pick::arm_from_robot). Empty: the joints the
+  //! simulation starts with, kinematics::inverse with the cell's strategy.elbow_rule and every
+  //! joint's mid-range as the reference (effector_joints()).
+  std::optional<kinematics::JointVector> joints;
   bool operator==(const EffectorState&) const = default;
 };
 
@@ -33,9 +42,19 @@ struct WorkpieceState {
 //! (pick_move_heights: up = L_down + surface_z - z, down = L_down), the arc radius; the level
 //! and vertical limits (door_path_limits); the pick area = the workspace annulus around the base
 //! (kinematics::workspace) intersected with the pick window, both mapped to the belt frame.
+//! The arm of the level-move rule (pick::LevelMoveArm, docs/prediction.md section 5): the cell's
+//! robot with effector_joints(), its base pose mapped to the belt frame (the frames are a rotation,
+//! so the joint angles and the elbow are the same in both).
 //! Valid for either belt direction and any base pose. Check it with validate_pick_problem().
 [[nodiscard]] pick::PredictionInput prediction_input(const Cell& cell, const EffectorState& effector,
                                                      const WorkpieceState& workpiece);
+
+//! The joints of the effector state: effector.joints, or the elbow rule's inverse kinematics at
+//! effector.position (tool rotation 0, mid-range reference; the principal values if unreachable).
+[[nodiscard]] kinematics::JointVector effector_joints(const Cell& cell, const EffectorState& effector) noexcept;
+
+//! The pick problem's arm (belt frame) for the joints `q` (cell's robot).
+[[nodiscard]] pick::LevelMoveArm belt_level_move_arm(const Cell& cell, const kinematics::JointVector& q) noexcept;
 
 //! The pick area of prediction_input() in the belt frame: the workspace annulus around the base
 //! (kinematics::workspace) intersected with the pick window.
