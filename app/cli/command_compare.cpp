@@ -6,13 +6,16 @@
 
 #include <cmath>
 #include <filesystem>
-#include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "cli_limits.hpp"
+#include "cli_output.hpp"
 #include "command_registry.hpp"
 #include "csv_table.hpp"
+#include "option_values.hpp"
 #include "predict_common.hpp"
 
 namespace pickline::cli {
@@ -21,41 +24,60 @@ namespace {
 using pick::Method;
 
 struct CompareOptions {
-  std::string out;
-  std::string layout{PICKLINE_RESOURCE_DIR "/comparison_layout.json"};
-  int repeats{15};
+  std::optional<std::string> out;
+  std::optional<std::string> layout;
+  std::optional<std::string> repeats;
 };
 
 void write_file(const std::filesystem::path& path, const std::string& text) {
   write_output(text, path.string(), "--out");
 }
 
-std::string num(double v) { return fmt::format("{}", v); }
+std::string num(double v) { return finite_text(v, "a comparison value"); }
 
 void run_compare(const CompareOptions& o) {
-  if (o.repeats < 1) throw UsageError{fmt::format("--repeats: must be >= 1, got {}", o.repeats)};
-  const pick::LayoutLoadResult loaded = pick::load_comparison_layout(o.layout);
-  if (!loaded.ok()) throw UsageError{"--layout: " + loaded.error.message};
+  const int repeats = o.repeats ? static_cast<int>(integer_option("--repeats", *o.repeats, 1,
+                                                                 limits::kMaxCompareRepeats))
+                                : 15;
+  if (o.out && o.out->empty()) throw UsageError{"--out: the directory name is empty"};
+  const std::string layout_path = o.layout.value_or(PICKLINE_RESOURCE_DIR "/comparison_layout.json");
+  const pick::LayoutLoadResult loaded =
+      pick::parse_comparison_layout(read_input_file(layout_path, "--layout", limits::kMaxLayoutBytes));
+  if (!loaded.ok()) throw UsageError{"--layout " + quote_value(layout_path) + ": " + loaded.error.message};
   const pick::ComparisonLayout& layout = loaded.layout;
+  // The work is cases x methods x repeats predictions: bounded before it starts.
+  const std::uint64_t case_count = static_cast<std::uint64_t>(layout.sets.size()) * layout.place_points.size() *
+                              layout.workpieces.size();
+  if (case_count > limits::kMaxCompareCases)
+    throw UsageError{fmt::format("--layout {}: {} sets x {} place points x {} workpieces = {} cases, more than the "
+                                 "limit of {}",
+                                 quote_value(layout_path), layout.sets.size(), layout.place_points.size(),
+                                 layout.workpieces.size(), case_count, limits::kMaxCompareCases)};
+  if (case_count * static_cast<std::uint64_t>(repeats) > limits::kMaxComparePredictions)
+    throw UsageError{fmt::format("--repeats: {} cases x {} repeats = {} timed predictions per method, more than the "
+                                 "limit of {} (use --repeats <= {})",
+                                 case_count, repeats, case_count * static_cast<std::uint64_t>(repeats),
+                                 limits::kMaxComparePredictions, limits::kMaxComparePredictions / case_count)};
   pick::ComparisonOptions options;
-  options.timing_repeats = o.repeats;
+  options.timing_repeats = repeats;
   const pick::ComparisonReport report = pick::run_comparison(layout, options);
 
   // Table in the shape of the paper's Table 2.
   std::map<std::pair<std::string, Method>, const pick::ComparisonSummary*> by;
   for (const auto& s : report.summaries) by[{s.set, s.method}] = &s;
-  fmt::print("Comparison study: {} sets x {} cases ({} place points x {} workpieces), layout {}\n",
-             layout.sets.size(), layout.place_points.size() * layout.workpieces.size(), layout.place_points.size(),
-             layout.workpieces.size(), o.layout);
-  fmt::print("Mean picking time T_total [s] over reachable cases; shortened = ni - proposed.\n");
-  fmt::print("{:<7} {:>5} {:>6} {:>7} {:>5} {:>5} | {:>9} {:>9} {:>9} {:>10} | {:>6} {:>6} {:>6} | {:>8} {:>8} {:>8}\n",
+  std::string table;
+  table += fmt::format("Comparison study: {} sets x {} cases ({} place points x {} workpieces), layout {}\n", layout.sets.size(),
+        layout.place_points.size() * layout.workpieces.size(), layout.place_points.size(), layout.workpieces.size(),
+        layout_path);
+  table += fmt::format("Mean picking time T_total [s] over reachable cases; shortened = ni - proposed.\n");
+  table += fmt::format("{:<7} {:>5} {:>6} {:>7} {:>5} {:>5} | {:>9} {:>9} {:>9} {:>10} | {:>6} {:>6} {:>6} | {:>8} {:>8} {:>8}\n",
              "set", "F", "a_max", "J_max", "v_c", "L", "ni", "proposed", "shortened", "exhaustive", "#p", "#ni",
              "#ex", "ns(p)", "ns(ni)", "ns(ex)");
   for (const auto& set : layout.sets) {
     const auto* p = by.at({set.name, Method::Proposed});
     const auto* n = by.at({set.name, Method::Ni});
     const auto* e = by.at({set.name, Method::Exhaustive});
-    fmt::print("{:<7} {:>5g} {:>6g} {:>7g} {:>5g} {:>5g} | {:>9.4f} {:>9.4f} {:>9.4f} {:>10.4f} | {:>6} {:>6} {:>6} | "
+    table += fmt::format("{:<7} {:>5g} {:>6g} {:>7g} {:>5g} {:>5g} | {:>9.4f} {:>9.4f} {:>9.4f} {:>10.4f} | {:>6} {:>6} {:>6} | "
                "{:>8.0f} {:>8.0f} {:>8.0f}\n",
                set.name, set.limits.level.max_velocity, set.limits.level.max_acceleration, set.limits.level.max_jerk,
                set.conveyor_velocity, set.up_height, n->mean_t_total, p->mean_t_total,
@@ -68,15 +90,18 @@ void run_compare(const CompareOptions& o) {
     if (s.method == Method::Proposed) p_match += s.matches_reference, total += s.cases;
     if (s.method == Method::Ni) n_match += s.matches_reference, n_later += s.later_than_reference;
   }
-  fmt::print("proposed == exhaustive in {}/{} cases; ni == exhaustive in {}/{} ({} later picks)\n", p_match, total,
-             n_match, total, n_later);
+  table += fmt::format("proposed == exhaustive in {}/{} cases; ni == exhaustive in {}/{} ({} later picks)\n", p_match, total,
+        n_match, total, n_later);
+  if (!o.out) {
+    write_stdout(table);
+    return;
+  }
 
-  if (o.out.empty()) return;
-  const std::filesystem::path dir(o.out);
+  const std::filesystem::path dir(*o.out);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
-    throw UsageError{"--out: cannot create directory '" + o.out + "'"};
+    throw UsageError{"--out: cannot create directory " + quote_value(*o.out) + (ec ? ": " + ec.message() : "")};
   std::string cases = "set,case,method,reachable,t_total,t_up,t_level,t_down,x_pick,y_pick,part,iterations,solve_ns\n";
   for (const auto& c : report.cases) {
     std::string line;
@@ -101,15 +126,15 @@ void run_compare(const CompareOptions& o) {
     summary += line;
   }
   write_file(dir / "summary.csv", summary);
-  fmt::print("wrote {} and {}\n", (dir / "cases.csv").string(), (dir / "summary.csv").string());
+  write_stdout(table + fmt::format("wrote {} and {}\n", (dir / "cases.csv").string(), (dir / "summary.csv").string()));
 }
 
 const CommandRegistration kCompare{[](CLI::App& root) {
   auto o = std::make_shared<CompareOptions>();
   auto* cmd = root.add_subcommand("compare", "Run the comparison study (proposed vs ni vs exhaustive)");
-  cmd->add_option("--out", o->out, "write DIR/cases.csv and DIR/summary.csv");
-  cmd->add_option("--layout", o->layout, "layout JSON (default resources/comparison_layout.json)");
-  cmd->add_option("--repeats", o->repeats, "timing repetitions per case (default 15)");
+  add_text_option(cmd, "--out", o->out, "write DIR/cases.csv and DIR/summary.csv");
+  add_text_option(cmd, "--layout", o->layout, "layout JSON (default resources/comparison_layout.json)");
+  add_text_option(cmd, "--repeats", o->repeats, "timing repetitions per case, 1 to 1000 (default 15)");
   cmd->callback([o] { run_compare(*o); });
 }};
 

@@ -16,14 +16,14 @@
 #include <fmt/format.h>
 
 #include <array>
-#include <cstdio>
-#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "cli_output.hpp"
 #include "command_registry.hpp"
 #include "csv_table.hpp"
+#include "option_values.hpp"
 #include "pickline/cell/cell.hpp"
 #include "pickline/cell/cell_json.hpp"
 #include "pickline/kinematics/scara.hpp"
@@ -36,33 +36,24 @@ using pick::Method;
 using pick::PredictionInput;
 using pick::PredictionResult;
 
-double number_option(const std::string& option, const std::string& text) {
-  const auto v = parse_double(text);
-  if (!v) throw UsageError{fmt::format("{}: '{}' is not a number", option, text)};
-  return *v;
-}
-
-pick::Point2 point_option(const std::string& option, const std::string& text) {
-  const auto comma = text.find(',');
-  if (comma == std::string::npos)
-    throw UsageError{fmt::format("{}: expected X,Y in mm, got '{}'", option, text)};
-  const auto x = parse_double(std::string_view(text).substr(0, comma));
-  const auto y = parse_double(std::string_view(text).substr(comma + 1));
-  if (!x || !y) throw UsageError{fmt::format("{}: expected X,Y in mm, got '{}'", option, text)};
-  return {*x, *y};
+pick::Point2 point_value(std::string_view option, const std::string& text) {
+  const XY p = point_option(option, text);
+  return {p.x, p.y};
 }
 
 Method method_option(const std::string& option, const std::string& text) {
   const auto m = pick::method_from_string(text);
-  if (!m) throw UsageError{fmt::format("{}: unknown method '{}' (proposed, ni or exhaustive)", option, text)};
+  if (!m)
+    throw UsageError{fmt::format("{}: unknown method {} (proposed, ni or exhaustive)", option, quote_value(text))};
   return *m;
 }
 
+// Option texts as typed (nullopt: not given), converted by the strict parser of option_values.hpp.
 struct PredictOptions {
-  std::string effector, workpiece, vc, method{"proposed"};
-  std::string vmax, amax, jmax, vmax_z, amax_z, jmax_z, lup, ldown, radius;
-  std::string base, r_min, r_max, x_min, x_max;
-  std::string cell;
+  std::optional<std::string> effector, workpiece, vc, method;
+  std::optional<std::string> vmax, amax, jmax, vmax_z, amax_z, jmax_z, lup, ldown, radius;
+  std::optional<std::string> base, r_min, r_max, x_min, x_max;
+  std::optional<std::string> cell;
 };
 
 // Prediction input from a cell: limits, heights, arc radius, belt speed, workspace annulus around
@@ -75,8 +66,10 @@ PredictionInput input_from_cell(const cell::Cell& c) {
 }
 
 // The cell of --cell, or the built-in default cell when none is given.
-cell::Cell cell_option(const std::string& file) {
-  if (file.empty()) return cell::default_cell();
+cell::Cell cell_option(const std::optional<std::string>& file_option) {
+  if (!file_option) return cell::default_cell();
+  const std::string& file = *file_option;
+  if (file.empty()) throw UsageError{"--cell: the file name is empty"};
   cell::CellLoadResult loaded = cell::load_cell_file(file);
   if (!loaded.ok())
     throw UsageError{fmt::format("--cell: {}{}{}", loaded.error.field, loaded.error.field.empty() ? "" : ": ",
@@ -85,33 +78,50 @@ cell::Cell cell_option(const std::string& file) {
 }
 
 void run_predict(const PredictOptions& o) {
+  // Every value is parsed before the cell is read, so a bad flag is reported as such.
+  const pick::Point2 effector = point_value("--effector", *o.effector);
+  const pick::Point2 workpiece = point_value("--workpiece", *o.workpiece);
+  const Method method = method_option("--method", o.method.value_or("proposed"));
+  auto real = [](const char* option, const std::optional<std::string>& text) -> std::optional<double> {
+    if (!text) return std::nullopt;
+    return real_option(option, *text);
+  };
+  const auto vc = real("--vc", o.vc);
+  const auto vmax = real("--vmax", o.vmax), amax = real("--amax", o.amax), jmax = real("--jmax", o.jmax);
+  const auto vmax_z = real("--vmax-z", o.vmax_z), amax_z = real("--amax-z", o.amax_z),
+             jmax_z = real("--jmax-z", o.jmax_z);
+  const auto lup = real("--lup", o.lup), ldown = real("--ldown", o.ldown), radius = real("--radius", o.radius);
+  const auto r_min = real("--r-min", o.r_min), r_max = real("--r-max", o.r_max);
+  const auto x_min = real("--x-min", o.x_min), x_max = real("--x-max", o.x_max);
+  std::optional<pick::Point2> base;
+  if (o.base) base = point_value("--base", *o.base);
+
   PredictionInput in = input_from_cell(cell_option(o.cell));
-  in.effector = point_option("--effector", o.effector);
-  in.workpiece = point_option("--workpiece", o.workpiece);
-  if (!o.vc.empty()) in.conveyor_velocity = number_option("--vc", o.vc);
-  const Method method = method_option("--method", o.method);
-  if (!o.vmax.empty()) in.limits.level.max_velocity = number_option("--vmax", o.vmax);
-  if (!o.amax.empty()) in.limits.level.max_acceleration = number_option("--amax", o.amax);
-  if (!o.jmax.empty()) in.limits.level.max_jerk = number_option("--jmax", o.jmax);
-  if (!o.vmax_z.empty() || !o.amax_z.empty() || !o.jmax_z.empty()) {
+  in.effector = effector;
+  in.workpiece = workpiece;
+  if (vc) in.conveyor_velocity = *vc;
+  if (vmax) in.limits.level.max_velocity = *vmax;
+  if (amax) in.limits.level.max_acceleration = *amax;
+  if (jmax) in.limits.level.max_jerk = *jmax;
+  if (vmax_z || amax_z || jmax_z) {
     motion::MotionLimits v = in.limits.level;
-    if (!o.vmax_z.empty()) v.max_velocity = number_option("--vmax-z", o.vmax_z);
-    if (!o.amax_z.empty()) v.max_acceleration = number_option("--amax-z", o.amax_z);
-    if (!o.jmax_z.empty()) v.max_jerk = number_option("--jmax-z", o.jmax_z);
+    if (vmax_z) v.max_velocity = *vmax_z;
+    if (amax_z) v.max_acceleration = *amax_z;
+    if (jmax_z) v.max_jerk = *jmax_z;
     in.limits.vertical = v;
   }
-  if (!o.lup.empty()) in.up_height = number_option("--lup", o.lup);
-  if (!o.ldown.empty()) in.down_height = number_option("--ldown", o.ldown);
-  if (!o.radius.empty()) in.blend_radius = number_option("--radius", o.radius);
-  if (!o.base.empty()) in.area.base = point_option("--base", o.base);
-  if (!o.r_min.empty()) in.area.r_min = number_option("--r-min", o.r_min);
-  if (!o.r_max.empty()) in.area.r_max = number_option("--r-max", o.r_max);
-  if (!o.x_min.empty()) in.area.x_min = number_option("--x-min", o.x_min);
-  if (!o.x_max.empty()) in.area.x_max = number_option("--x-max", o.x_max);
+  if (lup) in.up_height = *lup;
+  if (ldown) in.down_height = *ldown;
+  if (radius) in.blend_radius = *radius;
+  if (base) in.area.base = *base;
+  if (r_min) in.area.r_min = *r_min;
+  if (r_max) in.area.r_max = *r_max;
+  if (x_min) in.area.x_min = *x_min;
+  if (x_max) in.area.x_max = *x_max;
   const PredictionResult r = pick::predict(in, method);
   if (r.status == pick::PredictionStatus::InvalidInput)
     throw UsageError{predict_option_for_field(r.error.field) + ": " + r.error.message};
-  std::cout << prediction_json(in, r).dump() << '\n';
+  write_stdout(checked_dump(prediction_json(in, r)) + "\n");
 }
 
 // ---- predict-batch -------------------------------------------------------------------------
@@ -120,22 +130,24 @@ constexpr std::array<const char*, 16> kColumns = {"xe",   "ye",    "xd",     "yd
                                                   "amax", "jmax",  "lup",    "ldown",  "base_x", "base_y",
                                                   "r_min", "r_max", "x_min", "x_max"};
 
-std::string number_text(double v) { return fmt::format("{}", v); }
-
 void run_predict_batch(const std::string& in_path, const std::string& out_path) {
   const CsvTable table = read_csv_file(in_path, "--in");
+  const std::string source = "--in " + quote_value(in_path);
   std::array<std::size_t, kColumns.size()> col{};
   for (std::size_t k = 0; k < kColumns.size(); ++k) {
     const auto c = table.column(kColumns[k]);
     if (!c)
       throw UsageError{fmt::format(
-          "--in: required column '{}' is missing (need xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,"
+          "{}: required column '{}' is missing (need xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,"
           "r_min,r_max,x_min,x_max)",
-          kColumns[k])};
+          source, kColumns[k])};
     col[k] = *c;
   }
   const auto method_col = table.column("method");
   const auto radius_col = table.column("radius");
+  refuse_output_columns(table, {"reachable", "t_total", "t_up", "t_level", "t_down", "x_pick", "y_pick", "part",
+                                "interval", "iterations", "error"},
+                        source);
 
   std::string out;
   std::string line;
@@ -143,35 +155,35 @@ void run_predict_batch(const std::string& in_path, const std::string& out_path) 
     if (i) line.push_back(',');
     append_csv_field(line, table.header[i]);
   }
-  line += table.header.empty() ? "" : ",";
-  line += "reachable,t_total,t_up,t_level,t_down,x_pick,y_pick,part,interval,iterations,error\n";
+  line += ",reachable,t_total,t_up,t_level,t_down,x_pick,y_pick,part,interval,iterations,error\n";
   out += line;
 
-  for (const auto& row : table.rows) {
+  for (std::size_t ri = 0; ri < table.rows.size(); ++ri) {
+    const auto& row = table.rows[ri];
     line.clear();
-    for (std::size_t i = 0; i < table.header.size(); ++i) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
       if (i) line.push_back(',');
-      if (i < row.size()) append_csv_field(line, row[i]);
+      append_csv_field(line, row[i]);
     }
-    auto field = [&](std::size_t c) { return c < row.size() ? std::string_view(row[c]) : std::string_view(); };
+    auto field = [&](std::size_t c) { return std::string_view(row[c]); };
     std::array<double, kColumns.size()> v{};
     std::string error;
     for (std::size_t k = 0; k < kColumns.size() && error.empty(); ++k) {
-      const auto x = parse_double(field(col[k]));
-      if (!x) error = fmt::format("{}: '{}' is not a number", kColumns[k], field(col[k]));
-      else v[k] = *x;
+      const RealParse x = csv_real(field(col[k]));
+      if (!x.value) error = fmt::format("{}: {} {}", kColumns[k], quote_value(field(col[k])), x.problem);
+      else v[k] = *x.value;
     }
     Method method = Method::Proposed;
     if (error.empty() && method_col && !field(*method_col).empty()) {
       const auto m = pick::method_from_string(field(*method_col));
-      if (!m) error = fmt::format("method: unknown method '{}' (proposed, ni or exhaustive)", field(*method_col));
+      if (!m) error = fmt::format("method: unknown method {} (proposed, ni or exhaustive)", quote_value(field(*method_col)));
       else method = *m;
     }
     PredictionInput in;
     if (error.empty() && radius_col && !field(*radius_col).empty()) {
-      const auto x = parse_double(field(*radius_col));
-      if (!x) error = fmt::format("radius: '{}' is not a number", field(*radius_col));
-      else in.blend_radius = *x;
+      const RealParse x = csv_real(field(*radius_col));
+      if (!x.value) error = fmt::format("radius: {} {}", quote_value(field(*radius_col)), x.problem);
+      else in.blend_radius = *x.value;
     }
     PredictionResult r;
     if (error.empty()) {
@@ -197,9 +209,12 @@ void run_predict_batch(const std::string& in_path, const std::string& out_path) 
       line += fmt::format(",false,,,,,,,,{},{},", r.interval, r.iterations);
       append_csv_field(line, r.reason());
     } else {
-      line += fmt::format(",true,{},{},{},{},{},{},{},{},{},", number_text(r.t_total), number_text(r.t_up),
-                          number_text(r.t_level), number_text(r.t_down), number_text(r.pick_point.x),
-                          number_text(r.pick_point.y), motion::to_string(r.part), r.interval, r.iterations);
+      const std::string where = fmt::format("row {} ", ri + 1);
+      line += fmt::format(",true,{},{},{},{},{},{},{},{},{},", finite_text(r.t_total, where + "t_total"),
+                          finite_text(r.t_up, where + "t_up"), finite_text(r.t_level, where + "t_level"),
+                          finite_text(r.t_down, where + "t_down"), finite_text(r.pick_point.x, where + "x_pick"),
+                          finite_text(r.pick_point.y, where + "y_pick"), motion::to_string(r.part), r.interval,
+                          r.iterations);
     }
     line.push_back('\n');
     out += line;
@@ -211,37 +226,37 @@ void run_predict_batch(const std::string& in_path, const std::string& out_path) 
 const CommandRegistration kPredict{[](CLI::App& root) {
   auto o = std::make_shared<PredictOptions>();
   auto* cmd = root.add_subcommand("predict", "Predict where and when the robot picks a moving workpiece (JSON)");
-  cmd->add_option("--effector", o->effector, "effector position E as X,Y [mm]")->required();
-  cmd->add_option("--workpiece", o->workpiece, "current workpiece position D as X,Y [mm]")->required();
-  cmd->add_option("--vc", o->vc, "conveyor velocity v_c along +X [mm/s] (default: the cell's, 100 in the built-in cell)");
-  cmd->add_option("--method", o->method, "proposed | ni | exhaustive (default proposed)");
-  cmd->add_option("--vmax", o->vmax, "level command velocity F [mm/s] (default: the cell's)");
-  cmd->add_option("--amax", o->amax, "level max acceleration [mm/s^2] (default: the cell's)");
-  cmd->add_option("--jmax", o->jmax, "level max jerk [mm/s^3] (default: the cell's)");
-  cmd->add_option("--vmax-z", o->vmax_z, "vertical command velocity [mm/s] (default: level)");
-  cmd->add_option("--amax-z", o->amax_z, "vertical max acceleration [mm/s^2] (default: level)");
-  cmd->add_option("--jmax-z", o->jmax_z, "vertical max jerk [mm/s^3] (default: level)");
-  cmd->add_option("--lup", o->lup, "up height L_up [mm] (default: the cell's)");
-  cmd->add_option("--ldown", o->ldown, "down height L_down [mm] (default: the cell's)");
-  cmd->add_option("--radius", o->radius, "corner arc radius r [mm] (default: the cell's)");
-  cmd->add_option("--base", o->base, "robot base X,Y [mm] (default: the cell's)");
-  cmd->add_option("--r-min", o->r_min, "inner workspace radius [mm] (default: from the cell's arm and joint limits)");
-  cmd->add_option("--r-max", o->r_max, "outer workspace radius [mm] (default: from the cell's arm and joint limits)");
-  cmd->add_option("--x-min", o->x_min, "upstream end of the pick window [mm] (default: the cell's)");
-  cmd->add_option("--x-max", o->x_max, "downstream end of the pick window [mm] (default: the cell's)");
-  cmd->add_option("--cell", o->cell,
+  add_text_option(cmd, "--effector", o->effector, "effector position E as X,Y [mm]")->required();
+  add_text_option(cmd, "--workpiece", o->workpiece, "current workpiece position D as X,Y [mm]")->required();
+  add_text_option(cmd, "--vc", o->vc, "conveyor velocity v_c along +X [mm/s] (default: the cell's, 100 in the built-in cell)");
+  add_text_option(cmd, "--method", o->method, "proposed | ni | exhaustive (default proposed)");
+  add_text_option(cmd, "--vmax", o->vmax, "level command velocity F [mm/s] (default: the cell's)");
+  add_text_option(cmd, "--amax", o->amax, "level max acceleration [mm/s^2] (default: the cell's)");
+  add_text_option(cmd, "--jmax", o->jmax, "level max jerk [mm/s^3] (default: the cell's)");
+  add_text_option(cmd, "--vmax-z", o->vmax_z, "vertical command velocity [mm/s] (default: level)");
+  add_text_option(cmd, "--amax-z", o->amax_z, "vertical max acceleration [mm/s^2] (default: level)");
+  add_text_option(cmd, "--jmax-z", o->jmax_z, "vertical max jerk [mm/s^3] (default: level)");
+  add_text_option(cmd, "--lup", o->lup, "up height L_up [mm] (default: the cell's)");
+  add_text_option(cmd, "--ldown", o->ldown, "down height L_down [mm] (default: the cell's)");
+  add_text_option(cmd, "--radius", o->radius, "corner arc radius r [mm] (default: the cell's)");
+  add_text_option(cmd, "--base", o->base, "robot base X,Y [mm] (default: the cell's)");
+  add_text_option(cmd, "--r-min", o->r_min, "inner workspace radius [mm] (default: from the cell's arm and joint limits)");
+  add_text_option(cmd, "--r-max", o->r_max, "outer workspace radius [mm] (default: from the cell's arm and joint limits)");
+  add_text_option(cmd, "--x-min", o->x_min, "upstream end of the pick window [mm] (default: the cell's)");
+  add_text_option(cmd, "--x-max", o->x_max, "downstream end of the pick window [mm] (default: the cell's)");
+  add_text_option(cmd, "--cell", o->cell,
                   "cell JSON: limits, heights, arc radius, belt speed, workspace and window from the cell "
                   "(default: the built-in default cell; flags given as well override it)");
   cmd->callback([o] { run_predict(*o); });
 
-  auto in = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>();
+  auto in = std::make_shared<std::optional<std::string>>();
+  auto out = std::make_shared<std::optional<std::string>>();
   auto* batch = root.add_subcommand("predict-batch", "Predict the pick for every row of a CSV file");
-  batch->add_option("--in", *in, "input CSV (xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,r_min,r_max,"
+  add_text_option(batch, "--in", *in, "input CSV (xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,r_min,r_max,"
                                  "x_min,x_max[,method][,radius])")
       ->required();
-  batch->add_option("--out", *out, "output CSV (default: standard output)");
-  batch->callback([in, out] { run_predict_batch(*in, *out); });
+  add_text_option(batch, "--out", *out, "output CSV (default: standard output)");
+  batch->callback([in, out] { run_predict_batch(in->value_or(""), path_option("--out", *out)); });
 }};
 
 }  // namespace

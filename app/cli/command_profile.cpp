@@ -10,14 +10,16 @@
 #include <fmt/format.h>
 
 #include <array>
-#include <cstdio>
-#include <fstream>
-#include <iostream>
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
+#include "cli_limits.hpp"
+#include "cli_output.hpp"
 #include "command_registry.hpp"
 #include "csv_table.hpp"
+#include "option_values.hpp"
 #include "pickline/motion/scurve.hpp"
 
 namespace pickline::cli {
@@ -62,41 +64,72 @@ void write_samples(const motion::ScurveProfile& p, double ts, const std::string&
   const auto samples = p.sample(ts);
   std::string out = "t,j,a,v,s\n";
   out.reserve(samples.size() * 64);
-  for (const auto& s : samples) fmt::format_to(std::back_inserter(out), "{},{},{},{},{}\n", s.t, s.j, s.a, s.v, s.s);
+  for (const auto& s : samples)
+    fmt::format_to(std::back_inserter(out), "{},{},{},{},{}\n", finite_text(s.t, "sample t"), finite_text(s.j, "sample j"),
+                   finite_text(s.a, "sample a"), finite_text(s.v, "sample v"), finite_text(s.s, "sample s"));
   write_output(out, path, "--samples");
 }
 
+// Option texts as typed; converted by the strict parser of option_values.hpp.
 struct ProfileOptions {
-  ScurveInput input;
-  double ts{0.001};
-  std::string samples;
+  std::optional<std::string> distance, vmax, amax, jmax, vs, ve, ts, samples;
 };
 
 void run_profile(const ProfileOptions& o) {
-  const auto result = motion::plan_scurve(o.input);
+  ScurveInput input;
+  input.distance = real_option("--distance", *o.distance);
+  input.limits.max_velocity = real_option("--vmax", *o.vmax);
+  input.limits.max_acceleration = real_option("--amax", *o.amax);
+  input.limits.max_jerk = real_option("--jmax", *o.jmax);
+  if (o.vs) input.start_velocity = real_option("--vs", *o.vs);
+  if (o.ve) input.end_velocity = real_option("--ve", *o.ve);
+  const double ts = o.ts ? real_option("--ts", *o.ts) : 0.001;
+  const std::string samples = path_option("--samples", o.samples);
+  const auto result = motion::plan_scurve(input);
   if (result.status == PlanStatus::InvalidInput)
     throw UsageError{option_for_field(result.error.field) + ": " + result.error.message};
-  if (result.status == PlanStatus::InfeasibleMonotone) throw CommandFailure{result.error.message};
+  if (result.status == PlanStatus::ShorterThanDirectChange) throw CommandFailure{result.error.message};
   // T_s itself is always checked; the sample count only matters when samples are written.
-  if (auto v = motion::validate_sampling(o.samples.empty() ? 0.0 : result.profile.duration, o.ts); !v.ok())
-    throw UsageError{"--ts: " + v.message};
-  if (!o.samples.empty()) write_samples(result.profile, o.ts, o.samples);
-  std::cout << profile_json(result.profile).dump() << '\n';
+  if (auto v = motion::validate_sampling(0.0, ts); !v.ok()) throw UsageError{"--ts: " + v.message};
+  if (!samples.empty()) {
+    const double rows = std::floor(result.profile.duration / ts) + 2.0;
+    if (rows > static_cast<double>(limits::kMaxProfileSamples))
+      throw UsageError{fmt::format("--ts: {:g} s over the {:g} s profile gives {:.0f} sample rows, more than the limit "
+                                   "of {} for --samples (use --ts >= {:.3g} s)",
+                                   ts, result.profile.duration, rows, limits::kMaxProfileSamples,
+                                   result.profile.duration / static_cast<double>(limits::kMaxProfileSamples - 2))};
+    write_samples(result.profile, ts, samples);
+  }
+  write_stdout(checked_dump(profile_json(result.profile)) + "\n");
 }
 
 // ---- profile-batch -------------------------------------------------------------------------
 
 constexpr std::array<const char*, 7> kBatchColumns = {"p0", "pf", "v0", "vf", "vmax", "amax", "jmax"};
 
+// The batch column that sets a core field ("max_velocity (F)" -> "vmax").
+std::string column_for_field(const std::string& field) {
+  if (field.rfind("distance", 0) == 0) return "pf - p0";
+  if (field.rfind("start_velocity", 0) == 0) return "v0";
+  if (field.rfind("end_velocity", 0) == 0) return "vf";
+  if (field.rfind("max_velocity", 0) == 0) return "vmax";
+  if (field.rfind("max_acceleration", 0) == 0) return "amax";
+  if (field.rfind("max_jerk", 0) == 0) return "jmax";
+  return field;
+}
+
 void run_profile_batch(const std::string& in_path, const std::string& out_path) {
   const CsvTable table = read_csv_file(in_path, "--in");
+  const std::string source = "--in " + quote_value(in_path);
   std::array<std::size_t, 7> col{};
   for (std::size_t k = 0; k < kBatchColumns.size(); ++k) {
     const auto c = table.column(kBatchColumns[k]);
-    if (!c) throw UsageError{fmt::format("--in: required column '{}' is missing (need p0,pf,v0,vf,vmax,amax,jmax)",
-                                         kBatchColumns[k])};
+    if (!c) throw UsageError{fmt::format("{}: required column '{}' is missing (need p0,pf,v0,vf,vmax,amax,jmax)",
+                                         source, kBatchColumns[k])};
     col[k] = *c;
   }
+  refuse_output_columns(table, {"duration", "t1", "t2", "t3", "t4", "t5", "t6", "t7", "v_peak", "part", "error"},
+                        source);
 
   std::string out;
   out.reserve((table.rows.size() + 1) * 160);
@@ -105,24 +138,23 @@ void run_profile_batch(const std::string& in_path, const std::string& out_path) 
     if (i) line.push_back(',');
     append_csv_field(line, table.header[i]);
   }
-  line += table.header.empty() ? "" : ",";
-  line += "duration,t1,t2,t3,t4,t5,t6,t7,v_peak,part,error\n";
+  line += ",duration,t1,t2,t3,t4,t5,t6,t7,v_peak,part,error\n";
   out += line;
 
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     const auto& row = table.rows[r];
     line.clear();
-    for (std::size_t i = 0; i < table.header.size(); ++i) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
       if (i) line.push_back(',');
-      if (i < row.size()) append_csv_field(line, row[i]);
+      append_csv_field(line, row[i]);
     }
     std::array<double, 7> values{};
     std::string error;
     for (std::size_t k = 0; k < 7 && error.empty(); ++k) {
-      const std::string_view text = col[k] < row.size() ? std::string_view(row[col[k]]) : std::string_view();
-      const auto v = parse_double(text);
-      if (!v) error = fmt::format("{}: '{}' is not a number", kBatchColumns[k], text);
-      else values[k] = *v;
+      const std::string_view text = row[col[k]];
+      const RealParse v = csv_real(text);
+      if (!v.value) error = fmt::format("{}: {} {}", kBatchColumns[k], quote_value(text), v.problem);
+      else values[k] = *v.value;
     }
     motion::PlanResult result;
     if (error.empty()) {
@@ -136,14 +168,19 @@ void run_profile_batch(const std::string& in_path, const std::string& out_path) 
                             input.distance);
       else {
         result = motion::plan_scurve(input);
-        if (!result.ok()) error = result.error.message;
+        if (result.status == PlanStatus::InvalidInput)
+          error = column_for_field(result.error.field) + ": " + result.error.message;
+        else if (!result.ok())
+          error = result.error.message;
       }
     }
     if (error.empty()) {
       const auto& p = result.profile;
-      fmt::format_to(std::back_inserter(line), ",{},{},{},{},{},{},{},{},{},{},\n", p.duration, p.durations[0],
-                     p.durations[1], p.durations[2], p.durations[3], p.durations[4], p.durations[5],
-                     p.durations[6], p.v_peak, motion::to_string(p.part));
+      const std::string where = fmt::format("row {}", r + 1);
+      line += "," + finite_text(p.duration, where + " duration");
+      for (int k = 0; k < 7; ++k) line += "," + finite_text(p.durations[k], where + " t" + std::to_string(k + 1));
+      line += "," + finite_text(p.v_peak, where + " v_peak");
+      line += fmt::format(",{},\n", motion::to_string(p.part));
     } else {
       line += ",,,,,,,,,,,";
       append_csv_field(line, error);
@@ -158,22 +195,22 @@ void run_profile_batch(const std::string& in_path, const std::string& out_path) 
 const CommandRegistration kProfile{[](CLI::App& root) {
   auto opts = std::make_shared<ProfileOptions>();
   auto* cmd = root.add_subcommand("profile", "Plan one S-curve and print it as JSON");
-  cmd->add_option("--distance", opts->input.distance, "distance L [mm]")->required();
-  cmd->add_option("--vmax", opts->input.limits.max_velocity, "command velocity F [mm/s]")->required();
-  cmd->add_option("--amax", opts->input.limits.max_acceleration, "max acceleration [mm/s^2]")->required();
-  cmd->add_option("--jmax", opts->input.limits.max_jerk, "max jerk [mm/s^3]")->required();
-  cmd->add_option("--vs", opts->input.start_velocity, "start velocity [mm/s] (default 0)");
-  cmd->add_option("--ve", opts->input.end_velocity, "end velocity [mm/s] (default 0)");
-  cmd->add_option("--ts", opts->ts, "sampling period [s] (default 0.001)");
-  cmd->add_option("--samples", opts->samples, "write samples t,j,a,v,s to this CSV file");
+  add_text_option(cmd, "--distance", opts->distance, "distance L [mm]")->required();
+  add_text_option(cmd, "--vmax", opts->vmax, "command velocity F [mm/s]")->required();
+  add_text_option(cmd, "--amax", opts->amax, "max acceleration [mm/s^2]")->required();
+  add_text_option(cmd, "--jmax", opts->jmax, "max jerk [mm/s^3]")->required();
+  add_text_option(cmd, "--vs", opts->vs, "start velocity [mm/s] (default 0)");
+  add_text_option(cmd, "--ve", opts->ve, "end velocity [mm/s] (default 0)");
+  add_text_option(cmd, "--ts", opts->ts, "sampling period [s] (default 0.001)");
+  add_text_option(cmd, "--samples", opts->samples, "write samples t,j,a,v,s to this CSV file");
   cmd->callback([opts] { run_profile(*opts); });
 
-  auto in = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>();
+  auto in = std::make_shared<std::optional<std::string>>();
+  auto out = std::make_shared<std::optional<std::string>>();
   auto* batch = root.add_subcommand("profile-batch", "Plan every row of a CSV file");
-  batch->add_option("--in", *in, "input CSV with columns p0,pf,v0,vf,vmax,amax,jmax")->required();
-  batch->add_option("--out", *out, "output CSV (default: standard output)");
-  batch->callback([in, out] { run_profile_batch(*in, *out); });
+  add_text_option(batch, "--in", *in, "input CSV with columns p0,pf,v0,vf,vmax,amax,jmax")->required();
+  add_text_option(batch, "--out", *out, "output CSV (default: standard output)");
+  batch->callback([in, out] { run_profile_batch(in->value_or(""), path_option("--out", *out)); });
 }};
 
 }  // namespace

@@ -2,12 +2,15 @@
 // `--table4`: the paper's sorting experiment (Table 4) in simulation.
 #include <fmt/format.h>
 
-#include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "cli_limits.hpp"
+#include "cli_output.hpp"
 #include "command_registry.hpp"
 #include "csv_table.hpp"
+#include "option_values.hpp"
 #include "pickline/sim/line_simulation.hpp"
 #include "sim_common.hpp"
 
@@ -16,12 +19,13 @@ namespace {
 
 struct SimulateOptions {
   SimOptions sim;
-  std::string events_path;
+  std::optional<std::string> events_text;  // --events as typed
+  std::string events_path;                 // path_option("--events", events_text)
   bool table4{false};
   std::string format{"text"};
 };
 
-std::string number(double v) { return fmt::format("{:.9g}", v); }
+std::string number(double v) { return finite_text(v, "an event time or position", 9); }
 
 void write_events(const std::string& path, const std::vector<sim::WorkpieceEvent>& events) {
   std::string out =
@@ -101,11 +105,11 @@ void run_table4(const SimulateOptions& o, bool count_given) {
   if (o.format == "json") {
     nlohmann::ordered_json j;
     j["table4"] = rows;
-    fmt::print("{}\n", j.dump(2));
+    write_stdout(checked_dump(j, 2) + "\n");
   } else {
-    fmt::print(
+    write_stdout(fmt::format(
         "Table 4 in simulation: missed picks per method and workpiece kind (stream {}, {} /min, seed {})\n{}",
-        o.sim.stream, o.sim.rate, o.sim.seed, text);
+        o.sim.stream, o.sim.rate, o.sim.seed, text));
   }
 }
 
@@ -124,23 +128,27 @@ void run_simulate(const SimulateOptions& o) {
   j["rate_per_min"] = config.stream.rate;
   j["seed"] = config.seed;
   j["cell"] = c.name;
+  const std::string text = checked_dump(j, 2) + "\n";  // checked before any file is written
   if (!o.events_path.empty()) write_events(o.events_path, r.events);
-  fmt::print("{}\n", j.dump(2));
+  write_stdout(text);
 }
 
 const CommandRegistration kSimulate{[](CLI::App& root) {
   auto o = std::make_shared<SimulateOptions>();
   auto* cmd = root.add_subcommand("simulate", "Simulate the pick line: throughput and missed picks (JSON)");
   add_sim_flags(cmd, o->sim);
-  cmd->add_option("--events", o->events_path, "write the per-workpiece event log to this CSV file");
+  add_text_option(cmd, "--events", o->events_text, "write the per-workpiece event log to this CSV file");
   cmd->add_flag("--table4", o->table4, "run the paper's Table 4 experiment (5 kinds x 500, sets (a)-(e))");
   cmd->add_option("--format", o->format, "--table4 output: text or json")
       ->check(CLI::IsMember({"text", "json"}));
-  cmd->callback([o, cmd] {
+  cmd->callback([o] {
+    o->events_path = path_option("--events", o->events_text);
     if (o->table4) {
       if (!o->events_path.empty()) throw UsageError{"--events: not available with --table4"};
-      run_table4(*o, cmd->count("--count") > 0);
+      parse_sim_numbers(o->sim, limits::kMaxTable4Count);
+      run_table4(*o, o->sim.count_text.has_value());
     } else {
+      parse_sim_numbers(o->sim, limits::kMaxSimulateCount);
       run_simulate(*o);
     }
   });

@@ -10,12 +10,21 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <mutex>
+#include <new>
+#include <optional>
+#include <system_error>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "cli_limits.hpp"
+#include "cli_output.hpp"
 #include "command_registry.hpp"
 #include "csv_table.hpp"
+#include "option_values.hpp"
+#include "pickline/motion/scurve.hpp"
+#include "pickline/pick/prediction_input.hpp"
 #include "pickline/sim/line_simulation.hpp"
 #include "sim_common.hpp"
 
@@ -24,12 +33,9 @@ namespace {
 
 struct SweepOptions {
   SimOptions sim;
-  std::vector<double> F{400, 450, 500, 550, 600, 650, 700};
-  std::vector<double> a_max{1000, 1500, 2000};
-  std::vector<double> J_max{15000, 30000};
-  std::vector<double> v_c{100, 150, 200};
-  unsigned threads{0};
-  std::string out_path;
+  // Lists as typed (each text may hold several comma-separated values); empty: the default.
+  std::vector<std::string> F_text, a_max_text, J_max_text, v_c_text;
+  std::optional<std::string> threads_text, out_path;
   bool timing{false};
 };
 
@@ -37,70 +43,157 @@ struct Point {
   double F, a, J, vc;
 };
 
-void check_values(const std::vector<double>& values, const char* option) {
+// A list option: the default when absent, else every value parsed and in [lo, hi] (the range the
+// core accepts for the quantity; whether a cell takes it, e.g. v_c < F, is decided per grid point).
+std::vector<double> list_values(const std::vector<std::string>& texts, bool given, std::vector<double> fallback,
+                                const char* option, double lo, double hi, const char* unit) {
+  if (!given) return fallback;
+  std::vector<double> values;
+  for (const std::string& t : texts) {
+    for (double v : real_list_option(option, t, limits::kMaxSweepListValues - values.size())) {
+      if (!(v >= lo && v <= hi))
+        throw UsageError{fmt::format("{}: values must be in [{:g}, {:g}] {}, got {:g} (in {})", option, lo, hi, unit, v,
+                                     quote_value(t))};
+      values.push_back(v);
+    }
+  }
   if (values.empty()) throw UsageError{fmt::format("{}: needs at least one value", option)};
-  for (double v : values)
-    if (!(v > 0.0) || !std::isfinite(v))
-      throw UsageError{fmt::format("{}: values must be finite and > 0, got {}", option, v)};
+  return values;
 }
 
-void run_sweep(SweepOptions o) {
-  check_values(o.F, "--F");
-  check_values(o.a_max, "--amax");
-  check_values(o.J_max, "--jmax");
-  check_values(o.v_c, "--vc");
-  const cell::Cell base = load_cell_option(o.sim.cell_path);
+// What a worker thread caught, with the grid point it was working on.
+struct WorkerFailure {
+  std::size_t point{0};
+  std::string cause;
+};
+
+std::string describe_current_exception() {
+  try {
+    throw;
+  } catch (const std::bad_alloc&) {
+    return "out of memory (std::bad_alloc)";
+  } catch (const UsageError& e) {
+    return e.message;
+  } catch (const CommandFailure& e) {
+    return e.message;
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown exception";
+  }
+}
+
+void run_sweep(const SweepOptions& o, const CLI::App& cmd) {
+  SimOptions sim = o.sim;
+  parse_sim_numbers(sim, limits::kMaxSweepWorkpieces);
+  const std::string out_path = path_option("--out", o.out_path);
+  const std::vector<double> F = list_values(o.F_text, cmd.count("--F") > 0, {400, 450, 500, 550, 600, 650, 700}, "--F",
+                                            motion::kMinLimit, motion::kMaxVelocityLimit, "mm/s");
+  const std::vector<double> a_max = list_values(o.a_max_text, cmd.count("--amax") > 0, {1000, 1500, 2000}, "--amax",
+                                                motion::kMinLimit, motion::kMaxAccelerationLimit, "mm/s^2");
+  const std::vector<double> J_max = list_values(o.J_max_text, cmd.count("--jmax") > 0, {15000, 30000}, "--jmax",
+                                                motion::kMinLimit, motion::kMaxJerkLimit, "mm/s^3");
+  const std::vector<double> v_c = list_values(o.v_c_text, cmd.count("--vc") > 0, {100, 150, 200}, "--vc",
+                                              pick::kMinConveyorVelocity, pick::kMaxConveyorVelocity, "mm/s");
+  const unsigned requested_threads =
+      o.threads_text ? static_cast<unsigned>(integer_option("--threads", *o.threads_text, 1, limits::kMaxSweepThreads))
+                     : 0;
+
+  // The size of the work is known before anything is allocated: each list has at most 1,000
+  // values, so the product fits in 64 bits.
+  const std::uint64_t points = static_cast<std::uint64_t>(F.size()) * a_max.size() * J_max.size() * v_c.size();
+  if (points > limits::kMaxSweepPoints)
+    throw UsageError{fmt::format("--F/--amax/--jmax/--vc: the grid has {} x {} x {} x {} = {} points, more than the "
+                                 "limit of {}",
+                                 F.size(), a_max.size(), J_max.size(), v_c.size(), points, limits::kMaxSweepPoints)};
+  if (points * sim.count > limits::kMaxSweepWorkpieces)
+    throw UsageError{fmt::format("--count: {} workpieces x {} grid points = {} simulated workpieces, more than the "
+                                 "limit of {} (use --count <= {} or a smaller grid)",
+                                 sim.count, points, points * sim.count, limits::kMaxSweepWorkpieces,
+                                 limits::kMaxSweepWorkpieces / points)};
+
+  const cell::Cell base = load_cell_option(sim.cell_path);
   cell::Cell probe = base;
   sim::SimulationConfig config;
-  apply_sim_options(o.sim, probe, config);  // validates the shared flags once
+  apply_sim_options(sim, probe, config);  // validates the shared flags once
   config.record_events = false;
 
   std::vector<Point> grid;
-  for (double F : o.F)
-    for (double a : o.a_max)
-      for (double J : o.J_max)
-        for (double vc : o.v_c) grid.push_back({F, a, J, vc});
-  if (grid.size() > 1'000'000)
-    throw UsageError{"--F/--amax/--jmax/--vc: the grid has more than 1000000 points"};
+  grid.reserve(static_cast<std::size_t>(points));
+  for (double f : F)
+    for (double a : a_max)
+      for (double j : J_max)
+        for (double vc : v_c) grid.push_back({f, a, j, vc});
 
   std::vector<std::string> lines(grid.size());
   std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next.fetch_add(1); i < grid.size(); i = next.fetch_add(1)) {
-      const Point& p = grid[i];
-      cell::Cell c = probe;
-      c.motion = {p.F, p.a, p.J};
-      c.conveyor.speed = p.vc;
-      const auto r = sim::simulate(c, config);
-      std::string line = fmt::format("{},{},{},{},", p.F, p.a, p.J, p.vc);
-      if (!r.ok()) {
-        std::string msg = r.error.message;
-        for (char& ch : msg)
-          if (ch == ',' || ch == '"' || ch == '\n') ch = ' ';
-        line += fmt::format(",,,,,,,{}", msg);
-      } else {
-        const auto& s = r.stats;
-        line += fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},", s.generated, s.picked, s.missed,
-                            static_cast<double>(s.missed) / static_cast<double>(s.generated),
-                            s.picks_per_minute, s.cycle_mean, s.utilization);
+  std::atomic<bool> stop{false};
+  std::mutex failure_mutex;
+  std::optional<WorkerFailure> failure;
+  // Every exception stays inside its thread (one escaping a std::thread calls std::terminate):
+  // the first one is kept with its grid point, the other workers stop at their next point.
+  auto worker = [&]() noexcept {
+    std::size_t i = 0;
+    try {
+      for (i = next.fetch_add(1); i < grid.size() && !stop.load(); i = next.fetch_add(1)) {
+        const Point& p = grid[i];
+        cell::Cell c = probe;
+        c.motion = {p.F, p.a, p.J};
+        c.conveyor.speed = p.vc;
+        const auto r = sim::simulate(c, config);
+        std::string line = fmt::format("{},{},{},{},", p.F, p.a, p.J, p.vc);
+        if (!r.ok()) {
+          std::string msg = r.error.message;
+          for (char& ch : msg)
+            if (ch == ',' || ch == '"' || ch == '\n' || ch == '\r') ch = ' ';
+          line += fmt::format(",,,,,,,{}", msg);
+        } else {
+          const auto& s = r.stats;
+          const std::string where = fmt::format("grid point {}", i + 1);
+          line += fmt::format("{},{},{},{},{},{},{},", s.generated, s.picked, s.missed,
+                              finite_text(static_cast<double>(s.missed) / static_cast<double>(s.generated),
+                                          where + " miss_rate", 9),
+                              finite_text(s.picks_per_minute, where + " picks_per_min", 9),
+                              finite_text(s.cycle_mean, where + " cycle_mean_s", 9),
+                              finite_text(s.utilization, where + " utilization", 9));
+        }
+        lines[i] = std::move(line);
       }
-      lines[i] = std::move(line);
+    } catch (...) {
+      std::string cause = describe_current_exception();
+      stop.store(true);
+      const std::lock_guard lock(failure_mutex);
+      if (!failure || i < failure->point) failure = WorkerFailure{i, std::move(cause)};
     }
   };
-  unsigned threads = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
+  unsigned threads = requested_threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : requested_threads;
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, grid.size()));
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  pool.reserve(threads);
+  for (unsigned t = 1; t < threads; ++t) {
+    try {
+      pool.emplace_back(worker);
+    } catch (const std::system_error&) {
+      break;  // no more threads available: the ones running (and this one) share the grid
+    }
+  }
   worker();
   for (auto& t : pool) t.join();
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (failure) {
+    const Point& p = grid[std::min(failure->point, grid.size() - 1)];
+    throw CommandFailure{fmt::format("sweep: grid point {} (F={}, a_max={}, J_max={}, v_c={}) failed: {}",
+                                     failure->point + 1, p.F, p.a, p.J, p.vc, failure->cause)};
+  }
 
   std::string out =
       "F,a_max,J_max,v_c,generated,picked,missed,miss_rate,picks_per_min,cycle_mean_s,utilization,error\n";
+  out.reserve(out.size() + grid.size() * 96);
   for (const auto& l : lines) out += l + "\n";
-  write_output(out, o.out_path, "--out");
-  if (o.timing) fmt::print(stderr, "sweep: {} points, {} threads, {:.3f} s\n", grid.size(), threads, elapsed);
+  write_output(out, out_path, "--out");
+  if (o.timing)
+    fmt::print(stderr, "sweep: {} points, {} threads, {:.3f} s\n", grid.size(), pool.size() + 1, elapsed);
 }
 
 const CommandRegistration kSweep{[](CLI::App& root) {
@@ -109,15 +202,14 @@ const CommandRegistration kSweep{[](CLI::App& root) {
   auto* cmd = root.add_subcommand("sweep",
                                   "Simulate a grid of (F, a_max, J_max, v_c): picks/min and miss rate (CSV)");
   add_sim_flags(cmd, o->sim);
-  cmd->add_option("--F", o->F, "command velocities F [mm/s], comma separated")->delimiter(',');
-  cmd->add_option("--amax", o->a_max, "accelerations a_max [mm/s^2], comma separated")->delimiter(',');
-  cmd->add_option("--jmax", o->J_max, "jerks J_max [mm/s^3], comma separated")->delimiter(',');
-  cmd->add_option("--vc", o->v_c, "conveyor speeds v_c [mm/s], comma separated")->delimiter(',');
-  cmd->add_option("--threads", o->threads, "worker threads (default: all cores)")
-      ->check(CLI::Range(1u, 256u));
-  cmd->add_option("--out", o->out_path, "output CSV (default: standard output)");
+  cmd->add_option("--F", o->F_text, "command velocities F [mm/s], comma separated");
+  cmd->add_option("--amax", o->a_max_text, "accelerations a_max [mm/s^2], comma separated");
+  cmd->add_option("--jmax", o->J_max_text, "jerks J_max [mm/s^3], comma separated");
+  cmd->add_option("--vc", o->v_c_text, "conveyor speeds v_c [mm/s], comma separated");
+  add_text_option(cmd, "--threads", o->threads_text, "worker threads, 1 to 256 (default: all cores)");
+  add_text_option(cmd, "--out", o->out_path, "output CSV (default: standard output)");
   cmd->add_flag("--timing", o->timing, "print the elapsed time on standard error");
-  cmd->callback([o] { run_sweep(*o); });
+  cmd->callback([o, cmd] { run_sweep(*o, *cmd); });
 }};
 
 }  // namespace

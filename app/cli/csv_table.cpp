@@ -1,11 +1,10 @@
 #include "csv_table.hpp"
 
-#include <charconv>
-#include <cstdio>
-#include <fstream>
-#include <iterator>
-#include <sstream>
+#include <fmt/format.h>
 
+#include <map>
+
+#include "cli_limits.hpp"
 #include "command_registry.hpp"
 
 namespace pickline::cli {
@@ -24,19 +23,36 @@ std::optional<std::size_t> CsvTable::column(std::string_view name) const {
   return std::nullopt;
 }
 
-CsvTable read_csv(std::istream& in, const std::string& source) {
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+CsvTable read_csv(std::string_view text, const std::string& source) {
+  // A UTF-8 byte order mark (spreadsheets write one) is not part of the first column's name.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   CsvTable table;
   std::vector<std::string> row;
   std::string field;
   bool in_quotes = false;
   bool row_has_content = false;
+  std::size_t line = 1;        // current line
+  std::size_t row_line = 1;    // line on which the current row started
   auto end_row = [&] {
     row.push_back(std::move(field));
     field.clear();
     if (row_has_content || row.size() > 1) {
-      if (table.header.empty()) table.header = std::move(row);
-      else table.rows.push_back(std::move(row));
+      if (table.header.empty()) {
+        if (row.size() > limits::kMaxCsvColumns)
+          throw UsageError{fmt::format("{}: the header has {} columns, more than the limit of {}", source, row.size(),
+                                       limits::kMaxCsvColumns)};
+        table.header = std::move(row);
+      } else {
+        if (row.size() != table.header.size())
+          throw UsageError{fmt::format("{}: line {} (data row {}) has {} fields, the header has {} (every row must "
+                                       "have one field per column)",
+                                       source, row_line, table.rows.size() + 1, row.size(), table.header.size())};
+        if (table.rows.size() == limits::kMaxCsvRows)
+          throw UsageError{fmt::format("{}: more than {} data rows (the documented limit)", source,
+                                       limits::kMaxCsvRows)};
+        table.rows.push_back(std::move(row));
+        table.row_lines.push_back(row_line);
+      }
     }
     row.clear();
     row_has_content = false;
@@ -53,6 +69,7 @@ CsvTable read_csv(std::istream& in, const std::string& source) {
           in_quotes = false;
         }
       } else {
+        if (c == '\n') ++line;
         field.push_back(c);
       }
       continue;
@@ -61,20 +78,41 @@ CsvTable read_csv(std::istream& in, const std::string& source) {
       case '"': in_quotes = true; row_has_content = true; break;
       case ',': row.push_back(std::move(field)); field.clear(); row_has_content = true; break;
       case '\r': break;
-      case '\n': end_row(); break;
+      case '\n':
+        end_row();
+        ++line;
+        row_line = line;
+        break;
       default: field.push_back(c); row_has_content = true; break;
     }
   }
-  if (in_quotes) throw UsageError{source + ": unterminated quoted field"};
+  if (in_quotes) throw UsageError{fmt::format("{}: line {}: unterminated quoted field", source, row_line)};
   if (row_has_content || !field.empty()) end_row();
   if (table.header.empty()) throw UsageError{source + ": the file is empty (a header row is required)"};
+  std::map<std::string_view, std::size_t> seen;
+  for (std::size_t i = 0; i < table.header.size(); ++i) {
+    const std::string_view name = trim(table.header[i]);
+    if (name.empty()) continue;  // unnamed columns are passed through
+    const auto [it, fresh] = seen.emplace(name, i);
+    if (!fresh)
+      throw UsageError{fmt::format("{}: column {} appears twice in the header (columns {} and {})", source,
+                                   quote_value(name), it->second + 1, i + 1)};
+  }
   return table;
 }
 
 CsvTable read_csv_file(const std::string& path, const std::string& option_name) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError{option_name + ": cannot open '" + path + "'"};
-  return read_csv(in, option_name + " '" + path + "'");
+  const std::string text = read_input_file(path, option_name, limits::kMaxInputBytes);
+  return read_csv(text, option_name + " " + quote_value(path));
+}
+
+void refuse_output_columns(const CsvTable& table, const std::vector<std::string_view>& appended,
+                           const std::string& source) {
+  for (std::string_view name : appended)
+    if (table.column(name))
+      throw UsageError{fmt::format("{}: the input has a column {}, which this command appends to its output "
+                                   "(rename or remove that column)",
+                                   source, quote_value(name))};
 }
 
 void append_csv_field(std::string& line, std::string_view field) {
@@ -90,31 +128,8 @@ void append_csv_field(std::string& line, std::string_view field) {
   line.push_back('"');
 }
 
-void write_output(const std::string& text, const std::string& path, const std::string& option_name) {
-  if (path.empty()) {
-    if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size())
-      throw CommandFailure{option_name + ": failed writing standard output"};
-    return;
-  }
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw UsageError{option_name + ": cannot write '" + path + "'"};
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) throw CommandFailure{option_name + ": failed writing '" + path + "'"};
-}
+RealParse csv_real(std::string_view field) { return parse_real(trim(field)); }
 
-std::optional<double> parse_double(std::string_view text) {
-  text = trim(text);
-  if (text.empty()) return std::nullopt;
-  if (text.front() == '+') text.remove_prefix(1);
-  double value = 0.0;
-  const auto* first = text.data();
-  const auto* last = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(first, last, value);
-  if (ec == std::errc::result_out_of_range) {
-    return std::nullopt;
-  }
-  if (ec != std::errc() || ptr != last) return std::nullopt;
-  return value;
-}
+std::optional<double> parse_double(std::string_view text) { return csv_real(text).value; }
 
 }  // namespace pickline::cli

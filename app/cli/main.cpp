@@ -1,5 +1,8 @@
 // pickline-cli: headless planning, prediction, simulation and benchmarks.
 // Usage errors: exit status 2 and one line on stderr beginning "error:" naming the argument.
+// Failures of the work itself (infeasible move, failed write, out of memory): exit status 1 and
+// one "error:" line. Standard output is flushed and checked before the exit status is decided:
+// output lost on a full device is a failure, never a silent exit 0.
 
 #include "command_registry.hpp"
 
@@ -7,6 +10,9 @@
 
 #include <cstdio>
 #include <exception>
+#include <new>
+
+#include "cli_output.hpp"
 
 namespace pickline::cli {
 std::vector<CommandSetup>& command_setups() {
@@ -15,37 +21,63 @@ std::vector<CommandSetup>& command_setups() {
 }
 }  // namespace pickline::cli
 
-int main(int argc, char** argv) {
-  using namespace pickline::cli;
-  CLI::App app{"pickline-cli: S-curve planning and pick prediction for conveyor sorting"};
-  app.set_version_flag("--version", PICKLINE_VERSION);
-  app.require_subcommand(1);
-  for (const auto& setup : command_setups()) setup(app);
+namespace {
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    // One line, "error:" first, naming the argument (CLI11's messages name the option).
-    std::string what = e.what();
-    for (char& c : what)
-      if (c == '\n') c = ' ';
-    fmt::print(stderr, "error: {}\n", what);
-    return static_cast<int>(ExitCode::Usage);
-  } catch (const UsageError& e) {
-    fmt::print(stderr, "error: {}\n", e.message);
-    return static_cast<int>(ExitCode::Usage);
-  } catch (const CommandFailure& e) {
-    fmt::print(stderr, "error: {}\n", e.message);
-    return static_cast<int>(ExitCode::Failure);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
+// One line: a message never splits the "error:" line (echoed values are escaped where they are
+// quoted; this is the last guard for texts from libraries).
+void print_error(std::string what) {
+  for (char& c : what)
+    if (c == '\n' || c == '\r') c = ' ';
+  fmt::print(stderr, "error: {}\n", what);
+}
+
+int finish(int status) {
+  using pickline::cli::ExitCode;
+  const std::string stdout_error = pickline::cli::flush_stdout_error();
+  if (!stdout_error.empty() && status == static_cast<int>(ExitCode::Ok)) {
+    print_error(stdout_error);
     return static_cast<int>(ExitCode::Failure);
   }
-  return static_cast<int>(ExitCode::Ok);
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pickline::cli;
+  try {
+    CLI::App app{"pickline-cli: S-curve planning and pick prediction for conveyor sorting"};
+    app.set_version_flag("--version", PICKLINE_VERSION);
+    app.require_subcommand(1);
+    for (const auto& setup : command_setups()) setup(app);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+      return finish(app.exit(e));
+    } catch (const CLI::CallForAllHelp& e) {
+      return finish(app.exit(e));
+    } catch (const CLI::CallForVersion& e) {
+      return finish(app.exit(e));
+    } catch (const CLI::ParseError& e) {
+      // CLI11's messages name the option.
+      print_error(e.what());
+      return finish(static_cast<int>(ExitCode::Usage));
+    }
+  } catch (const UsageError& e) {
+    print_error(e.message);
+    return finish(static_cast<int>(ExitCode::Usage));
+  } catch (const CommandFailure& e) {
+    print_error(e.message);
+    return finish(static_cast<int>(ExitCode::Failure));
+  } catch (const std::bad_alloc&) {
+    print_error("out of memory (std::bad_alloc): the input asks for more memory than is available");
+    return finish(static_cast<int>(ExitCode::Failure));
+  } catch (const std::exception& e) {
+    print_error(e.what());
+    return finish(static_cast<int>(ExitCode::Failure));
+  } catch (...) {
+    print_error("unknown exception");
+    return finish(static_cast<int>(ExitCode::Failure));
+  }
+  return finish(static_cast<int>(ExitCode::Ok));
 }

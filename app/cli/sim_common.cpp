@@ -2,37 +2,53 @@
 
 #include <fmt/format.h>
 
+#include <limits>
+
+#include "cli_limits.hpp"
 #include "command_registry.hpp"
+#include "option_values.hpp"
 #include "pickline/cell/cell_json.hpp"
 
 namespace pickline::cli {
 
-cell::Cell load_cell_option(const std::string& path) {
-  if (path.empty()) return cell::default_cell();
-  const auto loaded = cell::load_cell_file(path);
+cell::Cell load_cell_option(const std::optional<std::string>& path) {
+  if (!path) return cell::default_cell();
+  if (path->empty()) throw UsageError{"--cell: the file name is empty"};
+  const auto loaded = cell::load_cell_file(*path);
   if (!loaded.ok()) throw UsageError{"--cell: " + loaded.error.message};
   return loaded.cell;
 }
 
 void add_sim_flags(CLI::App* cmd, SimOptions& o) {
-  cmd->add_option("--cell", o.cell_path, "cell JSON file (default: the built-in cell)");
-  cmd->add_option("--count", o.count, "workpieces to generate")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{10'000'000}));
-  cmd->add_option("--seed", o.seed, "random seed");
+  add_text_option(cmd, "--cell", o.cell_path, "cell JSON file (default: the built-in cell)");
+  add_text_option(cmd, "--count", o.count_text, "workpieces to generate");
+  add_text_option(cmd, "--seed", o.seed_text, "random seed (0 to 18446744073709551615)");
   cmd->add_option("--method", o.method, "prediction method (default: the cell's)")
       ->check(CLI::IsMember({"proposed", "ni", "exhaustive"}));
   cmd->add_option("--policy", o.policy, "scheduling policy (default: the cell's)")
       ->check(CLI::IsMember({"fifo", "edf", "stf"}));
   cmd->add_option("--stream", o.stream, "arrival process")
       ->check(CLI::IsMember({"regular", "poisson", "burst"}));
-  cmd->add_option("--rate", o.rate, "mean arrival rate [workpieces/min]")->check(CLI::Range(1e-6, 60000.0));
+  add_text_option(cmd, "--rate", o.rate_text, "mean arrival rate [workpieces/min], in (0, 60000] (default 10)");
   cmd->add_option("--joint-limits", o.handling, "joint-limit handling (default: the cell's)")
       ->check(CLI::IsMember({"reject", "slow_down"}));
   cmd->add_option("--kind", o.kind, "only this workpiece kind (default: all five)")
       ->check(CLI::IsMember({"white_round", "green_round", "pcb_cable", "red_square", "blue_triangle"}));
-  cmd->add_option("--burst-size", o.burst_size, "workpieces per burst (burst stream)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--burst-spacing", o.burst_spacing, "gap inside a burst [s]")->check(CLI::Range(0.0, 60.0));
+  add_text_option(cmd, "--burst-size", o.burst_size_text, "workpieces per burst (burst stream), 1 to 1000");
+  add_text_option(cmd, "--burst-spacing", o.burst_spacing_text, "gap inside a burst [s], 0 to 60");
+}
+
+void parse_sim_numbers(SimOptions& o, std::uint64_t max_count) {
+  if (o.count_text) o.count = static_cast<std::size_t>(integer_option("--count", *o.count_text, 1, max_count));
+  if (o.seed_text) o.seed = integer_option("--seed", *o.seed_text, 0, std::numeric_limits<std::uint64_t>::max());
+  if (o.rate_text) {
+    o.rate = real_option("--rate", *o.rate_text);
+    if (!(o.rate > 0.0 && o.rate <= 60000.0))
+      throw UsageError{fmt::format("--rate: must be a number in (0, 60000] workpieces/min, got {}", quote_value(*o.rate_text))};
+  }
+  if (o.burst_size_text)
+    o.burst_size = static_cast<int>(integer_option("--burst-size", *o.burst_size_text, 1, limits::kMaxBurstSize));
+  if (o.burst_spacing_text) o.burst_spacing = real_option("--burst-spacing", *o.burst_spacing_text, 0.0, 60.0, "s");
 }
 
 void apply_sim_options(const SimOptions& o, cell::Cell& cell, sim::SimulationConfig& config) {

@@ -3,6 +3,7 @@
 // option values, and the JSON form of simulation statistics.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "pickline/cell/cell.hpp"
@@ -10,27 +11,36 @@
 
 namespace pickline::cli {
 
-//! The cell of --cell FILE, or the built-in default cell when path is empty. Throws UsageError
-//! ("--cell: <file>: <JSON pointer message>") for a bad file.
-cell::Cell load_cell_option(const std::string& path);
+//! The cell of --cell FILE, or the built-in default cell when the option is absent. Throws
+//! UsageError ("--cell: <file>: <JSON pointer message>") for a bad file or an empty name.
+cell::Cell load_cell_option(const std::optional<std::string>& path);
 
-//! Options shared by simulate and sweep (strings as typed; empty = the cell's / default value).
+//! Options shared by simulate and sweep. Numbers are kept as typed (nullopt: not given) and
+//! converted by parse_sim_numbers() with the strict parser of option_values.hpp; the names are
+//! checked by CLI11 (IsMember).
 struct SimOptions {
-  std::string cell_path;
-  std::size_t count{1000};
-  std::uint64_t seed{1};
+  std::optional<std::string> cell_path;
+  std::optional<std::string> count_text, seed_text, rate_text, burst_size_text, burst_spacing_text;
   std::string method;
   std::string policy;
   std::string stream{"regular"};
-  double rate{10.0};
   std::string handling;
   std::string kind;
+  // Converted values (parse_sim_numbers); the defaults apply when a text is absent.
+  std::size_t count{1000};
+  std::uint64_t seed{1};
+  double rate{10.0};
   int burst_size{5};
   double burst_spacing{0.2};
 };
 
-//! Applies method / policy / handling overrides to the cell and builds the config. Throws
-//! UsageError naming the option for a bad value.
+//! Converts the numeric texts of `o` (--count in [1, max_count], --seed any 64-bit unsigned,
+//! --rate in (0, 60000], --burst-size in [1, 1000], --burst-spacing in [0, 60]). Throws UsageError
+//! naming the option.
+void parse_sim_numbers(SimOptions& o, std::uint64_t max_count);
+
+//! Applies method / policy / handling overrides to the cell and builds the config (after
+//! parse_sim_numbers). Throws UsageError naming the option for a bad value.
 void apply_sim_options(const SimOptions& o, cell::Cell& cell, sim::SimulationConfig& config);
 
 //! Registers the shared flags on a sub-command.

@@ -43,8 +43,7 @@ Validation ScurveInput::validate() const {
 }
 
 Validation validate_sampling(double duration, double period) {
-  if (!(std::isfinite(period) && period > 0.0))
-    return check_range_open_low("sample_period (T_s)", period, 0.0, 1.0e3, "s");
+  if (auto v = check_range_open_low("sample_period (T_s)", period, 0.0, kMaxSamplePeriod, "s"); !v.ok()) return v;
   if (!(std::isfinite(duration) && duration >= 0.0))
     return Validation::invalid("duration", fmt::format("duration must be finite and >= 0 s, got {}", duration));
   const double count = std::floor(duration / period) + 2.0;

@@ -62,12 +62,15 @@ PlanResult plan_scurve(const ScurveInput& input) {
   // tiny L through with a profile of length L_min) is treated as L_min.
   const double slack = 1e-12 * seg.shortest_distance;
   if (length < seg.shortest_distance - slack) {
-    result.status = PlanStatus::InfeasibleMonotone;
+    result.status = PlanStatus::ShorterThanDirectChange;
+    // Only the 7-segment family is ruled out: a motion that first slows down below
+    // min(v_s, v_e) and then speeds up covers less than L_min and may fit L (docs/scurve.md).
     result.error = Validation::invalid(
         "distance (L)",
-        fmt::format("distance (L) = {:g} mm is shorter than the shortest monotone change from v_s = {:g} to "
-                    "v_e = {:g} mm/s, which needs {:.9g} mm ({:.9g} s); no monotone profile exists",
-                    length, vs, ve, seg.shortest_distance, seg.shortest_time));
+        fmt::format("distance (L) = {:g} mm is shorter than the shortest distance L_min = {:.9g} mm of the direct "
+                    "change from v_s = {:g} to v_e = {:g} mm/s ({:.9g} s): no acceleration-then-deceleration "
+                    "(7-segment) profile exists for it",
+                    length, seg.shortest_distance, vs, ve, seg.shortest_time));
     return result;
   }
 

@@ -50,16 +50,17 @@ Validation PredictionInput::validate() const {
     return v;
   if (auto v = check_range("workpiece.y", workpiece.y, -kMaxCoordinate, kMaxCoordinate, "mm"); !v.ok())
     return v;
-  if (auto v = check_range_open_low("conveyor_velocity", conveyor_velocity, 0.0, kMaxConveyorVelocity, "mm/s");
+  if (auto v = check_range("conveyor_velocity", conveyor_velocity, kMinConveyorVelocity, kMaxConveyorVelocity,
+                           "mm/s");
       !v.ok())
     return v;
   const double f = limits.level.max_velocity;
   if (!(conveyor_velocity < f))
     return Validation::invalid(
         "conveyor_velocity",
-        fmt::format("conveyor_velocity must be in (0, F) = (0, {:g}) mm/s with F = limits.level.max_velocity "
+        fmt::format("conveyor_velocity must be in [{:g}, F) = [{:g}, {:g}) mm/s with F = limits.level.max_velocity "
                     "(with v_c >= F the robot can never catch up), got {:g}",
-                    f, conveyor_velocity));
+                    kMinConveyorVelocity, kMinConveyorVelocity, f, conveyor_velocity));
   if (auto v = check_range_open_low("up_height", up_height, 0.0, kMaxCoordinate, "mm"); !v.ok()) return v;
   if (auto v = check_range_open_low("down_height", down_height, 0.0, kMaxCoordinate, "mm"); !v.ok()) return v;
   if (auto v = check_range("blend_radius", blend_radius, 0.0, std::min(up_height, down_height),

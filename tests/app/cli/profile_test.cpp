@@ -78,7 +78,7 @@ TEST(CliProfile, UsageErrorsExitTwoWithOneErrorLineNamingTheArgument) {
   }
 }
 
-TEST(CliProfile, InfeasibleMonotoneIsAnErrorWithTheShortestDistance) {
+TEST(CliProfile, ShorterThanDirectChangeIsAnErrorWithTheShortestDistance) {
   const auto r = run_cli("profile --distance 50 --vs 450 --vmax 450 --amax 1000 --jmax 15000");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err.rfind("error:", 0), 0u);

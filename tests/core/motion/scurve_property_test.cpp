@@ -164,7 +164,7 @@ TEST(ScurveProperty, ShorterThanMinimumIsInfeasibleAndNamesTheDistance) {
     if (seg.shortest_distance < 1e-6) continue;
     in.distance = seg.shortest_distance * (1.0 - 1e-6 - 0.99 * u01(rng));
     const auto r = plan_scurve(in);
-    ASSERT_EQ(r.status, PlanStatus::InfeasibleMonotone);
+    ASSERT_EQ(r.status, PlanStatus::ShorterThanDirectChange);
     ASSERT_NEAR(r.shortest_distance, seg.shortest_distance, 1e-12);
     ASSERT_EQ(r.error.field, "distance (L)");
   }
@@ -213,7 +213,7 @@ TEST(ScurveProperty, FullAllowedRangesNeverGiveAWrongProfile) {
                                       << " ve=" << in.end_velocity << " F=" << f);
     const auto res = plan_scurve(in);
     const auto seg = segment_displacement(in.start_velocity, in.end_velocity, in.limits);
-    if (res.status == PlanStatus::InfeasibleMonotone) {
+    if (res.status == PlanStatus::ShorterThanDirectChange) {
       ASSERT_LT(in.distance, seg.shortest_distance);
       continue;
     }
@@ -238,7 +238,7 @@ TEST(ScurveReference, DistanceJustBelowATinyMinimumIsInfeasible) {
   ScurveInput in{0.0, 2.19577e-05, 0.0, {0.000127282, 151384, 2.59874e9}};
   const auto seg = segment_displacement(in.start_velocity, in.end_velocity, in.limits);
   in.distance = 0.6 * seg.shortest_distance;
-  EXPECT_EQ(plan_scurve(in).status, PlanStatus::InfeasibleMonotone);
+  EXPECT_EQ(plan_scurve(in).status, PlanStatus::ShorterThanDirectChange);
   in.distance = seg.shortest_distance * (1.0 - 1e-13);
   const auto r = plan_scurve(in);
   ASSERT_TRUE(r.ok());

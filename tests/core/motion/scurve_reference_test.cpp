@@ -112,14 +112,14 @@ TEST(ScurveReference, NonzeroEnds) {
   EXPECT_DOUBLE_EQ(r.profile.durations[5], 0.0);
 }
 
-TEST(ScurveReference, InfeasibleMonotoneGivesShortestDistance) {
+TEST(ScurveReference, ShorterThanDirectChangeGivesShortestDistance) {
   const auto r = plan_scurve({50, 300, 100, {450, 1000, 15000}});
-  EXPECT_EQ(r.status, PlanStatus::InfeasibleMonotone);
+  EXPECT_EQ(r.status, PlanStatus::ShorterThanDirectChange);
   // 300 -> 100: dv = 200 > a^2/J: T = a/J + dv/a = 0.26667 s, L = 200 * T = 53.333 mm
   EXPECT_NEAR(r.shortest_distance, 200.0 * (1.0 / 15.0 + 0.2), 1e-12);
   EXPECT_NE(r.error.message.find("53.333"), std::string::npos) << r.error.message;
   const auto stop = plan_scurve({50, 450, 0, {450, 1000, 15000}});
-  EXPECT_EQ(stop.status, PlanStatus::InfeasibleMonotone);
+  EXPECT_EQ(stop.status, PlanStatus::ShorterThanDirectChange);
   EXPECT_NEAR(stop.shortest_distance, 116.25, 1e-12);
   EXPECT_NE(stop.error.message.find("0.516666667"), std::string::npos) << stop.error.message;
   // Exactly the shortest distance is feasible: just the deceleration side.

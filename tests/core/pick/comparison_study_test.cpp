@@ -60,18 +60,68 @@ TEST(ComparisonStudy, RunsEveryMethodOnEveryCase) {
 TEST(ComparisonStudy, BadLayoutsNameTheField) {
   EXPECT_EQ(parse_comparison_layout("{").error.field, "layout");
   EXPECT_EQ(parse_comparison_layout("[]").error.field, "layout");
-  const std::string area = R"("area": {"r_min": 150, "r_max": 600, "x_min": -350, "x_max": 350})";
+  const std::string area = R"("area": {"base": [0, 0], "r_min": 150, "r_max": 600, "x_min": -350, "x_max": 350})";
   const std::string pts = R"("place_points": [[0, -300]], "workpieces": [[-500, 300]])";
   LayoutLoadResult r = parse_comparison_layout("{" + area + ", " + pts + R"(, "sets": []})");
-  EXPECT_EQ(r.error.field, "sets");
+  EXPECT_EQ(r.error.field, "/sets");
   r = parse_comparison_layout("{" + area + ", " + pts +
                               R"(, "sets": [{"F": 400, "a_max": 1000, "j_max": 30000, "v_c": 500, "l_up": 80, "l_down": 80}]})");
-  EXPECT_EQ(r.error.field, "sets[0].conveyor_velocity");
+  EXPECT_EQ(r.error.field, "/sets/0/v_c");
   r = parse_comparison_layout("{" + area + R"(, "place_points": [[0]], "workpieces": [[-500, 300]], "sets": []})");
-  EXPECT_EQ(r.error.field, "place_points[0]");
-  r = parse_comparison_layout(R"({"area": {"r_min": 700, "r_max": 600, "x_min": -350, "x_max": 350}})");
-  EXPECT_EQ(r.error.field, "area.r_min");
+  EXPECT_EQ(r.error.field, "/place_points/0");
+  r = parse_comparison_layout(R"({"area": {"base": [0, 0], "r_min": 700, "r_max": 600, "x_min": -350, "x_max": 350}})");
+  EXPECT_EQ(r.error.field, "/area/r_min");
   EXPECT_FALSE(load_comparison_layout("/nonexistent/layout.json").ok());
+  EXPECT_FALSE(load_comparison_layout(PICKLINE_SOURCE_DIR).ok());  // a directory
+}
+
+// Issue 8, section 8: layout errors in the layout's own keys, every place point and workpiece
+// validated, unique set names, a required robot base, duplicate keys and overflowing numbers.
+TEST(ComparisonStudy, LayoutErrorsUseTheLayoutsKeysAndCoverEveryValue) {
+  const std::string area = R"("area": {"base": [0, 0], "r_min": 150, "r_max": 600, "x_min": -350, "x_max": 350})";
+  const std::string set = R"({"name": "A", "F": 400, "a_max": 1000, "j_max": 30000, "v_c": 100, "l_up": 80, "l_down": 80})";
+  auto layout = [&](const std::string& places, const std::string& pieces, const std::string& sets) {
+    return "{" + area + R"(, "place_points": )" + places + R"(, "workpieces": )" + pieces + R"(, "sets": )" + sets +
+           "}";
+  };
+  ASSERT_TRUE(parse_comparison_layout(layout("[[0, -300]]", "[[-500, 300]]", "[" + set + "]")).ok());
+  // Not only the first place point and workpiece are checked.
+  LayoutLoadResult r = parse_comparison_layout(layout("[[0, -300], [2e6, 0]]", "[[-500, 300]]", "[" + set + "]"));
+  EXPECT_EQ(r.error.field, "/place_points/1/0") << r.error.message;
+  r = parse_comparison_layout(layout("[[0, -300]]", "[[-500, 300], [0, -3e6]]", "[" + set + "]"));
+  EXPECT_EQ(r.error.field, "/workpieces/1/1") << r.error.message;
+  // The message names the layout's keys, not PredictionInput's fields.
+  r = parse_comparison_layout(layout("[[0, -300]]", "[[-500, 300]]",
+                                     R"([{"F": 0, "a_max": 1000, "j_max": 30000, "v_c": 100, "l_up": 80, "l_down": 80}])"));
+  EXPECT_EQ(r.error.field, "/sets/0/F");
+  EXPECT_EQ(r.error.message.rfind("/sets/0/F", 0), 0u) << r.error.message;
+  r = parse_comparison_layout(layout("[[0, -300]]", "[[-500, 300]]",
+                                     R"([{"F": 400, "a_max": 1000, "j_max": 30000, "v_c": 500, "l_up": 80, "l_down": 80}])"));
+  for (const char* internal : {"limits.", "conveyor_velocity", "up_height", "effector", "workpiece."})
+    EXPECT_EQ(r.error.message.find(internal), std::string::npos) << r.error.message;
+  EXPECT_NE(r.error.message.find("/sets/0/F"), std::string::npos) << r.error.message;
+  r = parse_comparison_layout(layout("[[0, -300]]", "[[-500, 300]]",
+                                     R"([{"F": 400, "a_max": 1000, "j_max": 30000, "v_c": 100, "l_up": 0, "l_down": 80}])"));
+  EXPECT_EQ(r.error.field, "/sets/0/l_up") << r.error.message;
+  // Two sets of one name would share one summary row.
+  r = parse_comparison_layout(layout("[[0, -300]]", "[[-500, 300]]", "[" + set + ", " + set + "]"));
+  EXPECT_EQ(r.error.field, "/sets/1/name") << r.error.message;
+  // The robot base is required (no silent (0, 0)).
+  r = parse_comparison_layout(
+      R"({"area": {"r_min": 150, "r_max": 600, "x_min": -350, "x_max": 350}, "place_points": [[0, -300]], )"
+      R"("workpieces": [[-500, 300]], "sets": [)" + set + "]}");
+  EXPECT_EQ(r.error.field, "/area/base") << r.error.message;
+  // A duplicate key and a number overflow name where they are.
+  r = parse_comparison_layout(layout("[[0, -300]]", "[[-500, 300]]",
+                                     R"([{"F": 400, "F": 500, "a_max": 1000, "j_max": 30000, "v_c": 100, "l_up": 80, "l_down": 80}])"));
+  EXPECT_EQ(r.error.field, "/sets/0/F") << r.error.message;
+  EXPECT_NE(r.error.message.find("twice"), std::string::npos) << r.error.message;
+  r = parse_comparison_layout(layout("[[0, -300], [5, 1e400]]", "[[-500, 300]]", "[" + set + "]"));
+  EXPECT_EQ(r.error.field, "/place_points/1/1") << r.error.message;
+  std::string deep(100000, '[');
+  r = parse_comparison_layout(R"({"description": )" + deep);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.error.message.find('\n'), std::string::npos);
 }
 
 }  // namespace

@@ -228,7 +228,12 @@ TEST(PredictionValidation, NamesTheFieldAndRange) {
   }
   PredictionInput in = base_case();
   in.conveyor_velocity = 450.0;
-  EXPECT_NE(predict(in).error.message.find("(0, 450)"), std::string::npos) << predict(in).error.message;
+  EXPECT_NE(predict(in).error.message.find("[1e-06, 450)"), std::string::npos) << predict(in).error.message;
+  // A subnormal or tiny v_c is refused: every time would overflow (issue 8: null times).
+  for (double vc : {1e-320, 1e-300, 9.9e-7}) {
+    in.conveyor_velocity = vc;
+    EXPECT_EQ(predict(in).error.field, "conveyor_velocity") << vc;
+  }
 }
 
 TEST(Prediction, MethodNames) {

@@ -10,18 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "../../support/property_env.hpp"
 #include "pickline/pick/prediction_input.hpp"
 
 namespace pickline::pick::testing {
 
+// PICKLINE_SEED / PICKLINE_CASES through the one strict parser of tests/support/property_env.hpp
+// (junk is refused loudly there, never replaced by the default).
 inline std::uint64_t env_u64(const char* name, std::uint64_t fallback) {
-  const char* v = std::getenv(name);
-  if (v == nullptr || *v == '\0') return fallback;
-  try {
-    return std::stoull(v);
-  } catch (...) {
-    return fallback;
-  }
+  if (std::string(name) == "PICKLINE_CASES") return pickline::testing::property_cases(fallback);
+  return pickline::testing::property_seed(fallback);
 }
 
 //! Ranges: F 400..700 mm/s, a_max 1000..2000 mm/s^2, J_max 15000..50000 mm/s^3 (Tables 1, 2),

@@ -3,9 +3,11 @@
 //!
 //! The profile follows the paper's Figure 2: t1 jerk up (+J), t2 constant acceleration, t3 jerk
 //! down (-J), t4 cruise, t5 jerk (-J), t6 constant deceleration, t7 jerk (+J). Zero acceleration
-//! at both ends; 0 <= v_s, v_e <= F. The planner returns the time-optimal profile among monotone
-//! motions with a single velocity extremum (the 7-segment family), using the paper's displacement
-//! segmentation (docs/scurve.md derives every closed form and lists the paper's typos).
+//! at both ends; 0 <= v_s, v_e <= F. The planner returns the time-optimal profile of the
+//! acceleration-then-deceleration (7-segment) family: the velocity rises from v_s to one peak
+//! v_p >= max(v_s, v_e) and falls to v_e. It uses the paper's displacement segmentation
+//! (docs/scurve.md derives every closed form and lists the paper's typos). A distance shorter
+//! than the direct change v_s -> v_e has no profile in this family (ShorterThanDirectChange).
 //!
 //! Units everywhere: mm, s, mm/s, mm/s^2, mm/s^3.
 
@@ -24,6 +26,7 @@ inline constexpr double kMaxAccelerationLimit = 1.0e10;  //!< largest a_max [mm/
 inline constexpr double kMaxJerkLimit = 1.0e13;     //!< largest J_max [mm/s^3]
 inline constexpr double kMinLimit = 1.0e-6;         //!< smallest F, a_max, J_max [unit of each]
 inline constexpr std::size_t kMaxSamples = 50'000'000;  //!< most samples sample() will produce
+inline constexpr double kMaxSamplePeriod = 1.0e3;       //!< largest sampling period T_s [s]
 
 //! Kinematic limits of one motion (the paper's F, a_max, J_max).
 struct MotionLimits {
@@ -120,14 +123,21 @@ struct ScurveProfile {
   [[nodiscard]] std::vector<ProfileState> sample(double period) const;
 };
 
-//! Checks a sampling period [s] for a profile of the given duration [s].
+//! Checks a sampling period [s] in (0, kMaxSamplePeriod] for a profile of the given duration [s]
+//! (at most kMaxSamples samples).
 [[nodiscard]] Validation validate_sampling(double duration, double period);
 
 //! Outcome of plan_scurve().
 enum class PlanStatus {
   Ok,                  //!< profile is valid
   InvalidInput,        //!< a field is out of range (see error)
-  InfeasibleMonotone,  //!< L < shortest direct change from v_s to v_e (see shortest_distance)
+  //! L < L_min, the distance of the fastest direct change from v_s to v_e (see
+  //! shortest_distance): no acceleration-then-deceleration (7-segment) profile covers L. This
+  //! does not mean that no motion exists: one that first slows below min(v_s, v_e) and then
+  //! speeds up is shorter (docs/scurve.md, "Feasibility"), but it is outside the 7-segment family.
+  ShorterThanDirectChange,
+  //! Former name of ShorterThanDirectChange (the move can be monotone in position: v >= 0).
+  InfeasibleMonotone [[deprecated("use PlanStatus::ShorterThanDirectChange")]] = ShorterThanDirectChange,
 };
 
 //! Result of planning: status, the error (field + message) and the profile when Ok.

@@ -17,12 +17,16 @@ namespace pickline::pick {
 
 //! Largest conveyor velocity accepted by validate() [mm/s].
 inline constexpr double kMaxConveyorVelocity = 1.0e5;
+//! Smallest conveyor velocity accepted by validate() [mm/s] (= motion::kMinLimit). A smaller,
+//! e.g. denormal, v_c makes the times of the critical points overflow to infinity: every pick
+//! time is a distance (<= 4e6 mm) divided by v_c, so v_c >= 1e-6 keeps them below 4e12 s.
+inline constexpr double kMinConveyorVelocity = 1.0e-6;
 
 //! One prediction problem.
 struct PredictionInput {
   Point2 effector{0.0, -300.0};       //!< E, current effector position [mm]
   Point2 workpiece{-500.0, 0.0};      //!< D, current workpiece position [mm]
-  double conveyor_velocity{100.0};    //!< v_c, belt speed along +X [mm/s], in (0, F)
+  double conveyor_velocity{100.0};    //!< v_c, belt speed along +X [mm/s], in [1e-6, F)
   double up_height{80.0};             //!< L_up [mm], in (0, 1e6]
   double down_height{80.0};           //!< L_down [mm], in (0, 1e6]
   double blend_radius{0.0};           //!< r, corner arc radius [mm], in [0, min(L_up, L_down)];
