@@ -93,7 +93,7 @@ void run_table4(const SimulateOptions& o, bool count_given) {
       apply_sim_options(so, c, config);
       config.record_events = false;
       const auto r = sim::simulate(c, config);
-      if (!r.ok()) throw UsageError{fmt::format("set ({}): {}", t.label, r.error.message)};
+      if (!r.ok()) throw UsageError{fmt::format("--cell: set ({}): {}", t.label, r.error.message)};
       const auto& s = r.stats;
       row[method] = statistics_json(s);
       text += fmt::format("({})  {:<6} {:<20} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9.2f}\n", t.label,
@@ -119,7 +119,8 @@ void run_simulate(const SimulateOptions& o) {
   apply_sim_options(o.sim, c, config);
   config.record_events = !o.events_path.empty();
   const auto r = sim::simulate(c, config);
-  if (!r.ok()) throw UsageError{r.error.message};
+  // Every flag was checked when parsed: what simulate() refuses is the cell's.
+  if (!r.ok()) throw UsageError{"--cell: " + r.error.message};
   nlohmann::ordered_json j = statistics_json(r.stats);
   j["method"] = std::string(pick::to_string(c.strategy.method));
   j["policy"] = std::string(cell::to_string(c.strategy.policy));

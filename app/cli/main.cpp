@@ -8,6 +8,7 @@
 
 #include <fmt/core.h>
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <new>
@@ -45,6 +46,9 @@ int finish(int status) {
 
 int main(int argc, char** argv) {
   using namespace pickline::cli;
+  // A file-size limit (ulimit -f) must fail the write (EFBIG, reported with an "error:" line and
+  // the old file kept), not kill the process with SIGXFSZ halfway through.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     CLI::App app{"pickline-cli: S-curve planning and pick prediction for conveyor sorting"};
     app.set_version_flag("--version", PICKLINE_VERSION);

@@ -63,6 +63,13 @@ struct MoveCheck {
 [[nodiscard]] MoveCheck check_door_move(const cell::Cell& cell, const path::DoorPath& door, double rot_start,
                                         double rot_end, const kinematics::JointVector& start_joints);
 
+// The work bound of check_door_move, checked once per run before anything is sampled: the
+// longest level move of the cell (the workspace diameter, rest to rest, at the cell's limits)
+// sampled at the cell's period must fit in kMaxMoveSamples. Field "/motion". A slowed-down move
+// beyond the bound is not sampled either: check_door_move reports InvalidInput, which plan_pick
+// treats like a slow-down below its smallest scale (the pick is a joint_limit miss).
+[[nodiscard]] Validation check_move_sampling(const cell::Cell& cell);
+
 // Step 3: one pick plan (prediction + pick move + place move, with the joint-limit handling).
 enum class PlanOutcome { Planned, Unreachable, JointLimit };
 struct PickPlan {

@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "sim_internal.hpp"
 
 namespace pickline::sim::detail {
@@ -77,12 +79,37 @@ void check_vertical(const cell::Cell& cell, const motion::ScurveProfile& p, doub
 
 }  // namespace
 
+Validation check_move_sampling(const cell::Cell& cell) {
+  const path::DoorPathLimits limits = cell::door_path_limits(cell);
+  const double diameter = 2.0 * pk::workspace(cell.robot).r_max;
+  const double t_level = motion::rest_to_rest_duration(diameter, limits.level);
+  const double period = cell.strategy.sample_period;
+  const double samples = std::floor(t_level / period) + 2.0;
+  if (samples <= static_cast<double>(kMaxMoveSamples)) return Validation::valid();
+  return Validation::invalid(
+      "/motion", fmt::format("/motion: with F = {:g} mm/s, a_max = {:g} mm/s^2, J_max = {:g} mm/s^3 a level move across "
+                             "the workspace ({:g} mm) lasts {:.6g} s; its joint check at /strategy/sample_period = "
+                             "{:g} s takes {:.6g} samples, more than the limit of {} per move (raise the limits or "
+                             "the sample period)",
+                             limits.level.max_velocity, limits.level.max_acceleration, limits.level.max_jerk,
+                             diameter, t_level, period,
+                             samples, kMaxMoveSamples));
+}
+
 MoveCheck check_door_move(const cell::Cell& cell, const path::DoorPath& door, double /*rot_start*/,
                           double rot_end, const pk::JointVector& start_joints) {
   MoveCheck out;
   const double t_up = door.times.t_up;
   const double t_level = door.times.t_level;
   const double period = cell.strategy.sample_period;
+  // Backstop of check_move_sampling(): never allocate for more than kMaxMoveSamples.
+  if (!(std::floor(t_level / period) + 2.0 <= static_cast<double>(kMaxMoveSamples))) {
+    out.report.status = pk::FeasibilityStatus::InvalidInput;
+    out.report.error = Validation::invalid(
+        "/strategy/sample_period",
+        fmt::format("the level move lasts {:g} s: more than {} samples at {:g} s", t_level, kMaxMoveSamples, period));
+    return out;
+  }
   // q4 at the end: the tool rotation rot_end at the target, same elbow as now. The move
   // interpolates q4 linearly over the level segment (RotationMode::Joint), from the present q4.
   const auto elbow = start_joints[1] >= 0.0 ? pk::Elbow::Positive : pk::Elbow::Negative;

@@ -53,6 +53,10 @@ SimulationResult simulate(const cell::Cell& cell, const SimulationConfig& config
     result.error = v;
     return result;
   }
+  if (auto v = detail::check_move_sampling(cell); !v.ok()) {  // bounded work before any sampling
+    result.error = Validation::invalid("cell" + v.field, v.message);
+    return result;
+  }
 
   const detail::BeltFrame frame = detail::belt_frame(cell);
   const pick::PickArea area = detail::pick_area(cell, frame);

@@ -90,7 +90,8 @@ TEST(CliPredict, BadInputIsAUsageErrorNamingTheOption) {
 
 TEST(CliPredict, CellFileSuppliesLimitsHeightsAndArea) {
   const std::string cell = std::string(PICKLINE_SOURCE_DIR) + "/resources/default_cell.json";
-  if (!std::filesystem::exists(cell)) GTEST_SKIP() << "no default cell";
+  // The shipped file is part of the product: missing, it is a failure, not a reason to skip.
+  ASSERT_TRUE(std::filesystem::is_regular_file(cell)) << "missing shipped file " << cell;
   const auto r = run_cli("predict --cell '" + cell + "' --effector 0,200 --workpiece -600,400");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);

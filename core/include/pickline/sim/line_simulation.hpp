@@ -77,6 +77,12 @@ struct StreamConfig {
   bool operator==(const StreamConfig&) const = default;
 };
 
+//! Most samples of the joint-space check of one door move (its level segment sampled at the
+//! cell's /strategy/sample_period). simulate() refuses a cell whose slowest possible level move
+//! (across the workspace diameter, at the slowest slow-down scale) would exceed it, before any
+//! sampling: with limits of 1e-3 a move lasts days and its samples would need gigabytes.
+inline constexpr std::size_t kMaxMoveSamples = 1'000'000;
+
 //! One simulation run. Method, policy and joint-limit handling come from cell.strategy.
 struct SimulationConfig {
   std::size_t count{1000};   //!< workpieces generated, in [1, 10'000'000]
