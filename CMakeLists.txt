@@ -4,7 +4,7 @@ project(Pickline VERSION 0.1.0 LANGUAGES C CXX)
 
 option(PICKLINE_BUILD_TESTS "Build the GoogleTest / Qt Test suites" ON)
 option(PICKLINE_BUILD_BENCHMARK "Build the Google Benchmark programs" ON)
-option(PICKLINE_BUILD_GUI "Build widgets/ and the Qt GUI (needs Qt 6, VTK 9)" ON)
+option(PICKLINE_BUILD_GUI "Build widgets/ and the Qt GUI (needs Qt 6, VTK 9); OFF builds core + CLI without Qt" ON)
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -16,6 +16,15 @@ add_library(pickline_warnings INTERFACE)
 target_compile_options(pickline_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion)
 add_library(pickline::warnings ALIAS pickline_warnings)
+
+# Sanitizers (scripts/test.sh builds build-asan with address,undefined): on the same INTERFACE
+# target, so every project target is instrumented and linked with the runtime, and nothing else is.
+set(PICKLINE_SANITIZE "" CACHE STRING "Sanitizers for every project target, e.g. address,undefined (empty: none)")
+if(PICKLINE_SANITIZE)
+  target_compile_options(pickline_warnings INTERFACE -fsanitize=${PICKLINE_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  target_link_options(pickline_warnings INTERFACE -fsanitize=${PICKLINE_SANITIZE})
+endif()
 
 add_subdirectory(core)
 if(PICKLINE_BUILD_GUI)

@@ -151,23 +151,37 @@ TEST(ScurveProperty, RandomCasesHoldLimitsEndsContinuityAndOptimality) {
   for (int k = 0; k < 4; ++k) EXPECT_GT(parts[k], cases / 50) << "part index " << k;
 }
 
+// L_min from the test's own closed form: the fastest direct change v_low -> v_high
+// (reference_side above), not the implementation's segmentation.
+double reference_shortest_distance(const ScurveInput& in) {
+  const double lo = std::min(in.start_velocity, in.end_velocity);
+  const double hi = std::max(in.start_velocity, in.end_velocity);
+  return reference_side(lo, hi, hi - lo, in.limits.max_acceleration, in.limits.max_jerk).distance;
+}
+
 TEST(ScurveProperty, ShorterThanMinimumIsInfeasibleAndNamesTheDistance) {
   std::mt19937_64 rng(pickline::testing::property_seed() + 1);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const auto cases = pickline::testing::property_cases(100'000) / 10;
+  std::size_t checked = 0;
   for (std::size_t c = 0; c < cases; ++c) {
     ScurveInput in;
     in.limits = {100 + 900 * u01(rng), 500 + 5000 * u01(rng), 5000 + 1e5 * u01(rng)};
     in.start_velocity = in.limits.max_velocity * u01(rng);
     in.end_velocity = in.limits.max_velocity * u01(rng);
-    const auto seg = segment_displacement(in.start_velocity, in.end_velocity, in.limits);
-    if (seg.shortest_distance < 1e-6) continue;
-    in.distance = seg.shortest_distance * (1.0 - 1e-6 - 0.99 * u01(rng));
+    const double l_min = reference_shortest_distance(in);
+    if (l_min < 1e-6) continue;
+    ++checked;
+    in.distance = l_min * (1.0 - 1e-6 - 0.99 * u01(rng));
     const auto r = plan_scurve(in);
     ASSERT_EQ(r.status, PlanStatus::ShorterThanDirectChange);
-    ASSERT_NEAR(r.shortest_distance, seg.shortest_distance, 1e-12);
+    ASSERT_NEAR(r.shortest_distance, l_min, 1e-12 * std::max(1.0, l_min));
     ASSERT_EQ(r.error.field, "distance (L)");
+    // Just above the independent L_min the direct change is a valid profile.
+    in.distance = l_min * (1.0 + 1e-9);
+    ASSERT_TRUE(plan_scurve(in).ok()) << "L = L_min (1 + 1e-9) must be feasible, L_min = " << l_min;
   }
+  EXPECT_GT(checked, cases / 2);
 }
 
 TEST(ScurveProperty, DurationIsMonotoneInDistance) {
@@ -212,12 +226,14 @@ TEST(ScurveProperty, FullAllowedRangesNeverGiveAWrongProfile) {
     SCOPED_TRACE(::testing::Message() << "case " << c << " L=" << in.distance << " vs=" << in.start_velocity
                                       << " ve=" << in.end_velocity << " F=" << f);
     const auto res = plan_scurve(in);
-    const auto seg = segment_displacement(in.start_velocity, in.end_velocity, in.limits);
+    // Independent L_min (closed form in this test); 1e-12 relative is the planner's documented slack.
+    const double l_min = reference_shortest_distance(in);
     if (res.status == PlanStatus::ShorterThanDirectChange) {
-      ASSERT_LT(in.distance, seg.shortest_distance);
+      ASSERT_LT(in.distance, l_min * (1.0 + 1e-9));
       continue;
     }
     ASSERT_TRUE(res.ok()) << res.error.message;
+    ASSERT_GE(in.distance, l_min * (1.0 - 1e-9)) << "planned a move shorter than L_min = " << l_min;
     ++feasible;
     const auto end = res.profile.at(res.profile.duration);
     ASSERT_TRUE(std::isfinite(res.profile.duration));
