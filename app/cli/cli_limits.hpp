@@ -2,7 +2,7 @@
 // Every work and memory bound of pickline-cli in one place (README "CLI contract", "Limits").
 // Each command checks its bounds before doing the work and refuses, naming the option, what
 // would exceed them (exit 2). The figures keep the worst accepted run within minutes and a few
-// hundred MB on the 2-core reference machine (docs/cli-limits.md has the arithmetic).
+// hundred MB on the 2-core reference machine (docs/cli.md, "Limits", has the reasons).
 #include <cstddef>
 #include <cstdint>
 

@@ -61,17 +61,19 @@ std::vector<double> list_values(const std::vector<std::string>& texts, bool give
   return values;
 }
 
-// What a worker thread caught, with the grid point it was working on.
+// What a worker thread caught, with the grid point it was working on. `fixed` is used when the
+// cause must not allocate (out of memory), `text` otherwise.
 struct WorkerFailure {
   std::size_t point{0};
-  std::string cause;
+  const char* fixed{nullptr};
+  std::string text;
+  [[nodiscard]] std::string cause() const { return fixed ? fixed : text; }
 };
 
+// Called in a catch block: the message of the exception being handled.
 std::string describe_current_exception() {
   try {
     throw;
-  } catch (const std::bad_alloc&) {
-    return "out of memory (std::bad_alloc)";
   } catch (const UsageError& e) {
     return e.message;
   } catch (const CommandFailure& e) {
@@ -160,10 +162,22 @@ void run_sweep(const SweepOptions& o, const CLI::App& cmd) {
         lines[i] = std::move(line);
       }
     } catch (...) {
-      std::string cause = describe_current_exception();
+      // Nothing may escape (std::terminate): not even a bad_alloc while describing the failure.
+      WorkerFailure f{i, nullptr, {}};
+      try {
+        throw;
+      } catch (const std::bad_alloc&) {
+        f.fixed = "out of memory (std::bad_alloc)";
+      } catch (...) {
+        try {
+          f.text = describe_current_exception();
+        } catch (...) {
+          f.fixed = "an exception whose message could not be stored";
+        }
+      }
       stop.store(true);
       const std::lock_guard lock(failure_mutex);
-      if (!failure || i < failure->point) failure = WorkerFailure{i, std::move(cause)};
+      if (!failure || i < failure->point) failure = std::move(f);
     }
   };
   unsigned threads = requested_threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : requested_threads;
@@ -184,7 +198,7 @@ void run_sweep(const SweepOptions& o, const CLI::App& cmd) {
   if (failure) {
     const Point& p = grid[std::min(failure->point, grid.size() - 1)];
     throw CommandFailure{fmt::format("sweep: grid point {} (F={}, a_max={}, J_max={}, v_c={}) failed: {}",
-                                     failure->point + 1, p.F, p.a, p.J, p.vc, failure->cause)};
+                                     failure->point + 1, p.F, p.a, p.J, p.vc, failure->cause())};
   }
 
   std::string out =

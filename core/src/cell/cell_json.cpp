@@ -1,6 +1,7 @@
 // JSON load/save of the cell (the edge of the core: nothing else sees JSON). Strict: every member
 // is required, unknown members are rejected, and each error names the JSON pointer.
 #include "pickline/cell/cell_json.hpp"
+#include "pickline/common/atomic_file.hpp"
 
 #include <fmt/format.h>
 
@@ -346,11 +347,9 @@ std::string to_json_text(const Cell& cell) { return cell_json(cell).dump(2) + "\
 
 Validation save_cell_file(const Cell& cell, const std::filesystem::path& path) {
   if (auto v = cell.validate(); !v.ok()) return v;
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return Validation::invalid("file", fmt::format("cannot write cell file '{}'", path.string()));
-  out << to_json_text(cell);
-  out.close();
-  if (!out) return Validation::invalid("file", fmt::format("writing cell file '{}' failed", path.string()));
+  // Atomic (temporary + fsync + rename): a failed save keeps the old cell file.
+  const WriteResult written = write_file_atomic(path, to_json_text(cell));
+  if (!written.ok()) return Validation::invalid("file", "cell file: " + written.message);
   return Validation::valid();
 }
 

@@ -132,7 +132,7 @@ TEST(ScurveFeasibility, TheIssuesExampleHasAMonotoneSlowerFirstMotion) {
   // And yet a monotone motion exists: slow down to v_m, then speed up to v_e.
   const auto vm = lowest_velocity_for(in.distance, in.start_velocity, in.end_velocity, l.max_acceleration, l.max_jerk);
   ASSERT_TRUE(vm.has_value()) << "no slower-first motion of this length";
-  EXPECT_GT(*vm, 0.0);
+  EXPECT_NEAR(*vm, 1.11956, 1e-4);  // docs/scurve.md quotes it
   EXPECT_LT(*vm, in.start_velocity);
   expect_valid_slower_first(in, *vm);
 }
