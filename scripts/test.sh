@@ -2,11 +2,13 @@
 # README command (2): install what is missing, build everything, run every test.
 #  (a) build/ (Release, everything): every test. Widget tests use Qt's offscreen platform; OpenGL
 #      (VTK) tests need an X server, so the whole ctest run happens inside xvfb-run.
-#  (b) build-asan/ (RelWithDebInfo, core + CLI only, PICKLINE_BUILD_GUI=OFF, no benchmarks) with
+#  (b) scripts/test-sanitizers.sh: build-asan/ (core + CLI only, no Qt, -O1 -g1) with
 #      AddressSanitizer + UndefinedBehaviorSanitizer (-fno-sanitize-recover=all: the first report
 #      aborts the process): the core and CLI tests (ctest -L "core|cli"). Property tests run 5 %
 #      of their default case counts there (PICKLINE_CASES_SCALE=0.05, never 0 cases; an explicit
 #      PICKLINE_CASES still wins). PICKLINE_SANITIZERS=0 skips (b).
+#  (c) scripts/fuzz.sh: the link codecs' libFuzzer harnesses (clang, ASan + UBSan) for
+#      PICKLINE_FUZZ_SECONDS (60 s) in total. PICKLINE_SKIP_FUZZ=1 skips (c).
 # Benchmarks are built but not run (cmake --build build --target bench).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -20,18 +22,13 @@ build_dir=${PICKLINE_BUILD_DIR:-$root/build}
 )
 
 if [[ "${PICKLINE_SANITIZERS:-1}" != 0 ]]; then
-  asan_dir=${PICKLINE_ASAN_BUILD_DIR:-$root/build-asan}
-  start=$(date +%s)
-  PICKLINE_BUILD_DIR="$asan_dir" PICKLINE_BUILD_TYPE=RelWithDebInfo \
-    PICKLINE_CMAKE_ARGS="-DPICKLINE_BUILD_GUI=OFF -DPICKLINE_BUILD_BENCHMARK=OFF -DPICKLINE_SANITIZE=address,undefined" \
-    bash "$root/scripts/build.sh"
-  built=$(date +%s)
-  (
-    cd "$asan_dir"
-    export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1}
-    export UBSAN_OPTIONS=${UBSAN_OPTIONS:-abort_on_error=1:halt_on_error=1:print_stacktrace=1}
-    export PICKLINE_CASES_SCALE=${PICKLINE_CASES_SCALE:-0.05}
-    ctest --output-on-failure --timeout 900 -j "${PICKLINE_JOBS:-2}" -L "core|cli" "$@"
-  )
-  echo "sanitizer run (build-asan): build $((built - start)) s, tests $(($(date +%s) - built)) s"
+  bash "$root/scripts/test-sanitizers.sh"
 fi
+
+# ---- link codecs: bounded-time libFuzzer run (ASan + UBSan), scripts/fuzz.sh ----------------
+# Builds the harnesses of tests/fuzz with clang into build-fuzz/ and fuzzes every codec for its
+# share of PICKLINE_FUZZ_SECONDS (default 60 s in total). PICKLINE_SKIP_FUZZ=1 skips it.
+if [[ "${PICKLINE_SKIP_FUZZ:-0}" != 1 ]]; then
+  bash "$root/scripts/fuzz.sh" "${PICKLINE_FUZZ_SECONDS:-60}"
+fi
+# ---- end link codecs fuzzing ------------------------------------------------------------------

@@ -21,6 +21,8 @@ inline constexpr std::size_t kMaxCsvColumns = 1'000;
 inline constexpr std::size_t kMaxProfileSamples = 1'000'000;
 //! Most workpieces of one `simulate` run (--count).
 inline constexpr std::uint64_t kMaxSimulateCount = 1'000'000;
+//! Most rows `simulate --trace` writes (about 100 bytes each: ~0.5 GB, streamed, never held).
+inline constexpr std::size_t kMaxTraceRows = 5'000'000;
 //! Most workpieces per set of `simulate --table4` (10 runs: 5 sets x 2 methods).
 inline constexpr std::uint64_t kMaxTable4Count = 100'000;
 //! Most values in one `sweep` list (--F, --amax, --jmax, --vc).

@@ -2,6 +2,11 @@
 // `--table4`: the paper's sorting experiment (Table 4) in simulation.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
@@ -11,6 +16,7 @@
 #include "command_registry.hpp"
 #include "csv_table.hpp"
 #include "option_values.hpp"
+#include "pickline/common/atomic_file.hpp"
 #include "pickline/sim/line_simulation.hpp"
 #include "sim_common.hpp"
 
@@ -19,19 +25,30 @@ namespace {
 
 struct SimulateOptions {
   SimOptions sim;
-  std::optional<std::string> events_text;  // --events as typed
-  std::string events_path;                 // path_option("--events", events_text)
+  std::optional<std::string> events_text;        // --events as typed
+  std::string events_path;                        // path_option("--events", events_text)
+  std::optional<std::string> trace_text;          // --trace as typed
+  std::string trace_path;                         // path_option("--trace", trace_text)
+  std::optional<std::string> trace_period_text;   // --trace-period as typed
+  double trace_period{0.01};
   bool table4{false};
   std::string format{"text"};
 };
 
-std::string number(double v) { return finite_text(v, "an event time or position", 9); }
+using limits::kMaxTraceRows;
+//! Range of --trace-period [s].
+constexpr double kMinTracePeriod = 1e-4;
+constexpr double kMaxTracePeriod = 3600.0;
 
-void write_events(const std::string& path, const std::vector<sim::WorkpieceEvent>& events) {
+// Numbers in the CSV files: the shortest text that reads back as the same double (finite only:
+// a NaN or inf is an internal error, never an empty or "nan" field).
+std::string number(double v) { return finite_text(v, "an event time or position"); }
+
+void write_events(const std::string& path, const cell::Cell& c, const std::vector<sim::WorkpieceEvent>& events) {
   std::string out =
-      "id,kind,arrival_time,y,orientation,detected,detection_time,outcome,cause,decision_time,pick_time,pick_"
-      "x,"
-      "pick_y,wait_time,place_done_time,place_index,cycle_time,time_scale,iterations\n";
+      "id,kind,arrival_time,y,orientation,detected,detection_time,outcome,cause,decision_time,pick_time,"
+      "pick_x,pick_y,wait_time,place_done_time,place_index,cycle_time,time_scale,iterations,pick_z,"
+      "piece_x_at_pick,piece_y_at_pick,piece_z_at_pick\n";
   for (const auto& e : events) {
     const bool picked = e.outcome == sim::Outcome::Picked;
     out +=
@@ -39,14 +56,90 @@ void write_events(const std::string& path, const std::vector<sim::WorkpieceEvent
                     number(e.arrival_time), number(e.y), number(e.orientation), e.detected ? "true" : "false",
                     e.detected ? number(e.detection_time) : "", picked ? "picked" : "missed",
                     picked ? "" : std::string(sim::to_string(e.cause)), number(e.decision_time));
-    if (picked)
-      out += fmt::format("{},{},{},{},{},{},{},{},{}\n", number(e.pick_time), number(e.pick_x),
+    if (picked) {
+      // Where the belt has carried the workpiece at the pick instant (it equals the pick point).
+      sim::Workpiece w;
+      w.arrival_time = e.arrival_time;
+      w.y = e.y;
+      const path::Point3 at = sim::belt_position(c.conveyor, w, e.pick_time);
+      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", number(e.pick_time), number(e.pick_x),
                          number(e.pick_y), number(e.wait_time), number(e.place_done_time), e.place_index,
-                         number(e.cycle_time), number(e.time_scale), e.prediction_iterations);
-    else
-      out += ",,,,,,,,\n";
+                         number(e.cycle_time), number(e.time_scale), e.prediction_iterations,
+                         number(c.conveyor.surface_z), number(at.x), number(at.y), number(at.z));
+    } else {
+      out += ",,,,,,,,,,,,\n";
+    }
   }
   write_output(out, path, "--events");
+}
+
+// The robot trace of --trace, streamed through pickline::AtomicFileWriter (temporary file next to
+// the target, fsync, rename at the end), so a failure never leaves a fragment or destroys an
+// existing file, and a trace of millions of rows is never held in memory.
+class TraceWriter {
+ public:
+  explicit TraceWriter(const std::string& path) : file_(path) {
+    if (!file_.status().ok()) throw UsageError{"--trace: " + file_.status().message};
+    buffer_ = "t,x,y,z,q1,q2,q3,q4,state,workpiece\n";
+  }
+
+  void row(const sim::RobotSample& r) {
+    // mm with 7 decimals, rad with 10: FK of the printed joints matches the printed TCP to ~1e-7 mm.
+    for (double v : {r.t, r.tcp.x, r.tcp.y, r.tcp.z, r.q[0], r.q[1], r.q[2], r.q[3]})
+      (void)finite_text(v, "a trace time, position or joint angle");
+    fmt::format_to(std::back_inserter(buffer_), "{:.9f},{:.7f},{:.7f},{:.7f},{:.10f},{:.10f},{:.7f},{:.10f},{},",
+                   r.t, r.tcp.x, r.tcp.y, r.tcp.z, r.q[0], r.q[1], r.q[2], r.q[3], sim::to_string(r.phase));
+    if (r.workpiece) fmt::format_to(std::back_inserter(buffer_), "{}", *r.workpiece);
+    buffer_ += '\n';
+    if (buffer_.size() > (1u << 20)) flush();
+  }
+
+  void commit() {
+    flush();
+    if (const auto done = file_.commit(); !done.ok()) throw CommandFailure{"--trace: " + done.message};
+  }
+
+ private:
+  void flush() {
+    if (!file_.write(buffer_)) throw CommandFailure{"--trace: " + file_.status().message};
+    buffer_.clear();
+  }
+  AtomicFileWriter file_;
+  std::string buffer_;
+};
+
+[[noreturn]] void too_many_rows(double duration, double period) {
+  // The smallest period that fits, rounded up to 3 significant digits.
+  const double need = duration / static_cast<double>(kMaxTraceRows - 1);
+  const double unit = std::pow(10.0, std::floor(std::log10(need)) - 2.0);
+  throw UsageError{fmt::format(
+      "--trace-period: a trace of {:g} s (or more) at {:g} s per row needs more than {} rows, the limit; "
+      "use --trace-period >= {:g} or fewer workpieces (--count)",
+      duration, period, kMaxTraceRows, std::ceil(need / unit) * unit)};
+}
+
+// Runs the simulation while sampling the robot every `period` seconds into the trace file; the
+// result is the same as simulate()'s. The trace covers t = 0, period, 2 period, ... up to the
+// last event.
+sim::SimulationResult simulate_with_trace(const cell::Cell& c, const sim::SimulationConfig& config,
+                                          const std::string& path, double period) {
+  sim::LineSimulation s(c, config);
+  if (!s.ok()) throw UsageError{"--cell: " + s.error().message};
+  // Up front: the run lasts at least until the last arrival and the last camera report.
+  double lower = 0.0;
+  for (const auto& w : s.workpieces()) lower = std::max({lower, w.arrival_time, w.detection_time});
+  if (lower / period >= static_cast<double>(kMaxTraceRows)) too_many_rows(lower, period);
+  TraceWriter trace(path);
+  for (std::size_t k = 0;; ++k) {
+    const double t = static_cast<double>(k) * period;
+    s.advance_to(t);
+    if (const auto end = s.end_time(); end && t > *end) break;
+    if (k >= kMaxTraceRows) too_many_rows(t, period);
+    trace.row(s.robot());
+  }
+  s.run_to_end();
+  trace.commit();
+  return std::move(s).result();
 }
 
 // The paper's Table 1 parameter sets; Table 4 pairs set (a) with the first kind, (b) with the
@@ -118,7 +211,8 @@ void run_simulate(const SimulateOptions& o) {
   sim::SimulationConfig config;
   apply_sim_options(o.sim, c, config);
   config.record_events = !o.events_path.empty();
-  const auto r = sim::simulate(c, config);
+  const auto r = o.trace_path.empty() ? sim::simulate(c, config)
+                                      : simulate_with_trace(c, config, o.trace_path, o.trace_period);
   // Every flag was checked when parsed: what simulate() refuses is the cell's.
   if (!r.ok()) throw UsageError{"--cell: " + r.error.message};
   nlohmann::ordered_json j = statistics_json(r.stats);
@@ -130,7 +224,7 @@ void run_simulate(const SimulateOptions& o) {
   j["seed"] = config.seed;
   j["cell"] = c.name;
   const std::string text = checked_dump(j, 2) + "\n";  // checked before any file is written
-  if (!o.events_path.empty()) write_events(o.events_path, r.events);
+  if (!o.events_path.empty()) write_events(o.events_path, c, r.events);
   write_stdout(text);
 }
 
@@ -139,13 +233,21 @@ const CommandRegistration kSimulate{[](CLI::App& root) {
   auto* cmd = root.add_subcommand("simulate", "Simulate the pick line: throughput and missed picks (JSON)");
   add_sim_flags(cmd, o->sim);
   add_text_option(cmd, "--events", o->events_text, "write the per-workpiece event log to this CSV file");
+  auto* trace = add_text_option(cmd, "--trace", o->trace_text,
+                                "write the robot trace (t,x,y,z,q1..q4,state,workpiece) to this CSV file");
+  add_text_option(cmd, "--trace-period", o->trace_period_text, "sampling period of --trace [s], in [0.0001, 3600]")
+      ->needs(trace);
   cmd->add_flag("--table4", o->table4, "run the paper's Table 4 experiment (5 kinds x 500, sets (a)-(e))");
   cmd->add_option("--format", o->format, "--table4 output: text or json")
       ->check(CLI::IsMember({"text", "json"}));
   cmd->callback([o] {
     o->events_path = path_option("--events", o->events_text);
+    o->trace_path = path_option("--trace", o->trace_text);
+    if (o->trace_period_text)
+      o->trace_period = real_option("--trace-period", *o->trace_period_text, kMinTracePeriod, kMaxTracePeriod, "s");
     if (o->table4) {
       if (!o->events_path.empty()) throw UsageError{"--events: not available with --table4"};
+      if (!o->trace_path.empty()) throw UsageError{"--trace: not available with --table4"};
       parse_sim_numbers(o->sim, limits::kMaxTable4Count);
       run_table4(*o, o->sim.count_text.has_value());
     } else {

@@ -1,4 +1,5 @@
-// write_file_atomic(): temporary file in the target's directory, fsync, rename (POSIX).
+// write_file_atomic() and AtomicFileWriter: temporary file in the target's directory, fsync,
+// rename (POSIX).
 //
 // Why each step:
 //  - same directory: rename(2) is atomic only within one file system;
@@ -44,17 +45,6 @@ int write_all(int fd, std::string_view bytes) {
   return 0;
 }
 
-WriteResult write_in_place(const std::string& path, std::string_view bytes) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
-  if (fd < 0) return failure(WriteStatus::CannotCreate, "cannot open '" + path + "': " + reason(errno));
-  const int err = write_all(fd, bytes);
-  const int close_err = ::close(fd) == 0 ? 0 : errno;
-  if (err != 0) return failure(WriteStatus::WriteFailed, "failed writing '" + path + "': " + reason(err));
-  if (close_err != 0)
-    return failure(WriteStatus::WriteFailed, "failed writing '" + path + "': " + reason(close_err));
-  return {};
-}
-
 mode_t current_umask() {
   // umask() can only be read by setting it; the CLI calls this from one thread.
   const mode_t m = ::umask(0);
@@ -64,63 +54,99 @@ mode_t current_umask() {
 
 }  // namespace
 
-WriteResult write_file_atomic(const std::filesystem::path& path_in, std::string_view bytes) {
-  std::string path = path_in.string();
-  if (path.empty()) return failure(WriteStatus::CannotCreate, "cannot create a file with an empty name");
-
+AtomicFileWriter::AtomicFileWriter(const std::filesystem::path& path_in) : path_(path_in.string()) {
+  if (path_.empty()) {
+    status_ = failure(WriteStatus::CannotCreate, "cannot create a file with an empty name");
+    return;
+  }
   mode_t mode = 0666 & ~current_umask();
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode)) return failure(WriteStatus::CannotCreate, "'" + path + "' is a directory");
-    if (!S_ISREG(st.st_mode)) return write_in_place(path, bytes);
+  if (::stat(path_.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) {
+      status_ = failure(WriteStatus::CannotCreate, "'" + path_ + "' is a directory");
+      return;
+    }
+    if (!S_ISREG(st.st_mode)) {  // a device or FIFO: in place
+      fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+      if (fd_ < 0) status_ = failure(WriteStatus::CannotCreate, "cannot open '" + path_ + "': " + reason(errno));
+      return;
+    }
     mode = st.st_mode & 07777;
     // Follow a symbolic link: replace the file it names, keep the link.
     struct stat lst {};
-    if (::lstat(path.c_str(), &lst) == 0 && S_ISLNK(lst.st_mode)) {
+    if (::lstat(path_.c_str(), &lst) == 0 && S_ISLNK(lst.st_mode)) {
       std::error_code ec;
       const auto target = std::filesystem::canonical(path_in, ec);
-      if (!ec) path = target.string();
+      if (!ec) path_ = target.string();
     }
   }
-
-  const std::filesystem::path target(path);
+  mode_ = mode;
+  const std::filesystem::path target(path_);
   const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  const std::string name = target.filename().string();
-  std::string templ = (dir / ("." + name + ".tmp-XXXXXX")).string();
+  dir_ = dir.string();
+  std::string leaf = ".";  // hidden: ".NAME.tmp-XXXXXX"
+  leaf += target.filename().string();
+  leaf += ".tmp-XXXXXX";
+  const std::string templ = (dir / leaf).string();
   std::vector<char> buf(templ.begin(), templ.end());
   buf.push_back('\0');
-  const int fd = ::mkstemp(buf.data());
-  if (fd < 0) return failure(WriteStatus::CannotCreate, "cannot create '" + path + "': " + reason(errno));
-  const std::string tmp(buf.data());
+  fd_ = ::mkstemp(buf.data());
+  if (fd_ < 0) {
+    status_ = failure(WriteStatus::CannotCreate, "cannot create '" + path_ + "': " + reason(errno));
+    return;
+  }
+  tmp_ = buf.data();
+}
 
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!done_ && !tmp_.empty()) ::unlink(tmp_.c_str());
+}
+
+bool AtomicFileWriter::write(std::string_view bytes) {
+  if (!status_.ok() || done_) return false;
+  if (const int err = write_all(fd_, bytes); err != 0) {
+    status_ = failure(WriteStatus::WriteFailed, "failed writing '" + path_ + "' (write): " + reason(err) +
+                                                    (tmp_.empty() ? "" : "; the file is unchanged"));
+    return false;
+  }
+  return true;
+}
+
+WriteResult AtomicFileWriter::commit() {
+  if (!status_.ok() || done_) return status_;
   auto fail = [&](int err, const char* what) {
-    ::unlink(tmp.c_str());
-    return failure(WriteStatus::WriteFailed, "failed writing '" + path + "' (" + what + "): " + reason(err) +
-                                                 "; the file is unchanged");
+    status_ = failure(WriteStatus::WriteFailed, "failed writing '" + path_ + "' (" + what + "): " + reason(err) +
+                                                    (tmp_.empty() ? "" : "; the file is unchanged"));
+    return status_;
   };
-  if (const int err = write_all(fd, bytes); err != 0) {
-    ::close(fd);
-    return fail(err, "write");
+  if (tmp_.empty()) {  // a special file, written in place
+    const int err = ::close(fd_) == 0 ? 0 : errno;
+    fd_ = -1;
+    done_ = true;
+    return err == 0 ? status_ : fail(err, "close");
   }
-  if (::fchmod(fd, mode) != 0) {
-    const int err = errno;
-    ::close(fd);
-    return fail(err, "chmod");
-  }
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    ::close(fd);
-    return fail(err, "fsync");
-  }
-  if (::close(fd) != 0) return fail(errno, "close");
-  if (::rename(tmp.c_str(), path.c_str()) != 0) return fail(errno, "rename");
+  if (::fchmod(fd_, mode_) != 0) return fail(errno, "chmod");
+  if (::fsync(fd_) != 0) return fail(errno, "fsync");
+  const int close_err = ::close(fd_) == 0 ? 0 : errno;
+  fd_ = -1;
+  if (close_err != 0) return fail(close_err, "close");
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) return fail(errno, "rename");
+  done_ = true;
   // Make the rename itself durable (best effort: some file systems refuse fsync on a directory).
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const int dfd = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     (void)::fsync(dfd);
     ::close(dfd);
   }
-  return {};
+  return status_;
+}
+
+WriteResult write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
+  AtomicFileWriter out(path);
+  if (!out.status().ok()) return out.status();
+  out.write(bytes);
+  return out.commit();
 }
 
 }  // namespace pickline

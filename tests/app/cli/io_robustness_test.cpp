@@ -67,6 +67,31 @@ TEST(CliOutput, StandardOutputToAFullDeviceIsAnError) {
   EXPECT_TRUE(S_ISCHR(st.st_mode));
   // /dev/null takes everything: exit 0.
   EXPECT_EQ(run_cli("profile-batch --in " + q(in) + " --out /dev/null").status, 0);
+  // The streamed trace of `simulate --trace` the same way: the device is written in place.
+  expect_error_line(run_cli("simulate --count 3 --trace /dev/full"), 1, "--trace", "--trace /dev/full");
+  EXPECT_EQ(run_cli("simulate --count 3 --trace /dev/null").status, 0);
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+}
+
+TEST(CliOutput, AFailedTraceWriteKeepsTheOldFile) {
+  // `simulate --trace` streams megabytes; a write failing midway (ulimit -f, like a full disk)
+  // is exit 1 naming --trace, and the old file stays with no temporary left.
+  const auto dir = temp_dir() / "trace_limit";
+  fs::create_directories(dir);
+  const auto t = dir / "t.csv";
+  write_file(t, "old trace\n");
+  const std::string cmd = "ulimit -f 64; '" + std::string(PICKLINE_CLI) + "' simulate --count 200 --trace " + q(t) +
+                          " --trace-period 0.001 >/dev/null 2>'" + (dir / "err").string() + "'";
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw)) << "killed (SIGXFSZ?)";
+  EXPECT_EQ(WEXITSTATUS(raw), 1);
+  const std::string err = read_file(dir / "err");
+  EXPECT_EQ(err.rfind("error: --trace", 0), 0u) << err;
+  EXPECT_NE(err.find("unchanged"), std::string::npos) << err;
+  EXPECT_EQ(read_file(t), "old trace\n");
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_TRUE(entry.path().filename() == "t.csv" || entry.path().filename() == "err") << entry.path();
 }
 
 TEST(CliOutput, AFailedWriteKeepsTheOldFile) {

@@ -116,6 +116,66 @@ TEST(AtomicFile, DevicesAreWrittenInPlaceWithErrorsReported) {
   EXPECT_TRUE(S_ISCHR(st.st_mode));  // never replaced by a regular file
 }
 
+TEST(AtomicFileWriter, StreamsAndReplacesOnlyOnCommit) {
+  const fs::path dir = fresh_dir("stream");
+  const fs::path f = dir / "trace.csv";
+  std::ofstream(f, std::ios::binary) << "old\n";
+  std::string expected;
+  {
+    AtomicFileWriter out(f);
+    ASSERT_TRUE(out.status().ok()) << out.status().message;
+    for (int i = 0; i < 1000; ++i) {
+      const std::string row = std::to_string(i) + ",x\n";
+      expected += row;
+      ASSERT_TRUE(out.write(row));
+    }
+    EXPECT_EQ(slurp(f), "old\n");  // nothing visible before the commit
+    EXPECT_EQ(entries(dir), 2u);    // the target and one temporary
+    ASSERT_TRUE(out.commit().ok());
+    EXPECT_FALSE(out.write("late"));  // committed: no more writes
+  }
+  EXPECT_EQ(slurp(f), expected);
+  EXPECT_EQ(entries(dir), 1u);
+  {
+    AtomicFileWriter abandoned(f);  // e.g. an exception while the trace is written
+    ASSERT_TRUE(abandoned.write("fragment"));
+  }
+  EXPECT_EQ(slurp(f), expected);
+  EXPECT_EQ(entries(dir), 1u);  // the temporary is removed
+  AtomicFileWriter bad(dir / "missing" / "x.csv");
+  EXPECT_EQ(bad.status().status, WriteStatus::CannotCreate);
+  EXPECT_FALSE(bad.write("x"));
+  EXPECT_EQ(bad.commit().status, WriteStatus::CannotCreate);
+}
+
+TEST(AtomicFileWriter, AFailedStreamedWriteKeepsTheOldFile) {
+  const fs::path dir = fresh_dir("stream_efbig");
+  const fs::path f = dir / "x.csv";
+  std::ofstream(f, std::ios::binary) << "keep\n";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit lim{64 * 1024, 64 * 1024};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    bool right = false;
+    {
+      AtomicFileWriter out(f);
+      bool failed = false;
+      for (int i = 0; i < 100 && !failed; ++i) failed = !out.write(std::string(10'000, 'y'));
+      right = failed && out.status().status == WriteStatus::WriteFailed &&
+              out.commit().status == WriteStatus::WriteFailed;
+    }  // the destructor removes the temporary (_exit would skip it)
+    ::_exit(right ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "the streamed write did not fail as WriteFailed";
+  EXPECT_EQ(slurp(f), "keep\n");
+  EXPECT_EQ(entries(dir), 1u);
+}
+
 TEST(AtomicFile, FollowsSymbolicLinks) {
   const fs::path dir = fresh_dir("link");
   const fs::path target = dir / "target.txt";

@@ -29,6 +29,35 @@ struct WriteResult {
   [[nodiscard]] bool ok() const noexcept { return status == WriteStatus::Ok; }
 };
 
+//! The streaming form of write_file_atomic(), for output too large to hold in memory (the
+//! simulation trace): the constructor creates the temporary file (or opens a special file in
+//! place), write() appends, commit() fsyncs and renames. Destroyed without a successful commit(),
+//! it removes the temporary: the target keeps its old content. Never throws.
+class AtomicFileWriter {
+ public:
+  //! Creates the temporary file for `path`; status() says whether that worked (CannotCreate).
+  explicit AtomicFileWriter(const std::filesystem::path& path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  //! Ok until something failed; then the first failure (later calls change nothing).
+  [[nodiscard]] const WriteResult& status() const noexcept { return status_; }
+  //! Appends every byte; false (and status() WriteFailed) when a write failed.
+  bool write(std::string_view bytes);
+  //! Makes the file the target (fsync, permissions, rename); the first failure otherwise.
+  [[nodiscard]] WriteResult commit();
+
+ private:
+  std::string path_;   // the file finally written (a symbolic link resolved)
+  std::string tmp_;    // the temporary; empty when writing a special file in place
+  std::string dir_;    // directory of path_ (fsynced after the rename)
+  int fd_{-1};
+  unsigned mode_{0};   // permissions of the result
+  bool done_{false};
+  WriteResult status_;
+};
+
 //! Writes `bytes` to `path` atomically (temporary file in the same directory + fsync + rename).
 //! A symbolic link is followed (the file it names is replaced, the link kept). Special files that
 //! cannot be replaced (character devices such as /dev/null or /dev/full, FIFOs) are written in
