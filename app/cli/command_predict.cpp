@@ -6,8 +6,11 @@
 //     prints one JSON object: reachable, reason, pick, t_total, t_up, t_level, t_down,
 //     level_distance, part, interval, iterations, critical points and intervals. Unreachable is
 //     a result (exit 0, "reachable": false); bad input is a usage error (exit 2) naming the option.
-//   predict --cell FILE --effector X,Y --workpiece X,Y [flags]: the cell supplies limits, heights,
-//     arc radius, v_c, the workspace annulus (kinematics::workspace) and the pick window.
+//   predict --cell FILE --effector X,Y[,Z] --workpiece X,Y [flags]: the cell supplies limits,
+//     heights, arc radius, v_c, the workspace annulus (kinematics::workspace) and the pick window;
+//     the problem is the one mapping of cell/pick_problem.hpp (either belt direction, any base
+//     pose). Without --cell the built-in default cell is the cell. E, D, --base and the window are
+//     cell-frame coordinates; pick, critical points and intervals are printed in the cell frame.
 //   predict-batch --in FILE.csv [--out FILE.csv]
 //     columns xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,r_min,r_max,x_min,x_max in
 //     any order, optional method (default proposed) and radius; other columns passed through.
@@ -19,13 +22,17 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_output.hpp"
 #include "command_registry.hpp"
 #include "csv_table.hpp"
 #include "option_values.hpp"
 #include "pickline/cell/cell.hpp"
+#include "pickline/cell/cell_fields.hpp"
 #include "pickline/cell/cell_json.hpp"
+#include "pickline/cell/pick_problem.hpp"
 #include "pickline/kinematics/scara.hpp"
 #include "predict_common.hpp"
 
@@ -56,72 +63,128 @@ struct PredictOptions {
   std::optional<std::string> cell;
 };
 
-// Prediction input from a cell: limits, heights, arc radius, belt speed, workspace annulus around
-// the robot base and the pick window. Flags given as well override these values.
-PredictionInput input_from_cell(const cell::Cell& c) {
-  if (c.conveyor.direction != cell::BeltDirection::PositiveX)
-    throw UsageError{"--cell: conveyor.direction must be +x for predict (the prediction assumes the belt moves "
-                     "towards +x), got -x"};
-  return cell::prediction_input(c, {}, {});
-}
-
 // The cell of --cell, or the built-in default cell when none is given.
 cell::Cell cell_option(const std::optional<std::string>& file_option) {
   if (!file_option) return cell::default_cell();
   const std::string& file = *file_option;
   if (file.empty()) throw UsageError{"--cell: the file name is empty"};
   cell::CellLoadResult loaded = cell::load_cell_file(file);
-  if (!loaded.ok())
-    throw UsageError{fmt::format("--cell: {}{}{}", loaded.error.field, loaded.error.field.empty() ? "" : ": ",
-                                 loaded.error.message)};
+  // The message names the file and the pointer (cell_json.hpp).
+  if (!loaded.ok()) throw UsageError{"--cell: " + loaded.error.message};
   return std::move(loaded.cell);
 }
 
+// E as X,Y or X,Y,Z [mm], cell frame (each number read by the strict parser); Z defaults to the
+// first place point's z (where the simulation's robot starts).
+struct EffectorValue {
+  double x{0.0};
+  double y{0.0};
+  std::optional<double> z;
+};
+EffectorValue effector_value(const std::string& text) {
+  const auto first = text.find(',');
+  const auto second = first == std::string::npos ? std::string::npos : text.find(',', first + 1);
+  if (second == std::string::npos) {
+    const XY p = point_option("--effector", text);
+    return {p.x, p.y, std::nullopt};
+  }
+  if (text.find(',', second + 1) != std::string::npos)
+    throw UsageError{fmt::format("--effector: expected X,Y or X,Y,Z in mm, got {}", quote_value(text))};
+  const std::string_view parts[3] = {std::string_view(text).substr(0, first),
+                                     std::string_view(text).substr(first + 1, second - first - 1),
+                                     std::string_view(text).substr(second + 1)};
+  double v[3]{};
+  for (int i = 0; i < 3; ++i) {
+    const RealParse r = parse_real(parts[i]);
+    if (!r.value)
+      throw UsageError{fmt::format("--effector: {} of {} {}", "XYZ"[i], quote_value(text), r.problem)};
+    v[i] = *r.value;
+  }
+  return {v[0], v[1], v[2]};
+}
+
+// The options that set a value of the cell (they override the cell's; an error names the option
+// and the cell's JSON pointer). --lup, --ldown, --r-min and --r-max set the prediction problem
+// instead: the pick move's heights and the workspace radii are derived, not cell values.
+struct CellOption {
+  const char* option;
+  std::optional<std::string> PredictOptions::*text;
+  const char* pointer;
+};
+constexpr std::array<CellOption, 8> kCellOptions{{
+    {"--vc", &PredictOptions::vc, "/conveyor/speed"},
+    {"--vmax", &PredictOptions::vmax, "/motion/max_velocity"},
+    {"--amax", &PredictOptions::amax, "/motion/max_acceleration"},
+    {"--jmax", &PredictOptions::jmax, "/motion/max_jerk"},
+    {"--vmax-z", &PredictOptions::vmax_z, "/heights/vertical_limits/max_velocity"},
+    {"--amax-z", &PredictOptions::amax_z, "/heights/vertical_limits/max_acceleration"},
+    {"--jmax-z", &PredictOptions::jmax_z, "/heights/vertical_limits/max_jerk"},
+    {"--radius", &PredictOptions::radius, "/heights/arc_radius"},
+}};
+
 void run_predict(const PredictOptions& o) {
-  // Every value is parsed before the cell is read, so a bad flag is reported as such.
-  const pick::Point2 effector = point_value("--effector", *o.effector);
-  const pick::Point2 workpiece = point_value("--workpiece", *o.workpiece);
+  // Every flag is parsed before the cell is read, so a bad flag is reported as such.
+  const EffectorValue e = effector_value(*o.effector);
+  const pick::Point2 d = point_value("--workpiece", *o.workpiece);
   const Method method = method_option("--method", o.method.value_or("proposed"));
   auto real = [](const char* option, const std::optional<std::string>& text) -> std::optional<double> {
     if (!text) return std::nullopt;
     return real_option(option, *text);
   };
-  const auto vc = real("--vc", o.vc);
-  const auto vmax = real("--vmax", o.vmax), amax = real("--amax", o.amax), jmax = real("--jmax", o.jmax);
-  const auto vmax_z = real("--vmax-z", o.vmax_z), amax_z = real("--amax-z", o.amax_z),
-             jmax_z = real("--jmax-z", o.jmax_z);
-  const auto lup = real("--lup", o.lup), ldown = real("--ldown", o.ldown), radius = real("--radius", o.radius);
-  const auto r_min = real("--r-min", o.r_min), r_max = real("--r-max", o.r_max);
-  const auto x_min = real("--x-min", o.x_min), x_max = real("--x-max", o.x_max);
+  std::array<std::optional<double>, kCellOptions.size()> cell_values;
+  for (std::size_t i = 0; i < kCellOptions.size(); ++i)
+    cell_values[i] = real(kCellOptions[i].option, o.*kCellOptions[i].text);
   std::optional<pick::Point2> base;
   if (o.base) base = point_value("--base", *o.base);
+  const auto x_min = real("--x-min", o.x_min), x_max = real("--x-max", o.x_max);
+  const auto lup = real("--lup", o.lup), ldown = real("--ldown", o.ldown);
+  const auto r_min = real("--r-min", o.r_min), r_max = real("--r-max", o.r_max);
 
-  PredictionInput in = input_from_cell(cell_option(o.cell));
-  in.effector = effector;
-  in.workpiece = workpiece;
-  if (vc) in.conveyor_velocity = *vc;
-  if (vmax) in.limits.level.max_velocity = *vmax;
-  if (amax) in.limits.level.max_acceleration = *amax;
-  if (jmax) in.limits.level.max_jerk = *jmax;
-  if (vmax_z || amax_z || jmax_z) {
-    motion::MotionLimits v = in.limits.level;
-    if (vmax_z) v.max_velocity = *vmax_z;
-    if (amax_z) v.max_acceleration = *amax_z;
-    if (jmax_z) v.max_jerk = *jmax_z;
-    in.limits.vertical = v;
+  cell::Cell c = cell_option(o.cell);
+  std::vector<std::pair<std::string, std::string>> given;  // pointer -> option
+  for (std::size_t i = 0; i < kCellOptions.size(); ++i) {
+    const CellOption& f = kCellOptions[i];
+    if (!cell_values[i]) continue;
+    if (std::string_view(f.pointer).starts_with("/heights/vertical_limits") && !c.heights.vertical_limits)
+      c.heights.vertical_limits = c.motion;  // the unset vertical limits follow the level ones
+    cell::find_cell_field(f.pointer)->set(c, 0, *cell_values[i]);
+    given.emplace_back(f.pointer, f.option);
   }
+  if (base) {
+    c.robot.base.x = base->x;
+    c.robot.base.y = base->y;
+    given.emplace_back("/robot/base/x", "--base");
+    given.emplace_back("/robot/base/y", "--base");
+  }
+  if (x_min) {
+    c.pick_window.x_min = *x_min;
+    given.emplace_back("/pick_window/x_min", "--x-min");
+  }
+  if (x_max) {
+    c.pick_window.x_max = *x_max;
+    given.emplace_back("/pick_window/x_max", "--x-max");
+  }
+  const cell::EffectorState effector{{e.x, e.y, e.z.value_or(c.output.place_points.front().z)}};
+  const cell::WorkpieceState workpiece{{d.x, d.y, c.conveyor.surface_z}};
+
+  if (Validation v = cell::validate_pick_problem(c, effector, workpiece); !v.ok()) {
+    std::string option = v.field.starts_with("effector.")    ? "--effector"
+                         : v.field.starts_with("workpiece.") ? "--workpiece"
+                                                             : "";
+    for (const auto& [pointer, opt] : given)
+      if (v.field == pointer) option = opt;
+    if (option.empty() && o.cell) option = "--cell";
+    throw UsageError{with_option(std::move(v), option).message};
+  }
+  PredictionInput in = cell::prediction_input(c, effector, workpiece);
   if (lup) in.up_height = *lup;
   if (ldown) in.down_height = *ldown;
-  if (radius) in.blend_radius = *radius;
-  if (base) in.area.base = *base;
   if (r_min) in.area.r_min = *r_min;
   if (r_max) in.area.r_max = *r_max;
-  if (x_min) in.area.x_min = *x_min;
-  if (x_max) in.area.x_max = *x_max;
   const PredictionResult r = pick::predict(in, method);
   if (r.status == pick::PredictionStatus::InvalidInput)
-    throw UsageError{predict_option_for_field(r.error.field) + ": " + r.error.message};
-  write_stdout(checked_dump(prediction_json(in, r)) + "\n");
+    throw UsageError{with_option(r.error, predict_option_for_field(r.error.field)).message};
+  write_stdout(checked_dump(prediction_json(in, r, &c)) + "\n");
 }
 
 // ---- predict-batch -------------------------------------------------------------------------
@@ -226,9 +289,11 @@ void run_predict_batch(const std::string& in_path, const std::string& out_path) 
 const CommandRegistration kPredict{[](CLI::App& root) {
   auto o = std::make_shared<PredictOptions>();
   auto* cmd = root.add_subcommand("predict", "Predict where and when the robot picks a moving workpiece (JSON)");
-  add_text_option(cmd, "--effector", o->effector, "effector position E as X,Y [mm]")->required();
-  add_text_option(cmd, "--workpiece", o->workpiece, "current workpiece position D as X,Y [mm]")->required();
-  add_text_option(cmd, "--vc", o->vc, "conveyor velocity v_c along +X [mm/s] (default: the cell's, 100 in the built-in cell)");
+  add_text_option(cmd, "--effector", o->effector,
+                  "effector position E as X,Y or X,Y,Z [mm], cell frame (Z default: the first place point's z)")
+      ->required();
+  add_text_option(cmd, "--workpiece", o->workpiece, "current workpiece position D as X,Y [mm], cell frame")->required();
+  add_text_option(cmd, "--vc", o->vc, "conveyor speed v_c [mm/s], sets /conveyor/speed (default: the cell's, 100 in the built-in cell)");
   add_text_option(cmd, "--method", o->method, "proposed | ni | exhaustive (default proposed)");
   add_text_option(cmd, "--vmax", o->vmax, "level command velocity F [mm/s] (default: the cell's)");
   add_text_option(cmd, "--amax", o->amax, "level max acceleration [mm/s^2] (default: the cell's)");
@@ -236,14 +301,14 @@ const CommandRegistration kPredict{[](CLI::App& root) {
   add_text_option(cmd, "--vmax-z", o->vmax_z, "vertical command velocity [mm/s] (default: level)");
   add_text_option(cmd, "--amax-z", o->amax_z, "vertical max acceleration [mm/s^2] (default: level)");
   add_text_option(cmd, "--jmax-z", o->jmax_z, "vertical max jerk [mm/s^3] (default: level)");
-  add_text_option(cmd, "--lup", o->lup, "up height L_up [mm] (default: the cell's)");
-  add_text_option(cmd, "--ldown", o->ldown, "down height L_down [mm] (default: the cell's)");
+  add_text_option(cmd, "--lup", o->lup, "up height of the pick move [mm] (default: from the cell, L_down + surface_z - z of E)");
+  add_text_option(cmd, "--ldown", o->ldown, "down height of the pick move [mm] (default: the cell's L_down)");
   add_text_option(cmd, "--radius", o->radius, "corner arc radius r [mm] (default: the cell's)");
-  add_text_option(cmd, "--base", o->base, "robot base X,Y [mm] (default: the cell's)");
+  add_text_option(cmd, "--base", o->base, "robot base X,Y [mm], cell frame (default: the cell's)");
   add_text_option(cmd, "--r-min", o->r_min, "inner workspace radius [mm] (default: from the cell's arm and joint limits)");
   add_text_option(cmd, "--r-max", o->r_max, "outer workspace radius [mm] (default: from the cell's arm and joint limits)");
-  add_text_option(cmd, "--x-min", o->x_min, "upstream end of the pick window [mm] (default: the cell's)");
-  add_text_option(cmd, "--x-max", o->x_max, "downstream end of the pick window [mm] (default: the cell's)");
+  add_text_option(cmd, "--x-min", o->x_min, "smaller-x end of the pick window [mm], cell frame (default: the cell's)");
+  add_text_option(cmd, "--x-max", o->x_max, "larger-x end of the pick window [mm], cell frame (default: the cell's)");
   add_text_option(cmd, "--cell", o->cell,
                   "cell JSON: limits, heights, arc radius, belt speed, workspace and window from the cell "
                   "(default: the built-in default cell; flags given as well override it)");

@@ -87,10 +87,10 @@ void run_profile(const ProfileOptions& o) {
   const std::string samples = path_option("--samples", o.samples);
   const auto result = motion::plan_scurve(input);
   if (result.status == PlanStatus::InvalidInput)
-    throw UsageError{option_for_field(result.error.field) + ": " + result.error.message};
+    throw UsageError{with_option(result.error, option_for_field(result.error.field)).message};
   if (result.status == PlanStatus::ShorterThanDirectChange) throw CommandFailure{result.error.message};
   // T_s itself is always checked; the sample count only matters when samples are written.
-  if (auto v = motion::validate_sampling(0.0, ts); !v.ok()) throw UsageError{"--ts: " + v.message};
+  if (auto v = motion::validate_sampling(0.0, ts); !v.ok()) throw UsageError{with_option(v, "--ts").message};
   if (!samples.empty()) {
     const double rows = std::floor(result.profile.duration / ts) + 2.0;
     if (rows > static_cast<double>(limits::kMaxProfileSamples))

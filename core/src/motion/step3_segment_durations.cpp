@@ -66,11 +66,12 @@ PlanResult plan_scurve(const ScurveInput& input) {
     // Only the 7-segment family is ruled out: a motion that first slows down below
     // min(v_s, v_e) and then speeds up covers less than L_min and may fit L (docs/scurve.md).
     result.error = Validation::invalid(
-        "distance (L)",
-        fmt::format("distance (L) = {:g} mm is shorter than the shortest distance L_min = {:.9g} mm of the direct "
-                    "change from v_s = {:g} to v_e = {:g} mm/s ({:.9g} s): no acceleration-then-deceleration "
+        "distance",
+        fmt::format("distance: L = {} mm is shorter than the shortest distance L_min = {:.9g} mm of the direct "
+                    "change from v_s = {} to v_e = {} mm/s ({:.9g} s): no acceleration-then-deceleration "
                     "(7-segment) profile exists for it",
-                    length, seg.shortest_distance, vs, ve, seg.shortest_time));
+                    format_value(length), seg.shortest_distance, format_value(vs), format_value(ve),
+                    seg.shortest_time));
     return result;
   }
 

@@ -122,7 +122,7 @@ TEST(ScurveFeasibility, TheIssuesExampleHasAMonotoneSlowerFirstMotion) {
   const PlanResult r = plan_scurve(in);
   ASSERT_EQ(r.status, PlanStatus::ShorterThanDirectChange);
   EXPECT_NEAR(r.shortest_distance, l_min, 1e-12);
-  EXPECT_EQ(r.error.field, "distance (L)");
+  EXPECT_EQ(r.error.field, "distance");
   EXPECT_NE(r.error.message.find("no acceleration-then-deceleration (7-segment) profile exists"), std::string::npos)
       << r.error.message;
   EXPECT_NE(r.error.message.find("27.9420812"), std::string::npos) << r.error.message;

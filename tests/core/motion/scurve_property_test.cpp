@@ -176,7 +176,7 @@ TEST(ScurveProperty, ShorterThanMinimumIsInfeasibleAndNamesTheDistance) {
     const auto r = plan_scurve(in);
     ASSERT_EQ(r.status, PlanStatus::ShorterThanDirectChange);
     ASSERT_NEAR(r.shortest_distance, l_min, 1e-12 * std::max(1.0, l_min));
-    ASSERT_EQ(r.error.field, "distance (L)");
+    ASSERT_EQ(r.error.field, "distance");
     // Just above the independent L_min the direct change is a valid profile.
     in.distance = l_min * (1.0 + 1e-9);
     ASSERT_TRUE(plan_scurve(in).ok()) << "L = L_min (1 + 1e-9) must be feasible, L_min = " << l_min;

@@ -28,13 +28,19 @@ SimulationConfig one_piece() {
 }
 
 TEST(MoveSamplingBound, TheIssuesCellIsRefusedAtOnceNamingTheMotionLimits) {
-  const cell::Cell c = slow_cell(1e-3, 1e-3, 1e-3, 1e-4);
+  // The issue's cell (limits 1e-3, belt 1e-4) is refused by the belt speed's own range now
+  // ([1e-3, 5000] mm/s, cell_fields.cpp); the same slowness with a belt in range validates, and
+  // the simulation's bound is what refuses it: 1200 mm at F = 2e-3 mm/s is a 6e5 s level move,
+  // 6e8 samples at 1 ms.
+  const SimulationResult issue = simulate(slow_cell(1e-3, 1e-3, 1e-3, 1e-4), one_piece());
+  EXPECT_EQ(issue.error.field, "/conveyor/speed") << issue.error.message;
+  const cell::Cell c = slow_cell(2e-3, 1e-3, 1e-3, 1e-3);
   ASSERT_TRUE(c.validate().ok()) << c.validate().message;  // it validates: the bound is the simulation's
   const auto t0 = std::chrono::steady_clock::now();
   const SimulationResult r = simulate(c, one_piece());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.error.field, "cell/motion");
+  EXPECT_EQ(r.error.field, "/motion");
   EXPECT_NE(r.error.message.find("1000000"), std::string::npos) << r.error.message;
   EXPECT_NE(r.error.message.find("sample_period"), std::string::npos) << r.error.message;
   EXPECT_LT(seconds, 5.0) << "refused before any sampling";  // generous: a sanity bound, not a benchmark
@@ -48,7 +54,7 @@ TEST(MoveSamplingBound, TheBoundIsTheLongestLevelMoveAtTheSamplePeriod) {
   ASSERT_NEAR(d, 1200.0, 1e-9);
   const cell::Cell too_slow = slow_cell(d / 1100.0, 1e6, 1e9, 0.5);
   const SimulationResult refused = simulate(too_slow, one_piece());
-  EXPECT_EQ(refused.error.field, "cell/motion") << refused.error.message;
+  EXPECT_EQ(refused.error.field, "/motion") << refused.error.message;
   cell::Cell ok = slow_cell(d / 900.0, 1e6, 1e9, 0.5);
   const SimulationResult accepted = simulate(ok, one_piece());
   EXPECT_TRUE(accepted.ok()) << accepted.error.message;
@@ -57,7 +63,7 @@ TEST(MoveSamplingBound, TheBoundIsTheLongestLevelMoveAtTheSamplePeriod) {
   cell::Cell coarse = too_slow;
   coarse.strategy.sample_period = 0.002;
   const SimulationResult coarse_ok = simulate(coarse, one_piece());
-  EXPECT_NE(coarse_ok.error.field, "cell/motion") << coarse_ok.error.message;
+  EXPECT_NE(coarse_ok.error.field, "/motion") << coarse_ok.error.message;
 }
 
 }  // namespace

@@ -156,8 +156,8 @@ struct WorkpieceState {
 //! status and moves continuously.
 class LineSimulation {
  public:
-  //! Validates (fields prefixed "cell" for the cell, as simulate() reports them) and generates
-  //! the workpieces. The clock starts at 0, the first arrival.
+  //! Validates (cell errors named by the cell file's pointer, as simulate() reports them) and
+  //! generates the workpieces. The clock starts at 0, the first arrival.
   LineSimulation(const cell::Cell& cell, const SimulationConfig& config);
   ~LineSimulation();
   LineSimulation(LineSimulation&&) noexcept;
