@@ -19,16 +19,16 @@
 #include <fmt/format.h>
 
 #include <array>
-#include <cstdio>
-#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "cli_output.hpp"
 #include "command_registry.hpp"
 #include "csv_table.hpp"
+#include "option_values.hpp"
 #include "pickline/cell/cell.hpp"
 #include "pickline/cell/cell_fields.hpp"
 #include "pickline/cell/cell_json.hpp"
@@ -43,58 +43,64 @@ using pick::Method;
 using pick::PredictionInput;
 using pick::PredictionResult;
 
-double number_option(const std::string& option, const std::string& text) {
-  const auto v = parse_double(text);
-  if (!v) throw UsageError{fmt::format("{}: '{}' is not a number", option, text)};
-  return *v;
-}
-
-pick::Point2 point_option(const std::string& option, const std::string& text) {
-  const auto comma = text.find(',');
-  if (comma == std::string::npos)
-    throw UsageError{fmt::format("{}: expected X,Y in mm, got '{}'", option, text)};
-  const auto x = parse_double(std::string_view(text).substr(0, comma));
-  const auto y = parse_double(std::string_view(text).substr(comma + 1));
-  if (!x || !y) throw UsageError{fmt::format("{}: expected X,Y in mm, got '{}'", option, text)};
-  return {*x, *y};
+pick::Point2 point_value(std::string_view option, const std::string& text) {
+  const XY p = point_option(option, text);
+  return {p.x, p.y};
 }
 
 Method method_option(const std::string& option, const std::string& text) {
   const auto m = pick::method_from_string(text);
-  if (!m) throw UsageError{fmt::format("{}: unknown method '{}' (proposed, ni or exhaustive)", option, text)};
+  if (!m)
+    throw UsageError{fmt::format("{}: unknown method {} (proposed, ni or exhaustive)", option, quote_value(text))};
   return *m;
 }
 
+// Option texts as typed (nullopt: not given), converted by the strict parser of option_values.hpp.
 struct PredictOptions {
-  std::string effector, workpiece, vc, method{"proposed"};
-  std::string vmax, amax, jmax, vmax_z, amax_z, jmax_z, lup, ldown, radius;
-  std::string base, r_min, r_max, x_min, x_max;
-  std::string cell;
+  std::optional<std::string> effector, workpiece, vc, method;
+  std::optional<std::string> vmax, amax, jmax, vmax_z, amax_z, jmax_z, lup, ldown, radius;
+  std::optional<std::string> base, r_min, r_max, x_min, x_max;
+  std::optional<std::string> cell;
 };
 
 // The cell of --cell, or the built-in default cell when none is given.
-cell::Cell cell_option(const std::string& file) {
-  if (file.empty()) return cell::default_cell();
+cell::Cell cell_option(const std::optional<std::string>& file_option) {
+  if (!file_option) return cell::default_cell();
+  const std::string& file = *file_option;
+  if (file.empty()) throw UsageError{"--cell: the file name is empty"};
   cell::CellLoadResult loaded = cell::load_cell_file(file);
   // The message names the file and the pointer (cell_json.hpp).
   if (!loaded.ok()) throw UsageError{"--cell: " + loaded.error.message};
   return std::move(loaded.cell);
 }
 
-// E as X,Y or X,Y,Z [mm], cell frame; Z defaults to the first place point's z (where the
-// simulation's robot starts).
-cell::CellPoint effector_option(const std::string& text, const cell::Cell& c) {
+// E as X,Y or X,Y,Z [mm], cell frame (each number read by the strict parser); Z defaults to the
+// first place point's z (where the simulation's robot starts).
+struct EffectorValue {
+  double x{0.0};
+  double y{0.0};
+  std::optional<double> z;
+};
+EffectorValue effector_value(const std::string& text) {
   const auto first = text.find(',');
   const auto second = first == std::string::npos ? std::string::npos : text.find(',', first + 1);
   if (second == std::string::npos) {
-    const pick::Point2 p = point_option("--effector", text);
-    return {p.x, p.y, c.output.place_points.front().z};
+    const XY p = point_option("--effector", text);
+    return {p.x, p.y, std::nullopt};
   }
-  const auto x = parse_double(std::string_view(text).substr(0, first));
-  const auto y = parse_double(std::string_view(text).substr(first + 1, second - first - 1));
-  const auto z = parse_double(std::string_view(text).substr(second + 1));
-  if (!x || !y || !z) throw UsageError{fmt::format("--effector: expected X,Y or X,Y,Z in mm, got '{}'", text)};
-  return {*x, *y, *z};
+  if (text.find(',', second + 1) != std::string::npos)
+    throw UsageError{fmt::format("--effector: expected X,Y or X,Y,Z in mm, got {}", quote_value(text))};
+  const std::string_view parts[3] = {std::string_view(text).substr(0, first),
+                                     std::string_view(text).substr(first + 1, second - first - 1),
+                                     std::string_view(text).substr(second + 1)};
+  double v[3]{};
+  for (int i = 0; i < 3; ++i) {
+    const RealParse r = parse_real(parts[i]);
+    if (!r.value)
+      throw UsageError{fmt::format("--effector: {} of {} {}", "XYZ"[i], quote_value(text), r.problem)};
+    v[i] = *r.value;
+  }
+  return {v[0], v[1], v[2]};
 }
 
 // The options that set a value of the cell (they override the cell's; an error names the option
@@ -102,7 +108,7 @@ cell::CellPoint effector_option(const std::string& text, const cell::Cell& c) {
 // instead: the pick move's heights and the workspace radii are derived, not cell values.
 struct CellOption {
   const char* option;
-  std::string PredictOptions::*text;
+  std::optional<std::string> PredictOptions::*text;
   const char* pointer;
 };
 constexpr std::array<CellOption, 8> kCellOptions{{
@@ -117,40 +123,53 @@ constexpr std::array<CellOption, 8> kCellOptions{{
 }};
 
 void run_predict(const PredictOptions& o) {
+  // Every flag is parsed before the cell is read, so a bad flag is reported as such.
+  const EffectorValue e = effector_value(*o.effector);
+  const pick::Point2 d = point_value("--workpiece", *o.workpiece);
+  const Method method = method_option("--method", o.method.value_or("proposed"));
+  auto real = [](const char* option, const std::optional<std::string>& text) -> std::optional<double> {
+    if (!text) return std::nullopt;
+    return real_option(option, *text);
+  };
+  std::array<std::optional<double>, kCellOptions.size()> cell_values;
+  for (std::size_t i = 0; i < kCellOptions.size(); ++i)
+    cell_values[i] = real(kCellOptions[i].option, o.*kCellOptions[i].text);
+  std::optional<pick::Point2> base;
+  if (o.base) base = point_value("--base", *o.base);
+  const auto x_min = real("--x-min", o.x_min), x_max = real("--x-max", o.x_max);
+  const auto lup = real("--lup", o.lup), ldown = real("--ldown", o.ldown);
+  const auto r_min = real("--r-min", o.r_min), r_max = real("--r-max", o.r_max);
+
   cell::Cell c = cell_option(o.cell);
-  const Method method = method_option("--method", o.method);
   std::vector<std::pair<std::string, std::string>> given;  // pointer -> option
-  for (const CellOption& f : kCellOptions) {
-    const std::string& text = o.*f.text;
-    if (text.empty()) continue;
-    const double v = number_option(f.option, text);
+  for (std::size_t i = 0; i < kCellOptions.size(); ++i) {
+    const CellOption& f = kCellOptions[i];
+    if (!cell_values[i]) continue;
     if (std::string_view(f.pointer).starts_with("/heights/vertical_limits") && !c.heights.vertical_limits)
       c.heights.vertical_limits = c.motion;  // the unset vertical limits follow the level ones
-    cell::find_cell_field(f.pointer)->set(c, 0, v);
+    cell::find_cell_field(f.pointer)->set(c, 0, *cell_values[i]);
     given.emplace_back(f.pointer, f.option);
   }
-  if (!o.base.empty()) {
-    const pick::Point2 b = point_option("--base", o.base);
-    c.robot.base.x = b.x;
-    c.robot.base.y = b.y;
+  if (base) {
+    c.robot.base.x = base->x;
+    c.robot.base.y = base->y;
     given.emplace_back("/robot/base/x", "--base");
     given.emplace_back("/robot/base/y", "--base");
   }
-  if (!o.x_min.empty()) {
-    c.pick_window.x_min = number_option("--x-min", o.x_min);
+  if (x_min) {
+    c.pick_window.x_min = *x_min;
     given.emplace_back("/pick_window/x_min", "--x-min");
   }
-  if (!o.x_max.empty()) {
-    c.pick_window.x_max = number_option("--x-max", o.x_max);
+  if (x_max) {
+    c.pick_window.x_max = *x_max;
     given.emplace_back("/pick_window/x_max", "--x-max");
   }
-  const cell::EffectorState effector{effector_option(o.effector, c), std::nullopt};
-  const pick::Point2 d = point_option("--workpiece", o.workpiece);
+  const cell::EffectorState effector{{e.x, e.y, e.z.value_or(c.output.place_points.front().z)}, std::nullopt};
   const cell::WorkpieceState workpiece{{d.x, d.y, c.conveyor.surface_z}};
 
   // --r-min / --r-max replace the arm (below): the level move's start is then checked by the
   // prediction against the given circle, not against the cell's arm here.
-  const bool own_annulus = !o.r_min.empty() || !o.r_max.empty();
+  const bool own_annulus = r_min.has_value() || r_max.has_value();
   if (Validation v = cell::validate_pick_problem(c, effector, workpiece);
       !v.ok() && !(own_annulus && v.field == "effector")) {
     std::string option = v.field == "effector" || v.field.starts_with("effector.") ? "--effector"
@@ -158,21 +177,21 @@ void run_predict(const PredictOptions& o) {
                                                                                         : "";
     for (const auto& [pointer, opt] : given)
       if (v.field == pointer) option = opt;
-    if (option.empty() && !o.cell.empty()) option = "--cell";
+    if (option.empty() && o.cell) option = "--cell";
     throw UsageError{with_option(std::move(v), option).message};
   }
   PredictionInput in = cell::prediction_input(c, effector, workpiece);
-  if (!o.lup.empty()) in.up_height = number_option("--lup", o.lup);
-  if (!o.ldown.empty()) in.down_height = number_option("--ldown", o.ldown);
-  if (!o.r_min.empty()) in.area.r_min = number_option("--r-min", o.r_min);
-  if (!o.r_max.empty()) in.area.r_max = number_option("--r-max", o.r_max);
+  if (lup) in.up_height = *lup;
+  if (ldown) in.down_height = *ldown;
+  if (r_min) in.area.r_min = *r_min;
+  if (r_max) in.area.r_max = *r_max;
   // A workspace annulus given by hand replaces the cell's arm: the level-move rule then checks the
   // given inner circle only (the arm's q2 limits would put the cell's circle back).
   if (own_annulus) in.arm.reset();
   const PredictionResult r = pick::predict(in, method);
   if (r.status == pick::PredictionStatus::InvalidInput)
     throw UsageError{with_option(r.error, predict_option_for_field(r.error.field)).message};
-  std::cout << prediction_json(in, r, &c).dump() << '\n';
+  write_stdout(checked_dump(prediction_json(in, r, &c)) + "\n");
 }
 
 // ---- predict-batch -------------------------------------------------------------------------
@@ -181,22 +200,24 @@ constexpr std::array<const char*, 16> kColumns = {"xe",   "ye",    "xd",     "yd
                                                   "amax", "jmax",  "lup",    "ldown",  "base_x", "base_y",
                                                   "r_min", "r_max", "x_min", "x_max"};
 
-std::string number_text(double v) { return fmt::format("{}", v); }
-
 void run_predict_batch(const std::string& in_path, const std::string& out_path) {
   const CsvTable table = read_csv_file(in_path, "--in");
+  const std::string source = "--in " + quote_value(in_path);
   std::array<std::size_t, kColumns.size()> col{};
   for (std::size_t k = 0; k < kColumns.size(); ++k) {
     const auto c = table.column(kColumns[k]);
     if (!c)
       throw UsageError{fmt::format(
-          "--in: required column '{}' is missing (need xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,"
+          "{}: required column '{}' is missing (need xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,"
           "r_min,r_max,x_min,x_max)",
-          kColumns[k])};
+          source, kColumns[k])};
     col[k] = *c;
   }
   const auto method_col = table.column("method");
   const auto radius_col = table.column("radius");
+  refuse_output_columns(table, {"reachable", "t_total", "t_up", "t_level", "t_down", "x_pick", "y_pick", "part",
+                                "interval", "iterations", "error"},
+                        source);
 
   std::string out;
   std::string line;
@@ -204,35 +225,35 @@ void run_predict_batch(const std::string& in_path, const std::string& out_path) 
     if (i) line.push_back(',');
     append_csv_field(line, table.header[i]);
   }
-  line += table.header.empty() ? "" : ",";
-  line += "reachable,t_total,t_up,t_level,t_down,x_pick,y_pick,part,interval,iterations,error\n";
+  line += ",reachable,t_total,t_up,t_level,t_down,x_pick,y_pick,part,interval,iterations,error\n";
   out += line;
 
-  for (const auto& row : table.rows) {
+  for (std::size_t ri = 0; ri < table.rows.size(); ++ri) {
+    const auto& row = table.rows[ri];
     line.clear();
-    for (std::size_t i = 0; i < table.header.size(); ++i) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
       if (i) line.push_back(',');
-      if (i < row.size()) append_csv_field(line, row[i]);
+      append_csv_field(line, row[i]);
     }
-    auto field = [&](std::size_t c) { return c < row.size() ? std::string_view(row[c]) : std::string_view(); };
+    auto field = [&](std::size_t c) { return std::string_view(row[c]); };
     std::array<double, kColumns.size()> v{};
     std::string error;
     for (std::size_t k = 0; k < kColumns.size() && error.empty(); ++k) {
-      const auto x = parse_double(field(col[k]));
-      if (!x) error = fmt::format("{}: '{}' is not a number", kColumns[k], field(col[k]));
-      else v[k] = *x;
+      const RealParse x = csv_real(field(col[k]));
+      if (!x.value) error = fmt::format("{}: {} {}", kColumns[k], quote_value(field(col[k])), x.problem);
+      else v[k] = *x.value;
     }
     Method method = Method::Proposed;
     if (error.empty() && method_col && !field(*method_col).empty()) {
       const auto m = pick::method_from_string(field(*method_col));
-      if (!m) error = fmt::format("method: unknown method '{}' (proposed, ni or exhaustive)", field(*method_col));
+      if (!m) error = fmt::format("method: unknown method {} (proposed, ni or exhaustive)", quote_value(field(*method_col)));
       else method = *m;
     }
     PredictionInput in;
     if (error.empty() && radius_col && !field(*radius_col).empty()) {
-      const auto x = parse_double(field(*radius_col));
-      if (!x) error = fmt::format("radius: '{}' is not a number", field(*radius_col));
-      else in.blend_radius = *x;
+      const RealParse x = csv_real(field(*radius_col));
+      if (!x.value) error = fmt::format("radius: {} {}", quote_value(field(*radius_col)), x.problem);
+      else in.blend_radius = *x.value;
     }
     PredictionResult r;
     if (error.empty()) {
@@ -258,9 +279,12 @@ void run_predict_batch(const std::string& in_path, const std::string& out_path) 
       line += fmt::format(",false,,,,,,,,{},{},", r.interval, r.iterations);
       append_csv_field(line, r.reason());
     } else {
-      line += fmt::format(",true,{},{},{},{},{},{},{},{},{},", number_text(r.t_total), number_text(r.t_up),
-                          number_text(r.t_level), number_text(r.t_down), number_text(r.pick_point.x),
-                          number_text(r.pick_point.y), motion::to_string(r.part), r.interval, r.iterations);
+      const std::string where = fmt::format("row {} ", ri + 1);
+      line += fmt::format(",true,{},{},{},{},{},{},{},{},{},", finite_text(r.t_total, where + "t_total"),
+                          finite_text(r.t_up, where + "t_up"), finite_text(r.t_level, where + "t_level"),
+                          finite_text(r.t_down, where + "t_down"), finite_text(r.pick_point.x, where + "x_pick"),
+                          finite_text(r.pick_point.y, where + "y_pick"), motion::to_string(r.part), r.interval,
+                          r.iterations);
     }
     line.push_back('\n');
     out += line;
@@ -272,41 +296,41 @@ void run_predict_batch(const std::string& in_path, const std::string& out_path) 
 const CommandRegistration kPredict{[](CLI::App& root) {
   auto o = std::make_shared<PredictOptions>();
   auto* cmd = root.add_subcommand("predict", "Predict where and when the robot picks a moving workpiece (JSON)");
-  cmd->add_option("--effector", o->effector,
+  add_text_option(cmd, "--effector", o->effector,
                   "effector position E as X,Y or X,Y,Z [mm], cell frame (Z default: the first place point's z)")
       ->required();
-  cmd->add_option("--workpiece", o->workpiece, "current workpiece position D as X,Y [mm], cell frame")->required();
-  cmd->add_option("--vc", o->vc, "conveyor speed v_c [mm/s], sets /conveyor/speed (default: the cell's, 100 in the built-in cell)");
-  cmd->add_option("--method", o->method, "proposed | ni | exhaustive (default proposed)");
-  cmd->add_option("--vmax", o->vmax, "level command velocity F [mm/s] (default: the cell's)");
-  cmd->add_option("--amax", o->amax, "level max acceleration [mm/s^2] (default: the cell's)");
-  cmd->add_option("--jmax", o->jmax, "level max jerk [mm/s^3] (default: the cell's)");
-  cmd->add_option("--vmax-z", o->vmax_z, "vertical command velocity [mm/s] (default: level)");
-  cmd->add_option("--amax-z", o->amax_z, "vertical max acceleration [mm/s^2] (default: level)");
-  cmd->add_option("--jmax-z", o->jmax_z, "vertical max jerk [mm/s^3] (default: level)");
-  cmd->add_option("--lup", o->lup, "up height of the pick move [mm] (default: from the cell, L_down + surface_z - z of E)");
-  cmd->add_option("--ldown", o->ldown, "down height of the pick move [mm] (default: the cell's L_down)");
-  cmd->add_option("--radius", o->radius, "corner arc radius r [mm] (default: the cell's)");
-  cmd->add_option("--base", o->base, "robot base X,Y [mm], cell frame (default: the cell's)");
-  cmd->add_option("--r-min", o->r_min,
+  add_text_option(cmd, "--workpiece", o->workpiece, "current workpiece position D as X,Y [mm], cell frame")->required();
+  add_text_option(cmd, "--vc", o->vc, "conveyor speed v_c [mm/s], sets /conveyor/speed (default: the cell's, 100 in the built-in cell)");
+  add_text_option(cmd, "--method", o->method, "proposed | ni | exhaustive (default proposed)");
+  add_text_option(cmd, "--vmax", o->vmax, "level command velocity F [mm/s] (default: the cell's)");
+  add_text_option(cmd, "--amax", o->amax, "level max acceleration [mm/s^2] (default: the cell's)");
+  add_text_option(cmd, "--jmax", o->jmax, "level max jerk [mm/s^3] (default: the cell's)");
+  add_text_option(cmd, "--vmax-z", o->vmax_z, "vertical command velocity [mm/s] (default: level)");
+  add_text_option(cmd, "--amax-z", o->amax_z, "vertical max acceleration [mm/s^2] (default: level)");
+  add_text_option(cmd, "--jmax-z", o->jmax_z, "vertical max jerk [mm/s^3] (default: level)");
+  add_text_option(cmd, "--lup", o->lup, "up height of the pick move [mm] (default: from the cell, L_down + surface_z - z of E)");
+  add_text_option(cmd, "--ldown", o->ldown, "down height of the pick move [mm] (default: the cell's L_down)");
+  add_text_option(cmd, "--radius", o->radius, "corner arc radius r [mm] (default: the cell's)");
+  add_text_option(cmd, "--base", o->base, "robot base X,Y [mm], cell frame (default: the cell's)");
+  add_text_option(cmd, "--r-min", o->r_min,
                   "inner workspace radius [mm] (default: from the cell's arm and joint limits; given, it "
                   "replaces the arm's q1/q2 check of the level move)");
-  cmd->add_option("--r-max", o->r_max, "outer workspace radius [mm] (default: from the cell's arm and joint limits)");
-  cmd->add_option("--x-min", o->x_min, "smaller-x end of the pick window [mm], cell frame (default: the cell's)");
-  cmd->add_option("--x-max", o->x_max, "larger-x end of the pick window [mm], cell frame (default: the cell's)");
-  cmd->add_option("--cell", o->cell,
+  add_text_option(cmd, "--r-max", o->r_max, "outer workspace radius [mm] (default: from the cell's arm and joint limits)");
+  add_text_option(cmd, "--x-min", o->x_min, "smaller-x end of the pick window [mm], cell frame (default: the cell's)");
+  add_text_option(cmd, "--x-max", o->x_max, "larger-x end of the pick window [mm], cell frame (default: the cell's)");
+  add_text_option(cmd, "--cell", o->cell,
                   "cell JSON: limits, heights, arc radius, belt speed, workspace and window from the cell "
                   "(default: the built-in default cell; flags given as well override it)");
   cmd->callback([o] { run_predict(*o); });
 
-  auto in = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>();
+  auto in = std::make_shared<std::optional<std::string>>();
+  auto out = std::make_shared<std::optional<std::string>>();
   auto* batch = root.add_subcommand("predict-batch", "Predict the pick for every row of a CSV file");
-  batch->add_option("--in", *in, "input CSV (xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,r_min,r_max,"
+  add_text_option(batch, "--in", *in, "input CSV (xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,r_min,r_max,"
                                  "x_min,x_max[,method][,radius])")
       ->required();
-  batch->add_option("--out", *out, "output CSV (default: standard output)");
-  batch->callback([in, out] { run_predict_batch(*in, *out); });
+  add_text_option(batch, "--out", *out, "output CSV (default: standard output)");
+  batch->callback([in, out] { run_predict_batch(in->value_or(""), path_option("--out", *out)); });
 }};
 
 }  // namespace

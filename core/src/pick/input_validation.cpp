@@ -72,15 +72,15 @@ Validation detail::validate_fields(const PredictionInput& in) {
     return check_range("workpiece.x", workpiece.x, -kMaxCoordinate, kMaxCoordinate, "mm");
   if (!detail::in_closed(workpiece.y, -kMaxCoordinate, kMaxCoordinate))
     return check_range("workpiece.y", workpiece.y, -kMaxCoordinate, kMaxCoordinate, "mm");
-  if (!detail::in_open_low(conveyor_velocity, 0.0, kMaxConveyorVelocity))
-    return check_range_open_low("conveyor_velocity", conveyor_velocity, 0.0, kMaxConveyorVelocity, "mm/s");
+  if (!detail::in_closed(conveyor_velocity, kMinConveyorVelocity, kMaxConveyorVelocity))
+    return check_range("conveyor_velocity", conveyor_velocity, kMinConveyorVelocity, kMaxConveyorVelocity, "mm/s");
   const double f = limits.level.max_velocity;
   if (!(conveyor_velocity < f))
     return Validation::invalid(
         "conveyor_velocity",
-        fmt::format("conveyor_velocity must be in (0, F) = (0, {:g}) mm/s with F = limits.level.max_velocity "
+        fmt::format("conveyor_velocity must be in [{:g}, F) = [{:g}, {:g}) mm/s with F = limits.level.max_velocity "
                     "(with v_c >= F the robot can never catch up), got {:g}",
-                    f, conveyor_velocity));
+                    kMinConveyorVelocity, kMinConveyorVelocity, f, conveyor_velocity));
   if (!detail::in_open_low(up_height, 0.0, kMaxCoordinate))
     return check_range_open_low("up_height", up_height, 0.0, kMaxCoordinate, "mm");
   if (!detail::in_open_low(down_height, 0.0, kMaxCoordinate))

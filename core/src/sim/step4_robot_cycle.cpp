@@ -405,6 +405,10 @@ LineSimulation::LineSimulation(const cell::Cell& cell, const SimulationConfig& c
     m.error = v;
     return;
   }
+  if (auto v = detail::check_move_sampling(cell); !v.ok()) {  // bounded work before any sampling
+    m.error = v;  // "/motion", a cell pointer
+    return;
+  }
   m.cell = cell;
   m.config = config;
   m.start();

@@ -263,7 +263,9 @@ TEST(CliSimulateTrace, BadTraceOptionsAreRefusedNamingTheOption) {
   expect_usage_error("simulate --count 5 --trace '" + t + "' --trace-period -0.01", "--trace-period");
   expect_usage_error("simulate --count 5 --trace '" + t + "' --trace-period 0.00001", "--trace-period");
   expect_usage_error("simulate --count 5 --trace '" + t + "' --trace-period 7200", "--trace-period");
-  expect_usage_error("simulate --count 5 --trace '" + t + "' --trace-period nan", "--trace-period: must be in");
+  expect_usage_error("simulate --count 5 --trace '" + t + "' --trace-period nan", "--trace-period: 'nan' is not a finite");
+  expect_usage_error("simulate --count 5 --trace '" + t + "' --trace-period ''", "--trace-period: '' is empty");
+  expect_usage_error("simulate --count 5 --trace ''", "--trace");
   expect_usage_error("simulate --count 5 --trace '" + t + "' --trace-period abc", "--trace-period");
   expect_usage_error("simulate --count 5 --trace-period 0.1", "--trace-period");
   expect_usage_error("simulate --count 5 --trace /nonexistent/dir/t.csv", "--trace");

@@ -25,6 +25,13 @@
 
 namespace pickline::sim {
 
+//! Most samples of the joint-space check of one door move (its level segment sampled at the
+//! cell's /strategy/sample_period). LineSimulation (and simulate()) refuses a cell whose slowest
+//! possible level move (across the workspace diameter, rest to rest at the cell's limits) would
+//! exceed it, before any sampling: with limits of 1e-3 a move lasts days and its samples would
+//! need gigabytes.
+inline constexpr std::size_t kMaxMoveSamples = 1'000'000;
+
 //! One simulation run. Method, policy and joint-limit handling come from cell.strategy.
 struct SimulationConfig {
   std::size_t count{1000};   //!< workpieces generated, in [1, 10'000'000] (kMaxWorkpieces)
