@@ -10,31 +10,17 @@
 #include <limits>
 #include <numeric>
 
+#include "pickline/sim/pick_scheduler.hpp"
 #include "sim_internal.hpp"
 
 namespace pickline::sim {
 
 namespace {
 
-using detail::PickPlan;
-using detail::PlanOutcome;
-using detail::RobotState;
-
-struct QueueEntry {
-  std::size_t id{0};
-  double deadline{0.0};       // time the piece leaves the pick area [s]
-  bool admitted_idle{false};  // the robot was free when the piece became available
-  bool evaluated{false};      // a plan was attempted at least once
-};
-
 void drop(WorkpieceEvent& e, MissCause cause, double t) {
   e.outcome = Outcome::Missed;
   e.cause = cause;
   e.decision_time = t;
-}
-
-double tool_rotation(const kinematics::ScaraParameters& robot, const kinematics::JointVector& q) noexcept {
-  return robot.base.yaw + q[0] + q[1] + q[3];
 }
 
 }  // namespace
@@ -70,12 +56,10 @@ struct LineSimulation::Impl {
   std::vector<std::size_t> arrivals;  // detected pieces in order of availability (ties by id)
   std::vector<double> report_times;   // detection_time of every piece, sorted (events)
 
-  RobotState robot;
-  std::vector<QueueEntry> queue;
+  std::optional<PickScheduler> decision;  // step 4a: queue, policy, plans, robot state
   std::size_t next_arrival{0};
   double t_free{0.0};  // time of the next decision [s]
   double busy_time{0.0};
-  std::size_t next_place{0};
   bool done{false};  // every decision is taken
 
   double now{0.0};
@@ -85,7 +69,7 @@ struct LineSimulation::Impl {
 
   void start();
   void iterate();
-  void commit(const PickPlan& p, std::size_t id);
+  void commit(const PickCycle& c);
   void trim(double t);
   void set_clock(double t);
   [[nodiscard]] double last_event() const noexcept;
@@ -131,200 +115,117 @@ void LineSimulation::Impl::start() {
     return pieces[a].detection_time < pieces[b].detection_time;
   });
 
-  // The robot starts at the first place point, elbow by the cell's rule.
-  const auto& p0 = cell.output.place_points.front();
-  robot.x = p0.x;
-  robot.y = p0.y;
-  robot.z = p0.z;
-  kinematics::JointVector mid;
-  for (int j = 0; j < kinematics::kJointCount; ++j)
-    mid[j] = 0.5 * (cell.robot.joint_limits[j].min + cell.robot.joint_limits[j].max);
-  // Tool rotation with q4 in the middle of its range.
-  const auto ik = kinematics::inverse(cell.robot, kinematics::Pose{p0.x, p0.y, p0.z, 0.0},
-                                      cell.strategy.elbow_rule, mid);
-  robot.q = ik.q;  // reachable: Cell::validate() checked the place points
-  robot.q[3] = mid[3];
-  robot.rotation = tool_rotation(cell.robot, robot.q);
-  next_place = cell.output.place_points.size() > 1 ? 1 : 0;
+  // The robot starts at the first place point, elbow by the cell's rule (PickScheduler).
+  decision.emplace(cell);
+  const SchedulerRobot& r0 = decision->robot();
 
   timeline.robot = cell.robot;
-  timeline.initial_point = {p0.x, p0.y, p0.z};
-  timeline.initial_joints = robot.q;
+  timeline.initial_point = r0.point;
+  timeline.initial_joints = r0.joints;
   timeline.initial_time = 0.0;
 }
 
-// One pass of the decision loop at time t_free: admit, drop what has left, plan by policy,
-// commit to the first feasible candidate. Sets `done` when nothing is left to decide.
+// One pass of the decision loop at time t_free: the scheduler (step 4a) admits, drops what has
+// left, plans by policy and commits to the first feasible candidate. Sets `done` when nothing is
+// left to decide.
 void LineSimulation::Impl::iterate() {
-  // Admit every piece whose position has reached the controller.
-  const bool idle = queue.empty();
-  while (next_arrival < arrivals.size() && pieces[arrivals[next_arrival]].detection_time <= t_free) {
-    const std::size_t id = arrivals[next_arrival++];
-    const bool admitted_idle = idle && pieces[id].detection_time >= t_free - 1e-12;
-    queue.push_back({id, detail::area_exit_time(area, frame, pieces[id]), admitted_idle, false});
+  // Feed the scheduler every piece whose position has reached the controller by now.
+  while (next_arrival < arrivals.size() && pieces[arrivals[next_arrival]].detection_time <= t_free)
+    decision->add(pieces[arrivals[next_arrival++]]);
+  SchedulerStep s = decision->step(t_free);
+  for (const auto& d : s.dropped) {
+    drop(events[d.workpiece], d.cause, d.time);
+    decided[d.workpiece] = 1;
   }
-  if (queue.empty()) {
-    if (next_arrival >= arrivals.size()) {
-      done = true;
-      return;
-    }
-    t_free = std::max(t_free, pieces[arrivals[next_arrival]].detection_time);
+  if (s.cycle) {
+    commit(*s.cycle);
     return;
   }
-
-  // Drop pieces that have already left the pick area (or never meet it) without planning.
-  std::erase_if(queue, [&](const QueueEntry& q) {
-    if (q.deadline >= t_free) return false;
-    const bool never = !std::isfinite(q.deadline);
-    drop(events[q.id],
-         never || (q.admitted_idle && !q.evaluated) ? MissCause::UnreachableInTime : MissCause::LeftWhileBusy,
-         t_free);
-    decided[q.id] = 1;
-    return true;
-  });
-  if (queue.empty()) return;
-
-  // Candidate order by policy. FIFO and EDF plan lazily in order; STF ranks by the predicted
-  // time to the grip (cheap), then plans lazily in that order. Plans are kept only for the
-  // candidates actually planned (a plan holds two door paths).
-  const cell::SchedulingPolicy policy = cell.strategy.policy;
-  std::vector<std::size_t> order(queue.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::vector<PickPlan> plans;
-  if (policy == cell::SchedulingPolicy::EarliestDeadline) {
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return queue[a].deadline < queue[b].deadline; });
-  } else if (policy == cell::SchedulingPolicy::ShortestTime) {
-    // Unreachable candidates sort last and are dropped below.
-    std::vector<double> key(queue.size());
-    for (std::size_t qi = 0; qi < queue.size(); ++qi) {
-      const auto pr = detail::predict_pick(cell, frame, robot, pieces[queue[qi].id], t_free);
-      key[qi] = pr.reachable ? pr.pick_time : std::numeric_limits<double>::infinity();
-    }
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  if (decision->queued() > 0 || !s.dropped.empty()) return;  // decide again at the same time
+  if (next_arrival >= arrivals.size()) {
+    done = true;
+    return;
   }
-
-  std::optional<std::size_t> chosen;
-  std::vector<bool> remove(queue.size(), false);
-  for (std::size_t qi : order) {
-    QueueEntry& q = queue[qi];
-    plans.push_back(detail::plan_pick(cell, frame, robot, pieces[q.id], t_free, next_place));
-    const PickPlan& p = plans.back();
-    if (p.outcome == PlanOutcome::Planned) {
-      chosen = qi;
-      break;
-    }
-    // Not pickable from here, now. Unreachable now means unreachable later too (the piece only
-    // moves on and the robot can only be later): drop it.
-    const MissCause cause =
-        p.outcome == PlanOutcome::JointLimit
-            ? MissCause::JointLimit
-            : (q.admitted_idle && !q.evaluated ? MissCause::UnreachableInTime : MissCause::LeftWhileBusy);
-    drop(events[q.id], cause, t_free);
-    decided[q.id] = 1;
-    remove[qi] = true;
-  }
-  for (auto& q : queue) q.evaluated = true;
-
-  if (chosen) {
-    const std::size_t qi = *chosen;
-    commit(plans.back(), queue[qi].id);
-    remove[qi] = true;
-  }
-  std::size_t k = 0;
-  for (std::size_t qi = 0; qi < queue.size(); ++qi)
-    if (!remove[qi]) queue[k++] = queue[qi];
-  queue.resize(k);
+  t_free = std::max(t_free, pieces[arrivals[next_arrival]].detection_time);
 }
 
-// Executes plan p for workpiece id from t_free: the event log, the timeline entries, the robot
-// state after the release.
-void LineSimulation::Impl::commit(const PickPlan& p, std::size_t id) {
+// Executes cycle c from t_free: the event log, the timeline entries; the robot is free again
+// at the end of the release.
+void LineSimulation::Impl::commit(const PickCycle& c) {
+  const std::size_t id = c.workpiece;
   WorkpieceEvent& e = events[id];
-  const double grip_at = t_free + p.prediction.pick_time;
-  const double place_start = grip_at + cell.strategy.grip_time;
-  const double place_end = place_start + p.place_duration;
-  const double done_at = place_end + cell.strategy.release_time;
   e.outcome = Outcome::Picked;
-  e.decision_time = t_free;
-  e.pick_time = grip_at;
-  e.pick_x = p.pick_x;
-  e.pick_y = p.pick_y;
-  e.pick_rotation = p.pick_rotation;
-  e.place_rotation = p.place_rotation;
-  e.wait_time = p.prediction.wait_time;
-  e.place_done_time = done_at;
-  e.place_index = static_cast<int>(next_place);
-  e.cycle_time = done_at - t_free;
-  e.time_scale = std::min(p.time_scale, p.place_scale);
-  e.prediction_iterations = p.prediction.iterations;
+  e.decision_time = c.decision_time;
+  e.pick_time = c.pick_time;
+  e.pick_x = c.pick_point.x;
+  e.pick_y = c.pick_point.y;
+  e.pick_rotation = c.pick_rotation;
+  e.place_rotation = c.place_rotation;
+  e.wait_time = c.prediction.wait_time;
+  e.place_done_time = c.release_end;
+  e.place_index = static_cast<int>(c.place_index);
+  e.cycle_time = c.release_end - c.decision_time;
+  e.time_scale = std::min(c.time_scale, c.place_scale);
+  e.prediction_iterations = c.prediction.iterations;
   decided[id] = 1;
-  busy_time += p.prediction.t_total + cell.strategy.grip_time + p.place_duration + cell.strategy.release_time;
+  busy_time += c.prediction.t_total + cell.strategy.grip_time + c.place_path.times.t_total +
+               cell.strategy.release_time;
 
   // Timeline: idle until now, then the four entries of the cycle.
-  const auto& to = cell.output.place_points[next_place];
-  const path::Point3 pick_point{p.pick_x, p.pick_y, cell.conveyor.surface_z};
   const double idle_from = timeline.end_time();
-  if (t_free > idle_from) {
+  if (c.decision_time > idle_from) {
     TimelineEntry w;
     w.kind = MoveKind::Wait;
     w.start = idle_from;
-    w.duration = t_free - idle_from;
-    w.point = {robot.x, robot.y, robot.z};
-    w.joints = robot.q;
+    w.duration = c.decision_time - idle_from;
+    w.point = c.start;
+    w.joints = c.start_joints;
     timeline.entries.push_back(std::move(w));
   }
   TimelineEntry pm;
   pm.kind = MoveKind::PickMove;
-  pm.start = t_free;
-  pm.duration = p.prediction.pick_time;
+  pm.start = c.decision_time;
+  pm.duration = c.prediction.pick_time;
   pm.workpiece = id;
-  pm.point = {robot.x, robot.y, robot.z};
-  pm.joints = robot.q;
-  pm.move = std::make_shared<const DoorMove>(make_door_move(cell.robot, p.pick_path, robot.q, p.pick_joints));
+  pm.point = c.start;
+  pm.joints = c.start_joints;
+  pm.move = std::make_shared<const DoorMove>(make_door_move(cell.robot, c.pick_path, c.start_joints, c.pick_joints));
   // The prediction's wait: the robot holds at the end of the level segment, above the pick point,
   // and descends so that it reaches the belt exactly at the pick instant.
-  pm.hold_at = p.pick_path.times.t_up + p.pick_path.times.t_level;
-  pm.hold_duration = std::max(0.0, p.prediction.pick_time - p.pick_path.times.t_total);
+  pm.hold_at = c.pick_path.times.t_up + c.pick_path.times.t_level;
+  pm.hold_duration = c.hold;
   timeline.entries.push_back(std::move(pm));
 
   TimelineEntry grip;
   grip.kind = MoveKind::GripDwell;
-  grip.start = grip_at;
+  grip.start = c.pick_time;
   grip.duration = cell.strategy.grip_time;
   grip.workpiece = id;
-  grip.point = pick_point;
-  grip.joints = p.pick_joints;
+  grip.point = c.pick_point;
+  grip.joints = c.pick_joints;
   timeline.entries.push_back(std::move(grip));
 
   TimelineEntry place;
   place.kind = MoveKind::PlaceMove;
-  place.start = place_start;
-  place.duration = p.place_duration;
+  place.start = c.grip_end;
+  place.duration = c.place_path.times.t_total;
   place.workpiece = id;
-  place.point = pick_point;
-  place.joints = p.pick_joints;
+  place.point = c.pick_point;
+  place.joints = c.pick_joints;
   place.move =
-      std::make_shared<const DoorMove>(make_door_move(cell.robot, p.place_path, p.pick_joints, p.place_joints));
+      std::make_shared<const DoorMove>(make_door_move(cell.robot, c.place_path, c.pick_joints, c.place_joints));
   timeline.entries.push_back(std::move(place));
 
   TimelineEntry release;
   release.kind = MoveKind::ReleaseDwell;
-  release.start = place_end;
+  release.start = c.place_end;
   release.duration = cell.strategy.release_time;
   release.workpiece = id;
-  release.point = {to.x, to.y, to.z};
-  release.joints = p.place_joints;
+  release.point = c.place_point;
+  release.joints = c.place_joints;
   timeline.entries.push_back(std::move(release));
 
-  robot.x = to.x;
-  robot.y = to.y;
-  robot.z = to.z;
-  robot.rotation = p.place_rotation;
-  robot.q = p.place_joints;
-  robot.place_index = next_place;
-  next_place = (next_place + 1) % cell.output.place_points.size();
-  t_free = done_at;
+  t_free = c.release_end;
 }
 
 // Without record_timeline: forget the entries that ended at or before t (the last one stays:
