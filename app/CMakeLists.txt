@@ -6,6 +6,9 @@ find_package(nlohmann_json 3.10 REQUIRED)
 # simulator and the GUI.
 add_subdirectory(link)
 
+# pickline-robot-sim: the controller simulator (its own executable, on pickline_link).
+add_subdirectory(robot-sim)
+
 # pickline-cli: headless front end. Every app/cli/command_*.cpp registers its own sub-command
 # (see app/cli/command_registry.hpp), so the sources are compiled straight into the executable.
 file(GLOB pickline_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
