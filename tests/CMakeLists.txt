@@ -81,6 +81,21 @@ if(link_layer_tests AND TARGET pickline_link)
   gtest_discover_tests(pickline_app_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "link" TIMEOUT 120)
 endif()
 
+# Closed loop end to end (issue 9, sections 4 and 6): the real pickline-cli `run` against the real
+# pickline-robot-sim, both child processes on loopback TCP. Serial: they run in (scaled) real time.
+file(GLOB closed_loop_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop/*_test.cpp)
+if(closed_loop_tests AND TARGET pickline_robot_sim)
+  add_executable(pickline_closed_loop_tests ${closed_loop_tests})
+  target_link_libraries(pickline_closed_loop_tests PRIVATE GTest::gtest GTest::gtest_main
+    nlohmann_json::nlohmann_json pickline::warnings)
+  target_include_directories(pickline_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop)
+  target_compile_definitions(pickline_closed_loop_tests PRIVATE PICKLINE_CLI="$<TARGET_FILE:pickline_cli>"
+    PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>" PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(pickline_closed_loop_tests pickline_cli pickline_robot_sim)
+  gtest_discover_tests(pickline_closed_loop_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "closed_loop" TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
+
 if(PICKLINE_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Test Widgets)
   file(GLOB qt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/widgets/*_test.cpp

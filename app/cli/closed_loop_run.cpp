@@ -88,6 +88,7 @@ struct Item {
   bool sent{false};
   bool confirmed{false};
   bool startMeasured{false};  // Jumps: the feedback showed its start (or gave up)
+  bool timed{false};          // send timing: sent to start at `start` on arrival (not queued behind)
   [[nodiscard]] double end() const { return start + duration; }
 };
 
@@ -172,6 +173,7 @@ class ClosedLoop {
   std::unique_ptr<comms::DetectionsSession> m_detections;
   QObject m_ctx;
   QTimer m_timer;
+  QTimer m_sendTimer;  // send timing: fires at the instant a timed command must leave
   std::FILE* m_events{nullptr};
 
   link::ClockSync m_clock;
@@ -194,6 +196,7 @@ class ClosedLoop {
 
   RunTiming m_timing{RunTiming::Queue};
   int m_enableAttempts{0};
+  double m_sendBias{0.0};  // send timing: mean measured start error of timed sends [s, C]
   double m_lastEnableWall{0.0};
   path::Point3 m_lastQueuedTarget;  // target of the last Jump the controller accepted [cell]
   std::deque<Item> m_chain;
@@ -292,6 +295,9 @@ ClosedLoop::ClosedLoop(const RunConfig& config)
     m_belt.reset();
     m_horizon = -1e300;
   });
+  m_sendTimer.setTimerType(Qt::PreciseTimer);
+  m_sendTimer.setSingleShot(true);
+  QObject::connect(&m_sendTimer, &QTimer::timeout, &m_ctx, [this] { dispatch(); });
   m_timer.setTimerType(Qt::PreciseTimer);
   m_timer.setInterval(1);
   QObject::connect(&m_timer, &QTimer::timeout, &m_ctx, [this] { tick(); });
@@ -831,13 +837,25 @@ void ClosedLoop::appendCycle(const sim::PickCycle& c) {
   r.release_end = c.release_end;
   r.place_index = static_cast<int>(c.place_index);
   m_cycles.push_back(std::move(lc));
+  // Send timing has no timed rest: the grip and release dwells cannot be held by the controller,
+  // the place move follows the vacuum command at once (docs/closed-loop.md, section 4).
+  const bool dwells = m_timing == RunTiming::Queue;
   appendRest(Role::Hold, c.hold, index);
   appendJump(Role::PickJump, c.pick_path, c.pick_point, c.pick_rotation, m_config.pickArch, index);
+  const double pickStart = m_chain.back().start;
+  const double pickEnd = m_chain.back().end();
   appendVacuum(true, index);
-  appendRest(Role::Grip, m_cell.strategy.grip_time, index);
+  if (dwells) appendRest(Role::Grip, m_cell.strategy.grip_time, index);
   appendJump(Role::PlaceJump, c.place_path, c.place_point, c.place_rotation, m_config.placeArch, index);
+  const double placeEnd = m_chain.back().end();
   appendVacuum(false, index);
-  appendRest(Role::Release, m_cell.strategy.release_time, index);
+  if (dwells) appendRest(Role::Release, m_cell.strategy.release_time, index);
+  LiveCycle& live = m_cycles.back();
+  live.pickStart = pickStart;
+  live.pickTime = pickEnd;
+  live.placeEnd = placeEnd;
+  live.releaseEnd = m_chainEnd;
+  r.release_end = m_chainEnd;
   event(fmt::format(R"({{"event":"commit","id":{},"decision_time":{},"pick_time":{},"pick_x":{},"pick_y":{},"place_index":{}}})",
                     r.id, c.decision_time, c.pick_time, c.pick_point.x, c.pick_point.y, c.place_index));
 }
@@ -880,7 +898,14 @@ void ClosedLoop::dispatch() {
     if (m_timing == RunTiming::Send) {
       // A command that follows a rest (or an idle robot) must leave just in time.
       const bool timed = i == 0 || m_chain[i - 1].rest || m_chain[i - 1].end() < now;
-      if (timed && now < it.start - sendLead()) return;
+      const double sendAt = it.start - std::max(0.0, sendLead() + m_sendBias);
+      if (timed && now < sendAt) {
+        // Leave at the instant, not at the next 1 ms tick.
+        const int ms = static_cast<int>(std::floor((sendAt - now) / m_k * 1e3));
+        if (ms < 20 && !m_sendTimer.isActive()) m_sendTimer.start(std::max(ms, 0));
+        return;
+      }
+      it.timed = timed;
     }
     it.request = m_robot->send(it.call);
     it.sent = true;
@@ -889,18 +914,26 @@ void ClosedLoop::dispatch() {
 }
 
 void ClosedLoop::applyShift(std::size_t from, double delta) {
-  const double was = m_chain[from].start;
-  for (std::size_t j = from; j < m_chain.size(); ++j) m_chain[j].start += delta;
-  m_chainEnd += delta;
-  for (LiveCycle& c : m_cycles) {
+  // A move that started off its plan moves everything queued behind it; in send timing a command
+  // sent to start at its own instant (after a rest) is not behind it, and neither is what follows.
+  std::size_t j = from;
+  for (; j < m_chain.size(); ++j) {
+    if (j > from && m_timing == RunTiming::Send && m_chain[j - 1].rest) break;
+    m_chain[j].start += delta;
+  }
+  if (j == m_chain.size()) m_chainEnd += delta;
+  // The expectations of the cycles follow their commands.
+  for (std::size_t k = from; k < j; ++k) {
+    const Item& it = m_chain[k];
+    if (it.cycle < 0) continue;
+    LiveCycle& c = m_cycles[static_cast<std::size_t>(it.cycle)];
     if (c.resolved) continue;
-    if (c.pickStart >= was - 1e-9) {
-      c.pickStart += delta;
-      c.pickTime += delta;
-    }
-    if (c.placeEnd - c.plan.place_path.times.t_total >= was - 1e-9) {
-      c.placeEnd += delta;
-      c.releaseEnd += delta;
+    if (it.role == Role::PickJump) {
+      c.pickStart = it.start;
+      c.pickTime = it.end();
+    } else if (it.role == Role::PlaceJump) {
+      c.placeEnd = it.end();
+      c.releaseEnd = it.end() + (m_timing == RunTiming::Queue ? m_cell.strategy.release_time : 0.0);
     }
   }
 }
@@ -927,6 +960,10 @@ void ClosedLoop::measureStarts(double horizon) {
     }
     it.startMeasured = true;
     const double delta = m->time - it.start;
+    // Send timing: learn how early or late a timed command starts (latency the round trip does not
+    // show, e.g. a controller that reads its sockets at a fixed period).
+    if (it.timed && it.role == Role::PickJump && std::abs(delta) < 0.25)
+      m_sendBias = 0.8 * m_sendBias + 0.2 * delta;
     if (std::abs(delta) > 1e-3) {
       if (it.role != Role::Home) {
         ++m_context.chain_slips;
@@ -995,15 +1032,18 @@ void ClosedLoop::recoverAfterRefusal(int cycleIndex, const Item& refused, int er
   r.error_id = errorId;
   resolve(c, false, sim::RunMissCause::Refused, message.toStdString());
   // Where the robot will be: the target of the last Jump the controller accepted.
+  // The next cycle places at the place point after this cycle's: a place point the controller
+  // refuses is skipped, not retried at once.
   const std::size_t home = c.plan.from_place;
+  const std::size_t next = (c.plan.place_index + 1) % m_cell.output.place_points.size();
   const auto& hp = m_cell.output.place_points[home];
   const path::Point3 at_point = m_lastQueuedTarget;
   if (std::hypot(at_point.x - hp.x, at_point.y - hp.y) < 0.5 && std::abs(at_point.z - hp.z) < 0.5) {
-    m_scheduler.reset_robot(home);
+    m_scheduler.reset_robot(home, next);
   } else {
     // Holding (or about to hold) the workpiece at the pick point: let it go and return.
     appendVacuum(false, -1);
-    m_scheduler.reset_robot(home);
+    m_scheduler.reset_robot(home, next);
     const sim::SchedulerRobot& back = m_scheduler.robot();
     appendJump(Role::Recovery, homePath(at_point, home), back.point, back.rotation, m_config.placeArch, -1);
   }

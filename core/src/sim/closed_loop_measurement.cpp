@@ -59,8 +59,11 @@ std::optional<MeasuredInstant> measure_door_start(const path::DoorPath& door, do
   std::vector<double> estimates;
   double sx = 0.0;
   double sy = 0.0;
-  for (const ToolSample& p : samples) {
+  for (std::size_t k = 1; k < samples.size(); ++k) {
+    const ToolSample& p = samples[k];
     if (p.t < t_lo || p.t > t_hi) continue;
+    // Rising: the previous move's descent passes the same heights in the same plane.
+    if (!(p.z > samples[k - 1].z)) continue;
     if (std::hypot(p.x - door.p1.x, p.y - door.p1.y) > 0.5) continue;  // not on the rise
     const double s = p.z - door.p1.z;
     if (s < margin || s > length - margin) continue;
@@ -79,17 +82,16 @@ std::optional<MeasuredInstant> measure_door_arrival(const path::DoorPath& door, 
   if (!(length > 2.0 * margin) || fall.duration <= 0.0) return std::nullopt;
   const double t_lo = planned_end - fall.duration - window;
   const double t_hi = planned_end + window;
-  // On a door move without a level part the rise passes the same heights in the same plane:
-  // only samples after the rise's planned top count then.
-  const bool vertical_only = std::hypot(door.p4.x - door.p1.x, door.p4.y - door.p1.y) <= 1.0;
   const double top = door.p8.z;
   std::vector<double> estimates;
   double sx = 0.0;
   double sy = 0.0;
-  for (const ToolSample& p : samples) {
+  for (std::size_t k = 1; k < samples.size(); ++k) {
+    const ToolSample& p = samples[k];
     if (p.t < t_lo || p.t > t_hi) continue;
+    // Falling: the next move's rise passes the same heights in the same plane.
+    if (!(p.z < samples[k - 1].z)) continue;
     if (std::hypot(p.x - door.p4.x, p.y - door.p4.y) > 0.5) continue;  // not above the target
-    if (vertical_only && p.t < planned_end - fall.duration) continue;
     const double s = top - p.z;
     if (s < margin || s > length - margin) continue;
     estimates.push_back(p.t + (fall.duration - time_at(fall, s)));

@@ -40,7 +40,7 @@ PickScheduler::PickScheduler(const cell::Cell& cell) : cell_(cell) {
   reset_robot(0);
 }
 
-void PickScheduler::reset_robot(std::size_t index) {
+void PickScheduler::reset_robot(std::size_t index, std::optional<std::size_t> next) {
   if (!ok()) return;
   const auto& points = cell_.output.place_points;
   index = std::min(index, points.size() - 1);
@@ -56,7 +56,7 @@ void PickScheduler::reset_robot(std::size_t index) {
   robot_.joints[3] = mid[3];
   robot_.rotation = tool_rotation(cell_.robot, robot_.joints);
   robot_.place_index = index;
-  robot_.next_place = (index + 1) % points.size();
+  robot_.next_place = next ? std::min(*next, points.size() - 1) : (index + 1) % points.size();
 }
 
 void PickScheduler::add(const Workpiece& w) {

@@ -154,8 +154,9 @@ struct MeasuredInstant {
   double spread{0.0};      //!< largest deviation of a sample's estimate from `time` [s]
 };
 
-//! Start instant of `door` (planned to start at `planned_start`) from tool samples: every sample
-//! in its rise, z - P1.z in [margin, L_up' - margin] and within the plane of P1, gives
+//! Start instant of `door` (planned to start at `planned_start`) from tool samples in time order:
+//! every rising sample (z above the previous sample's) over P1 (within 0.5 mm in the plane) with
+//! z - P1.z in [margin, L_up' - margin] gives
 //! t - tau(z - P1.z) with tau the inverse of the rise's S-curve; the median of those. Samples
 //! outside [planned_start - window, planned_start + T_up + window] are ignored. nullopt without
 //! a usable sample.
@@ -164,8 +165,8 @@ struct MeasuredInstant {
                                                                 double window = 0.5, double margin = 0.5);
 
 //! End instant of `door`'s final descent (the pick instant of a pick move) from tool samples:
-//! every sample in the descent (within 0.5 mm of P4 in the plane, P8.z - z in [margin, L_down' -
-//! margin]) gives t + T_down - tau(P8.z - z); the median. Samples outside [planned_end - T_down -
+//! every falling sample (z below the previous sample's) over P4 (within 0.5 mm in the plane) with
+//! P8.z - z in [margin, L_down' - margin] gives t + T_down - tau(P8.z - z); the median. Samples outside [planned_end - T_down -
 //! window, planned_end + window] are ignored. x, y: the mean tool position of those samples.
 [[nodiscard]] std::optional<MeasuredInstant> measure_door_arrival(const path::DoorPath& door, double planned_end,
                                                                   std::span<const ToolSample> samples,

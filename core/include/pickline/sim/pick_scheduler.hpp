@@ -96,9 +96,10 @@ class PickScheduler {
   //! The robot's state after the last committed cycle (or the start state).
   [[nodiscard]] const SchedulerRobot& robot() const noexcept { return robot_; }
   //! The start state: the robot at rest at place point `index` (clamped), elbow by the cell's
-  //! rule, q4 in the middle of its range; the next cycle places at the following place point.
-  //! For a controller that was reset or moved to a place point outside a cycle.
-  void reset_robot(std::size_t index);
+  //! rule, q4 in the middle of its range; the next cycle places at `next` (clamped; default: the
+  //! place point after `index`). For a controller that was reset or moved to a place point
+  //! outside a cycle (a refused move, a reconnection).
+  void reset_robot(std::size_t index, std::optional<std::size_t> next = std::nullopt);
 
   //! A workpiece becomes known. It is available to step(t) for t >= w.detection_time; its
   //! position at time t is belt_position(cell.conveyor, w, t). `w.detected` is ignored (a piece
