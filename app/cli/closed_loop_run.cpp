@@ -193,6 +193,9 @@ class ClosedLoop {
   bool m_alarmStop{false};
   double m_alarmSeenWall{0.0};
   bool m_rateChecked{false};
+  double m_rateStartLocal{-1.0};
+  double m_rateFirstLocal{-1.0};
+  double m_rateStartRemote{0.0};
 
   RunTiming m_timing{RunTiming::Queue};
   int m_enableAttempts{0};
@@ -346,6 +349,28 @@ void ClosedLoop::onFeedback(const comms::DobotFeedbackSample& s) {
     m_horizon = -1e300;
   }
   m_lastFeedbackC = c;
+  // The configured time scale against the controller's clock, over a second of wall time
+  // (starting half a second after the first packet: a simulator may catch up after its start).
+  const double local = static_cast<double>(s.receivedNs) * 1e-9;
+  if (!m_rateChecked) {
+    if (m_rateFirstLocal < 0.0) m_rateFirstLocal = local;
+    if (local - m_rateFirstLocal < 0.5) {
+      // not yet
+    } else if (m_rateStartLocal < 0.0 || c < m_rateStartRemote) {
+      m_rateStartLocal = local;
+      m_rateStartRemote = c;
+    } else if (local - m_rateStartLocal >= 1.0) {
+      m_rateChecked = true;
+      const double measured = (c - m_rateStartRemote) / (local - m_rateStartLocal);
+      if (std::abs(measured / m_k - 1.0) > 0.1) {
+        finish("time_scale_mismatch", 2,
+               fmt::format("--time-scale: {:g} does not match the controller's clock (it runs {:.3g} times "
+                           "faster than the wall clock)",
+                           m_k, measured));
+        return;
+      }
+    }
+  }
   m_clock.add(static_cast<double>(s.receivedNs) * 1e-9, c);
   m_mode = s.state.mode;
   m_horizon = std::max(m_horizon, c);
@@ -724,17 +749,6 @@ void ClosedLoop::tick() {
 
 void ClosedLoop::prepare() {
   if (m_clock.samples() < 32 || m_belt.samples() < 8 || m_samples.empty()) return;
-  if (!m_rateChecked && m_clock.samples() >= 200) {
-    const double measured = m_clock.measured_rate();
-    if (measured > 0.0 && std::abs(measured / m_k - 1.0) > 0.1) {
-      finish("time_scale_mismatch", 2,
-             fmt::format("--time-scale: {:g} does not match the controller's clock (it runs {:.3g} times "
-                         "faster than the wall clock)",
-                         m_k, measured));
-      return;
-    }
-    m_rateChecked = true;
-  }
   if (m_mode == static_cast<std::int64_t>(link::RobotMode::Error)) {
     // An alarm is active at the start: the session asks GetErrorID; stop with its text.
     m_alarmStop = true;

@@ -47,6 +47,8 @@ std::set<std::uint64_t> clientIds(const std::map<std::pair<int, std::uint64_t>, 
   return ids;
 }
 
+std::string causeOf(const json& r) { return r.contains("cause") && r.at("cause").is_string() ? r.at("cause").get<std::string>() : ""; }
+
 double nearestRankP95(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size())));
@@ -75,8 +77,7 @@ TEST(ClosedLoop, TwoHundredPicksAllAccountedForLikeTheSimulatorLogAndTheOfflineS
   sim.run({"--time-scale", scaleText(kFastScale), "--count", "200", "--seed", "1", "--stream-start", "enable"});
   const std::string events = tempPath("events") + ".jsonl";
   auto args = clientArgs(sim.ports);
-  for (const std::string& a : {"--time-scale", scaleText(kFastScale).c_str()}) args.push_back(a);
-  args.insert(args.end(), {"--count", "200", "--timeout", "100", "--lead-ms", "25", "--events", events});
+  args.insert(args.end(), {"--time-scale", scaleText(kFastScale), "--count", "200", "--timeout", "100", "--lead-ms", "25", "--events", events});
   Child client;
   client.start(PICKLINE_CLI, args, false);
   ASSERT_EQ(client.wait(110.0), 0) << client.err();
@@ -100,7 +101,7 @@ TEST(ClosedLoop, TwoHundredPicksAllAccountedForLikeTheSimulatorLogAndTheOfflineS
   // The simulator's log and the client agree workpiece by workpiece.
   const auto clientPicked = clientIds(records, 0, [](const json& r) { return r.at("outcome") == "picked"; });
   const auto clientMissed = clientIds(records, 0, [](const json& r) { return r.at("outcome") != "picked"; });
-  const auto clientGripMissed = clientIds(records, 0, [](const json& r) { return r.value("cause", "") == "grip_missed"; });
+  const auto clientGripMissed = clientIds(records, 0, [](const json& r) { return causeOf(r) == "grip_missed"; });
   EXPECT_EQ(clientPicked, idsWhere(log, "place", "placed"));
   EXPECT_EQ(clientGripMissed, idsWhere(log, "pick", "miss"));
   EXPECT_EQ(clientMissed, idsWhere(log, "left"));
