@@ -81,6 +81,23 @@ if(link_layer_tests AND TARGET pickline_link)
   gtest_discover_tests(pickline_app_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "link" TIMEOUT 120)
 endif()
 
+# Controller simulator (app/robot-sim): the real pickline-robot-sim process started by the test,
+# real loopback TCP (plain POSIX sockets and the core codecs, independent of app/link), ports from
+# its JSON start line, and a pymodbus client process for the encoder.
+file(GLOB robot_sim_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_sim/*_test.cpp)
+if(robot_sim_tests AND TARGET pickline_robot_sim)
+  set(PICKLINE_PYTHON3 /usr/bin/python3 CACHE FILEPATH "Debian's python3 (with python3-pymodbus) for the Modbus peer")
+  add_executable(pickline_robot_sim_tests ${robot_sim_tests})
+  target_link_libraries(pickline_robot_sim_tests PRIVATE pickline::core GTest::gtest GTest::gtest_main
+    nlohmann_json::nlohmann_json pickline::warnings)
+  target_include_directories(pickline_robot_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+    ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_sim)
+  target_compile_definitions(pickline_robot_sim_tests PRIVATE PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>"
+    PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PICKLINE_PYTHON3="${PICKLINE_PYTHON3}")
+  add_dependencies(pickline_robot_sim_tests pickline_robot_sim)
+  gtest_discover_tests(pickline_robot_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "robot_sim" TIMEOUT 120)
+endif()
+
 if(PICKLINE_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Test Widgets)
   file(GLOB qt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/widgets/*_test.cpp

@@ -182,11 +182,17 @@ std::optional<MoveRefusal> MovePlanner::checkTarget(const JointVector& startJoin
       return MoveRefusal{-1, fmt::format("target ({:.6g}, {:.6g}) mm is reachable only with the other elbow "
                                          "(a Cartesian move keeps the elbow, q2 = {:.6g} deg)",
                                          target.x, target.y, deg(startJoints[1]))};
-    if (!rot[e])
+    // The rotation is continuous along a Cartesian move: q4 ends at q4_0 + (phi_1 - phi_0) -
+    // ((q1 + q2)_1 - (q1 + q2)_0); q1 has a single turn within its limits (|q1| < pi).
+    JointVector q = sols.q[e];
+    const double phi0 = kinematics::forward(robot, startJoints).rotation;
+    q[3] = startJoints[3] + (target.rotation - phi0) - ((q[0] + q[1]) - (startJoints[0] + startJoints[1]));
+    if (!robot.joint_limits[3].contains(q[3], 1e-9))
       return MoveRefusal{-40004, fmt::format("target rotation {:.6g} deg needs q4 = {:.6g} deg, outside [{:.6g}, {:.6g}] deg",
-                                             deg(target.rotation), deg(sols.q[e][3]),
-                                             deg(robot.joint_limits[3].min), deg(robot.joint_limits[3].max))};
-    targetJoints = sols.q[e];
+                                             deg(target.rotation), deg(q[3]), deg(robot.joint_limits[3].min),
+                                             deg(robot.joint_limits[3].max))};
+    targetJoints = q;
+    (void)rot;
     return std::nullopt;
   }
   const kinematics::IkResult ik = kinematics::inverse(robot, target, cell->strategy.elbow_rule, startJoints);
@@ -194,7 +200,13 @@ std::optional<MoveRefusal> MovePlanner::checkTarget(const JointVector& startJoin
     return MoveRefusal{-40004, fmt::format("target rotation {:.6g} deg needs q4 outside [{:.6g}, {:.6g}] deg",
                                            deg(target.rotation), deg(robot.joint_limits[3].min),
                                            deg(robot.joint_limits[3].max))};
-  targetJoints = literalRotation(robot, ik.q, target.rotation);
+  // r is literal (continuous) on a SCARA: the q4 turn that gives exactly the commanded rotation.
+  const JointVector literal = literalRotation(robot, ik.q, target.rotation);
+  if (std::abs(kinematics::forward(robot, literal).rotation - target.rotation) > 1e-6)
+    return MoveRefusal{-40004, fmt::format("target rotation {:.6g} deg needs q4 outside [{:.6g}, {:.6g}] deg",
+                                           deg(target.rotation), deg(robot.joint_limits[3].min),
+                                           deg(robot.joint_limits[3].max))};
+  targetJoints = literal;
   return std::nullopt;
 }
 

@@ -24,7 +24,8 @@ void GroundTruthLog::write(double t, const char* event, const nlohmann::ordered_
   line["t"] = t;
   line["event"] = event;
   if (members.is_object())
-    for (auto it = members.begin(); it != members.end(); ++it) line[it.key()] = it.value();
+    for (auto it = members.begin(); it != members.end(); ++it)
+      if (it.key() != "t" && it.key() != "event") line[it.key()] = it.value();
   const std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   std::fwrite(text.data(), 1, text.size(), m_file);
   std::fflush(m_file);

@@ -96,7 +96,7 @@ bool SimServer::listenChannel(Channel channel, QString& error) {
   }
   const quint16 wanted = m_boundPorts[i] != 0 ? m_boundPorts[i] : m_settings.ports[i];
   if (!m_servers[i]->listen(m_settings.listen, wanted)) {
-    error = m_servers[i]->errorString();
+    error = QString::number(wanted) + ": " + m_servers[i]->errorString();
     return false;
   }
   m_boundPorts[i] = m_servers[i]->serverPort();
@@ -133,7 +133,7 @@ bool SimServer::listenEncoder(QString& error) {
   m_modbus->setConnectionParameter(QModbusDevice::NetworkAddressParameter, m_settings.listen.toString());
   m_modbus->setConnectionParameter(QModbusDevice::NetworkPortParameter, port);
   if (!m_modbus->connectDevice()) {
-    error = m_modbus->errorString();
+    error = QString::number(port) + ": " + m_modbus->errorString();
     return false;
   }
   m_encoderPort = port;

@@ -234,6 +234,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  std::signal(SIGTERM, [](int) { g_stop = true; });
+  std::signal(SIGINT, [](int) { g_stop = true; });
   int qtArgc = 1;
   char* qtArgv[] = {argv[0], nullptr};
   QCoreApplication qapp(qtArgc, qtArgv);
@@ -242,7 +244,7 @@ int main(int argc, char** argv) {
   SimServer sim(server, robot, belt, epson, log);
   QString failedFlag, error;
   if (!sim.start(failedFlag, error)) {
-    std::fprintf(stderr, "error: %s: cannot listen on %s: %s\n", failedFlag.toStdString().c_str(), listen.c_str(),
+    std::fprintf(stderr, "error: %s: cannot listen on %s:%s\n", failedFlag.toStdString().c_str(), listen.c_str(),
                  error.toStdString().c_str());
     return 1;
   }
@@ -281,8 +283,6 @@ int main(int argc, char** argv) {
   std::fwrite(line.data(), 1, line.size(), stdout);
   std::fflush(stdout);
 
-  std::signal(SIGTERM, [](int) { g_stop = true; });
-  std::signal(SIGINT, [](int) { g_stop = true; });
   QTimer stopPoll;
   QObject::connect(&stopPoll, &QTimer::timeout, &qapp, [&] {
     if (g_stop) qapp.quit();
