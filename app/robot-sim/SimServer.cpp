@@ -343,8 +343,10 @@ void SimServer::applyFault(const FaultSpec& spec, const char* source) {
       else m_scheduled.push_back({t + spec.seconds, spec, false});
       break;
     case FaultSpec::Kind::Down:
-      closeTarget(spec.target, "down");
+      // Stop listening first: a client that sees its connection drop and reconnects at once
+      // must find the port closed.
       setListening(spec.target, false);
+      closeTarget(spec.target, "down");
       m_scheduled.push_back({t + spec.seconds, spec, true});
       break;
     case FaultSpec::Kind::Stall:

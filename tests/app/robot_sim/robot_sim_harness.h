@@ -109,7 +109,10 @@ class SimProcess {
   SimProcess() = default;
   SimProcess(const SimProcess&) = delete;
   SimProcess& operator=(const SimProcess&) = delete;
-  ~SimProcess() { stop(); }
+  ~SimProcess() {
+    stop();
+    if (!std::getenv("PICKLINE_KEEP_LOGS")) std::filesystem::remove(logPath);
+  }
 
   //! Starts with ephemeral ports, a log file and `args`; throws when no start line comes.
   void start(std::vector<std::string> args, bool ephemeralPorts = true) {
