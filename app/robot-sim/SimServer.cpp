@@ -323,7 +323,9 @@ void SimServer::handleSimCommand(Connection& c, const link::DobotRequest& reques
       pushReply(c, rep);
       return;
     }
-    // Reply first, so that a fault that closes this connection still answers.
+    // Reply first, so that a fault that closes this connection still answers; but a port that
+    // goes down stops listening before the client can see the reply and reconnect.
+    if (parsed.spec.kind == FaultSpec::Kind::Down) setListening(parsed.spec.target, false);
     m_log.write(t, "command", {{"port", "dashboard"}, {"text", request.text}, {"error_id", 0}, {"reply", link::encode_reply(rep)}});
     pushReply(c, rep);
     applyFault(parsed.spec, "command");
