@@ -1,6 +1,6 @@
 #pragma once
 // The Epson RC+ Remote Ethernet front end of the simulated controller (docs/robot-sim.md,
-// section 4b): Login / Logout, GetStatus, GetErrMsg, Start / Stop / Pause / Continue / Reset,
+// section 4, "Epson RC+ Remote Ethernet"): Login / Logout, GetStatus, GetErrMsg, Start / Stop / Pause / Continue / Reset,
 // SetMotorsOn / Off, GetCurRobot, on the same robot the Dobot ports drive. Plain C++: one line in,
 // one reply line out; SimServer owns the socket (one client at a time, the silence timeout).
 #include <string>
