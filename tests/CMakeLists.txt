@@ -96,6 +96,20 @@ if(robot_sim_tests AND TARGET pickline_robot_sim)
     PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PICKLINE_PYTHON3="${PICKLINE_PYTHON3}")
   add_dependencies(pickline_robot_sim_tests pickline_robot_sim)
   gtest_discover_tests(pickline_robot_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "robot_sim" TIMEOUT 120)
+  # The link library's sessions against the simulator process (Qt event loop: app/link's test main).
+  file(GLOB robot_sim_session_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_sim/sessions/*_test.cpp)
+  if(robot_sim_session_tests AND TARGET pickline_link)
+    add_executable(pickline_robot_sim_session_tests ${robot_sim_session_tests} ${CMAKE_CURRENT_SOURCE_DIR}/app/link/test_main.cpp)
+    set_target_properties(pickline_robot_sim_session_tests PROPERTIES AUTOMOC ON)
+    target_link_libraries(pickline_robot_sim_session_tests PRIVATE pickline::link GTest::gtest
+      nlohmann_json::nlohmann_json pickline::warnings)
+    target_include_directories(pickline_robot_sim_session_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+      ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_sim ${CMAKE_CURRENT_SOURCE_DIR}/app/link)
+    target_compile_definitions(pickline_robot_sim_session_tests PRIVATE
+      PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>" PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(pickline_robot_sim_session_tests pickline_robot_sim)
+    gtest_discover_tests(pickline_robot_sim_session_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "robot_sim;link" TIMEOUT 120)
+  endif()
 endif()
 
 if(PICKLINE_BUILD_GUI)
