@@ -96,7 +96,7 @@ bool SimServer::listenChannel(Channel channel, QString& error) {
   }
   const quint16 wanted = m_boundPorts[i] != 0 ? m_boundPorts[i] : m_settings.ports[i];
   if (!m_servers[i]->listen(m_settings.listen, wanted)) {
-    error = m_servers[i]->errorString();
+    error = QString::number(wanted) + ": " + m_servers[i]->errorString();
     return false;
   }
   m_boundPorts[i] = m_servers[i]->serverPort();
@@ -133,7 +133,7 @@ bool SimServer::listenEncoder(QString& error) {
   m_modbus->setConnectionParameter(QModbusDevice::NetworkAddressParameter, m_settings.listen.toString());
   m_modbus->setConnectionParameter(QModbusDevice::NetworkPortParameter, port);
   if (!m_modbus->connectDevice()) {
-    error = m_modbus->errorString();
+    error = QString::number(port) + ": " + m_modbus->errorString();
     return false;
   }
   m_encoderPort = port;
@@ -323,7 +323,9 @@ void SimServer::handleSimCommand(Connection& c, const link::DobotRequest& reques
       pushReply(c, rep);
       return;
     }
-    // Reply first, so that a fault that closes this connection still answers.
+    // Reply first, so that a fault that closes this connection still answers; but a port that
+    // goes down stops listening before the client can see the reply and reconnect.
+    if (parsed.spec.kind == FaultSpec::Kind::Down) setListening(parsed.spec.target, false);
     m_log.write(t, "command", {{"port", "dashboard"}, {"text", request.text}, {"error_id", 0}, {"reply", link::encode_reply(rep)}});
     pushReply(c, rep);
     applyFault(parsed.spec, "command");
@@ -343,8 +345,10 @@ void SimServer::applyFault(const FaultSpec& spec, const char* source) {
       else m_scheduled.push_back({t + spec.seconds, spec, false});
       break;
     case FaultSpec::Kind::Down:
-      closeTarget(spec.target, "down");
+      // Stop listening first: a client that sees its connection drop and reconnects at once
+      // must find the port closed.
       setListening(spec.target, false);
+      closeTarget(spec.target, "down");
       m_scheduled.push_back({t + spec.seconds, spec, true});
       break;
     case FaultSpec::Kind::Stall:

@@ -393,6 +393,18 @@ RobotSample LineSimulation::robot() const {
   return impl_->timeline.at(impl_->now);
 }
 
+const TimelineEntry* LineSimulation::current_move() const noexcept {
+  if (!ok()) return nullptr;
+  const auto& en = impl_->timeline.entries;
+  const double t = impl_->now;
+  const auto it =
+      std::partition_point(en.begin(), en.end(), [t](const TimelineEntry& e) { return e.start <= t; });
+  if (it == en.begin()) return nullptr;
+  const TimelineEntry& e = *(it - 1);
+  if (it == en.end() && t >= e.end()) return nullptr;
+  return &e;
+}
+
 const MoveTimeline& LineSimulation::timeline() const noexcept { return impl_->timeline; }
 const std::vector<WorkpieceEvent>& LineSimulation::events() const noexcept { return impl_->events; }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "pickline/motion/scurve.hpp"
 #include "pickline/sim/move_timeline.hpp"
@@ -93,28 +94,18 @@ double tool_rotation(const pk::ScaraParameters& robot, const pk::JointVector& q)
 
 }  // namespace
 
-DoorMove make_door_move(const pk::ScaraParameters& robot, const path::DoorPath& path,
-                        const pk::JointVector& start_joints, const pk::JointVector& end_joints) {
+DoorMove make_door_move(const pk::ScaraParameters& robot, path::DoorPath path, const pk::JointVector& start_joints,
+                        const pk::JointVector& end_joints) {
   DoorMove m;
-  m.path = path;
+  m.path = std::move(path);
   m.start_joints = start_joints;
   m.end_joints = end_joints;
   m.elbow_sign = start_joints[1] >= 0.0 ? 1.0 : -1.0;
-  const PlanarAngles a = planar_angles(robot, path.p1.x, path.p1.y, m.elbow_sign);
+  const PlanarAngles a = planar_angles(robot, m.path.p1.x, m.path.p1.y, m.elbow_sign);
   m.theta_start = a.theta;
   m.beta_start = a.beta;
   m.q2_principal_start = a.q2;
   return m;
-}
-
-pk::TrajectorySample door_level_sample(const path::DoorPath& door, double q4_start, double q4_end,
-                                       double t) noexcept {
-  const bool has_level = door.level_profile.duration > 0.0;
-  const double s_level = has_level ? door.level_profile.at(t - door.times.t_up).s : 0.0;
-  const path::Point3 p = door.point_at_length(door.times.up_length + s_level);
-  const double level_len = std::max(door.times.level_length, 1e-300);
-  const double frac = std::clamp(s_level / level_len, 0.0, 1.0);
-  return {t, p.x, p.y, p.z, q4_start + (q4_end - q4_start) * frac};
 }
 
 pk::TrajectorySample door_move_sample(const path::DoorPath& door, double q4_start, double q4_end,
