@@ -50,11 +50,17 @@ double wallNow() { return static_cast<double>(monotonicNs()) * 1e-9; }
 
 std::string quoted(const std::string& text) { return nlohmann::json(text).dump(); }
 
-//! Wait(ms) in the controller's motion queue, if the command table has it (docs/closed-loop.md).
-std::optional<link::DobotCall> waitCall(double ms) {
-  (void)ms;
-  return std::nullopt;
+//! Wait(ms) in the controller's motion queue (docs/closed-loop.md): a rest the controller times.
+link::DobotCall waitCall(double ms) {
+  link::DobotCall c;
+  c.command = link::DobotCommand::Wait;
+  c.wait_ms = std::clamp(ms, 0.0, link::kMaxWaitMs);
+  return c;
 }
+
+//! How late a move may start and still be found in the feedback [s, controller time]: no other
+//! move rises from the same point within it (the next one from a place point is a cycle away).
+constexpr double kLateStart = 3.0;
 
 enum class Role { Filler, Hold, Home, PickJump, VacuumOn, Grip, PlaceJump, VacuumOff, Release, Recovery };
 
@@ -102,9 +108,10 @@ struct LiveCycle {
   double releaseEnd{0.0};
   bool arrivalMeasured{false};
   std::optional<sim::MeasuredInstant> arrival;
-  bool vacuumOn{false};
-  bool held{false};
-  bool released{false};
+  bool vacuumOn{false};   // its vacuum-on was seen executed (the feedback's DO rising edge)
+  bool held{false};       // the held input was high while its vacuum was on
+  bool vacuumOff{false};  // its vacuum-off was seen executed
+  bool released{false};   // held, then let go (the vacuum went off)
   bool resolved{false};
 };
 
@@ -119,6 +126,10 @@ class ClosedLoop {
   // time
   [[nodiscard]] double ctrlNow() const { return m_clock.remote_at(wallNow()); }
   [[nodiscard]] double ctrlAt(qint64 ns) const { return m_clock.remote_at(static_cast<double>(ns) * 1e-9); }
+  // The belt model is kept against K * the wall clock (the controller's clock without its offset),
+  // so that a later, better offset estimate applies to the readings already taken.
+  [[nodiscard]] double scaledLocal(qint64 ns) const { return m_k * static_cast<double>(ns) * 1e-9; }
+  [[nodiscard]] double beltTimeAt(double travel) const { return m_belt.time_at(travel) + m_clock.offset(); }
   [[nodiscard]] bool timeValid() const { return m_clock.samples() >= 8 && m_belt.samples() >= 8; }
 
   // frames
@@ -215,6 +226,11 @@ class ClosedLoop {
     std::uint64_t dout;
   };
   std::deque<Bits> m_bits;
+  // The vacuum edges in the feedback belong to the cycles in the order their vacuum-on commands
+  // were queued (one robot, one queue): cycles whose DO(on) the controller accepted, not yet seen.
+  std::deque<int> m_vacuumOrder;
+  int m_vacuumCycle{-1};  // the cycle whose vacuum is on now
+  bool m_prevVacuum{false};
 
   std::vector<sim::RunRecord> m_records;
   std::vector<sim::Workpiece> m_pieces;  // per record: the workpiece model (cell frame, C)
@@ -237,7 +253,9 @@ ClosedLoop::ClosedLoop(const RunConfig& config)
     : m_config(config),
       m_cell(m_config.cell),
       m_k(config.timeScale),
-      m_clock(config.timeScale, 256),
+      // About two seconds of wall time of 8 ms packets at any time scale: a client stalled for a
+      // while receives a burst of late packets, and the fastest one from before must still count.
+      m_clock(config.timeScale, static_cast<std::size_t>(std::clamp(256.0 * config.timeScale, 256.0, 65536.0))),
       m_belt(config.cell.conveyor.speed, 400, 50.0),
       m_scheduler(config.cell) {
   comms::DobotSessionConfig rc;
@@ -380,24 +398,38 @@ void ClosedLoop::onFeedback(const comms::DobotFeedbackSample& s) {
   if (m_samples.size() > 16384) m_samples.erase(m_samples.begin(), m_samples.begin() + 8192);
   while (m_bits.size() > 16384) m_bits.pop_front();
 
-  // The vacuum and held bits of the cycles in progress.
+  // The vacuum and held bits: edges attributed to the cycles in queue order.
   const std::uint64_t doBit = 1ull << (m_config.vacuumDo - 1);
   const std::uint64_t diBit = 1ull << (m_config.heldDi - 1);
   const bool vac = (s.state.digital_outputs & doBit) != 0;
   const bool held = (s.state.digital_inputs & diBit) != 0;
-  for (std::size_t i = m_firstOpen; i < m_cycles.size(); ++i) {
-    LiveCycle& lc = m_cycles[i];
-    if (lc.resolved) continue;
-    if (c < lc.pickTime - 0.1 || c > lc.releaseEnd + 1.0) continue;
-    if (vac) lc.vacuumOn = true;
-    if (held && c <= lc.placeEnd + 0.1) lc.held = true;
-    if (lc.held && !vac && !held && c >= lc.placeEnd - 0.1) lc.released = true;
+  if (vac && !m_prevVacuum) {
+    m_vacuumCycle = -1;
+    if (!m_vacuumOrder.empty()) {
+      m_vacuumCycle = m_vacuumOrder.front();
+      m_vacuumOrder.pop_front();
+      m_cycles[static_cast<std::size_t>(m_vacuumCycle)].vacuumOn = true;
+    }
   }
+  if (vac && held && m_vacuumCycle >= 0) m_cycles[static_cast<std::size_t>(m_vacuumCycle)].held = true;
+  if (!vac && m_prevVacuum) {
+    if (m_vacuumCycle >= 0) {
+      LiveCycle& lc = m_cycles[static_cast<std::size_t>(m_vacuumCycle)];
+      lc.vacuumOff = true;
+      lc.released = lc.held;
+    }
+    m_vacuumCycle = -1;
+  }
+  m_prevVacuum = vac;
 }
 
 void ClosedLoop::onEncoder(const comms::EncoderSample& s) {
   if (!m_clock.valid()) return;
-  if (!m_belt.add(ctrlAt(s.timeNs), s.positionMm)) warn("encoder: the belt position jumped, belt model restarted");
+  // The count was read somewhere between the poll's request and its reply: a bracketed reading.
+  const bool bracketed = s.requestNs > 0 && s.replyNs >= s.requestNs;
+  const bool kept = bracketed ? m_belt.add(scaledLocal(s.requestNs), scaledLocal(s.replyNs), s.positionMm)
+                              : m_belt.add(scaledLocal(s.timeNs), s.positionMm);
+  if (!kept) warn("encoder: the belt position jumped, belt model restarted");
   if (timeValid() && !m_waitingDetections.empty()) {
     auto waiting = std::move(m_waitingDetections);
     m_waitingDetections.clear();
@@ -433,7 +465,7 @@ void ClosedLoop::processDetection(const comms::DetectionSample& s) {
   const double y = plus ? conv.center_y + d.y : conv.center_y - d.y;
   const double phi = plus ? d.angle : d.angle + std::numbers::pi;
   // Exposure instant from the latched count, the arrival at the entry from the travel since.
-  const double exposure = m_belt.time_at(m_encoder->positionOfRawCount(d.encoder_count));
+  const double exposure = beltTimeAt(m_encoder->positionOfRawCount(d.encoder_count));
   r.detection_time = std::max(ctrlAt(s.receivedNs), exposure);
   r.arrival_time = exposure - d.x / conv.speed;
   sim::Workpiece w;
@@ -471,6 +503,7 @@ void ClosedLoop::onReply(quint64 id, link::DobotCommand, const link::DobotReply&
     if (reply.error_id == 0) {
       it.confirmed = true;
       if (it.door) m_lastQueuedTarget = it.target;
+      if (it.role == Role::VacuumOn && it.cycle >= 0) m_vacuumOrder.push_back(it.cycle);
     }
     break;
   }
@@ -617,6 +650,9 @@ void ClosedLoop::loseRobot(const std::string& why) {
   // (the simulator), a real line carries them past meanwhile.
   dropScheduler(m_scheduler.drop_all(sim::MissCause::LeftWhileBusy, ctrlNow()), sim::RunMissCause::LinkLost, why);
   m_chain.clear();
+  m_vacuumOrder.clear();
+  m_vacuumCycle = -1;
+  m_prevVacuum = false;
   m_pendingRequest = 0;
   m_alarmStop = false;
   // A new connection may reach a restarted controller: a new clock and a new belt. Detections
@@ -780,6 +816,8 @@ void ClosedLoop::startHoming() {
   const sim::ToolSample& now = m_samples.back();
   const path::DoorPath door = homePath({now.x, now.y, now.z}, 0);
   m_chain.clear();
+  m_vacuumOrder.clear();
+  m_vacuumCycle = -1;
   m_chainEnd = ctrlNow() + sendLead();
   appendJump(Role::Home, door, home.point, home.rotation, m_config.placeArch, -1);
   m_state = State::Running;
@@ -798,7 +836,7 @@ void ClosedLoop::appendRest(Role role, double duration, int cycle) {
   it.duration = duration;
   it.cycle = cycle;
   if (m_timing == RunTiming::Queue) {
-    it.call = *waitCall(duration * 1e3);
+    it.call = waitCall(duration * 1e3);
   } else {
     it.sent = true;
     it.confirmed = true;
@@ -892,7 +930,7 @@ void ClosedLoop::decide() {
     if (m_scheduler.queued() > 0 || !step.dropped.empty()) continue;
     // Nothing to pick now: the robot rests at its place point.
     if (m_timing == RunTiming::Queue) {
-      appendRest(Role::Filler, std::max(0.5 * lead, 0.02), -1);
+      appendRest(Role::Filler, std::max(0.25 * lead, 0.02), -1);
     } else {
       m_chainEnd = now + lead;
       break;
@@ -903,24 +941,56 @@ void ClosedLoop::decide() {
 void ClosedLoop::dispatch() {
   if (m_state != State::Running || m_alarmStop) return;
   const double now = ctrlNow();
+  if (m_timing == RunTiming::Queue) {
+    // Pipelined per port: commands of one socket keep their order on the wire, so the motion
+    // commands (Wait, Jump) of a stretch go out back to back; a command of the other port waits
+    // until everything before it has been queued (its reply), because the controller reads the
+    // two sockets independently (docs/robot-sim.md, section 4). A refused Jump is always the last
+    // motion command of its stretch (a DO follows it), so nothing after it has been sent.
+    bool waiting[2] = {false, false};
+    for (Item& it : m_chain) {
+      const int port = link::command_port(it.call.command) == link::DobotPort::Motion ? 1 : 0;
+      if (it.sent) {
+        if (!it.confirmed) waiting[port] = true;
+        continue;
+      }
+      if (waiting[1 - port]) return;
+      if (it.rest && (it.role == Role::Hold || it.role == Role::Filler)) {
+        // The queue ran dry (a late client): the controller starts this rest when it arrives, not
+        // at its planned start. Shorten it by the lateness so that what follows keeps its instant.
+        const double arrival = now + sendLead();
+        if (arrival > it.start) {
+          const double late = arrival - it.start;
+          const double rest = std::max(it.end() - arrival, 0.0);
+          event(fmt::format(R"({{"event":"queue_dry","role":"{}","late_s":{},"rest_s":{}}})", roleName(it.role),
+                            late, rest));
+          it.start = it.end() - rest;
+          it.duration = rest;
+          it.call = waitCall(rest * 1e3);
+        }
+      }
+      it.request = m_robot->send(it.call);
+      it.sent = true;
+      waiting[port] = true;
+    }
+    return;
+  }
   for (std::size_t i = 0; i < m_chain.size(); ++i) {
     Item& it = m_chain[i];
     if (it.sent) {
       if (!it.confirmed && !it.rest) return;  // strictly in order: wait for its reply
       continue;
     }
-    if (m_timing == RunTiming::Send) {
-      // A command that follows a rest (or an idle robot) must leave just in time.
-      const bool timed = i == 0 || m_chain[i - 1].rest || m_chain[i - 1].end() < now;
-      const double sendAt = it.start - std::max(0.0, sendLead() + m_sendBias);
-      if (timed && now < sendAt) {
-        // Leave at the instant, not at the next 1 ms tick.
-        const int ms = static_cast<int>(std::floor((sendAt - now) / m_k * 1e3));
-        if (ms < 20 && !m_sendTimer.isActive()) m_sendTimer.start(std::max(ms, 0));
-        return;
-      }
-      it.timed = timed;
+    // A command that follows a rest (or an idle robot) must leave just in time.
+    const bool timed = i == 0 || m_chain[i - 1].rest || m_chain[i - 1].end() < now;
+    const double sendAt = it.start - std::max(0.0, sendLead() + m_sendBias);
+    if (timed && now < sendAt) {
+      // Leave at the instant, not at the next 1 ms tick.
+      const int ms = static_cast<int>(std::floor((sendAt - now) / m_k * 1e3));
+      if (ms < 20 && !m_sendTimer.isActive()) m_sendTimer.start(std::max(ms, 0));
+      return;
     }
+    it.timed = timed;
     it.request = m_robot->send(it.call);
     it.sent = true;
     return;
@@ -967,9 +1037,11 @@ void ClosedLoop::measureStarts(double horizon) {
     const double rise = it.door->times.t_up;
     if (horizon < it.start + std::min(0.3, rise) + 0.02) continue;
     const auto m = sim::measure_door_start(*it.door, it.start,
-                                           samplesBetween(it.start - 0.5, it.start + rise + 0.5), 0.5);
+                                           samplesBetween(it.start - 0.5, it.start + rise + kLateStart), kLateStart);
     if (!m) {
-      if (horizon > it.start + rise + 0.5) it.startMeasured = true;  // nothing to measure: keep the plan
+      // A move that starts up to kLateStart late (a queue that ran dry) is still found; after
+      // that, nothing to measure: keep the plan.
+      if (horizon > it.start + rise + kLateStart) it.startMeasured = true;
       continue;
     }
     it.startMeasured = true;
@@ -1006,12 +1078,13 @@ void ClosedLoop::resolveCycles(double horizon) {
     }
     if (c.released) {
       resolve(c, true, sim::RunMissCause::Unfinished, "");
-    } else if (!c.held && horizon > c.placeEnd + 0.3) {
+    } else if (c.vacuumOff) {
+      resolve(c, false, sim::RunMissCause::GripMissed, "the held input stayed low while the vacuum was on");
+    } else if (horizon > c.releaseEnd + kLateStart + 1.0) {
+      // Far past its plan (beyond any late start that is still measured): what the feedback showed.
       resolve(c, false, sim::RunMissCause::GripMissed,
-              c.vacuumOn ? "the held input stayed low after the vacuum came on"
-                         : "the vacuum output was never seen on");
-    } else if (c.held && horizon > c.releaseEnd + 1.0) {
-      resolve(c, false, sim::RunMissCause::GripMissed, "held but not released at the place point");
+              !c.vacuumOn ? "the vacuum output was never seen on"
+                          : (c.held ? "held but the vacuum never went off" : "the held input stayed low"));
     }
   }
   while (m_firstOpen < m_cycles.size() && m_cycles[m_firstOpen].resolved) ++m_firstOpen;
@@ -1065,12 +1138,7 @@ void ClosedLoop::recoverAfterRefusal(int cycleIndex, const Item& refused, int er
 }
 
 RunOutcome ClosedLoop::run() {
-  if (m_config.timing == RunTiming::Queue && !waitCall(1.0)) {
-    warn("--timing queue: the controller command table has no Wait(ms); using --timing send");
-    m_timing = RunTiming::Send;
-  } else {
-    m_timing = m_config.timing;
-  }
+  m_timing = m_config.timing;
   m_startWall = wallNow();
   m_linksDownSince = m_startWall;
   std::signal(SIGINT, onSignal);

@@ -36,7 +36,7 @@ struct RunConfig {
   double timeScale{1.0};        //!< --time-scale: the controller's clock runs this much faster than the wall clock
   double timeoutS{0.0};         //!< --timeout: wall-clock limit of the whole run [s]; 0 = none
   double linkTimeoutS{10.0};    //!< --link-timeout: a link down this long has failed for good [s, wall]
-  double leadMs{40.0};          //!< --lead-ms: decide and send this much wall time before the robot is free [ms]
+  double leadMs{100.0};         //!< --lead-ms: decide and send this much wall time before the robot is free [ms]
   RunTiming timing{RunTiming::Queue};  //!< --timing queue|send
   int vacuumDo{1};              //!< --vacuum-do
   int heldDi{1};                //!< --held-di

@@ -28,7 +28,7 @@ struct RunOptions {
   double time_scale{1.0};
   double timeout{0.0};
   double link_timeout{10.0};
-  double lead_ms{40.0};
+  double lead_ms{100.0};
   std::string timing{"queue"};
   int vacuum_do{1};
   int held_di{1};
@@ -131,7 +131,7 @@ const CommandRegistration kRun{[](CLI::App& root) {
                   "the controller's clock runs K times faster than the wall clock (the simulator's --time-scale)");
   cmd->add_option("--timeout", o->timeout, "wall-clock limit of the run [s], 0 = none (exit 1 when reached)");
   cmd->add_option("--link-timeout", o->link_timeout, "a link down this long has failed for good [s] (10)");
-  cmd->add_option("--lead-ms", o->lead_ms, "decide and send this much wall time ahead [ms] (40)");
+  cmd->add_option("--lead-ms", o->lead_ms, "decide and send this much wall time ahead [ms] (100)");
   cmd->add_option("--timing", o->timing, "queue (timed rests in the controller's queue) or send");
   cmd->add_option("--vacuum-do", o->vacuum_do, "digital output of the vacuum (1)");
   cmd->add_option("--held-di", o->held_di, "digital input 'workpiece held' (1)");

@@ -60,6 +60,8 @@ void EncoderSession::onBytes(const LinkChunk& chunk) {
   if (!hasSample()) m_t0 = t;
   EncoderSample s;
   s.timeNs = t;
+  s.requestNs = chunk.requestNs;
+  s.replyNs = chunk.receivedNs;
   s.raw = raw;
   s.count = m_unwrapper.update(raw);
   s.positionMm = m_config.scale.to_mm(s.count);

@@ -22,6 +22,8 @@ struct EncoderSessionConfig {
 //! One reading of the belt.
 struct EncoderSample {
   qint64 timeNs{0};         //!< sample time (monotonicNs, middle of the poll)
+  qint64 requestNs{0};      //!< the poll's request left (monotonicNs; 0 when unknown): the count is no older
+  qint64 replyNs{0};        //!< its reply arrived (monotonicNs): the count is no newer
   quint32 raw{0};           //!< counter value as read
   qint64 count{0};          //!< continuous count (first reading = its raw value)
   double positionMm{0.0};   //!< count / counts_per_mm [mm]

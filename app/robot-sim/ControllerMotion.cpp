@@ -102,6 +102,23 @@ PlannedMove::CartesianState PlannedMove::cartesianAt(double t) const {
   c.velocity[2] = b.vz;
   const double dr = m_target.rotation - m_start.rotation;
   double u = 0.0, du = 0.0;
+  if (m_door.level_distance > 1e-9 && m_robot) {
+    // q4 moves linearly in joint space with the level distance (as the offline simulation's
+    // door_level_sample), so a Jump the workbench's joint check accepted is never refused here:
+    // r = r_0 + (q1 + q2 - q1_0 - q2_0) + u (q4_1 - q4_0), with q1, q2 from the tool point.
+    const auto rotationAt = [&](const path::BlendedSample& s) {
+      const auto ik = kinematics::inverse_with_elbow(*m_robot, {s.x, s.y, s.z, 0.0}, m_elbow, m_startJoints);
+      const double q12 = ik.status == kinematics::IkStatus::Ok ? ik.q[0] + ik.q[1] : m_startJoints[0] + m_startJoints[1];
+      const double frac = std::clamp(s.level_s / m_door.level_distance, 0.0, 1.0);
+      return m_start.rotation + (q12 - m_startJoints[0] - m_startJoints[1]) +
+             frac * (m_targetJoints[3] - m_startJoints[3]);
+    };
+    c.pose.rotation = rotationAt(b);
+    constexpr double h = 1e-5;
+    const double t2 = std::min(t + h, m_duration);
+    c.velocity[3] = t2 > t ? (rotationAt(m_door.at(t2)) - c.pose.rotation) / (t2 - t) : 0.0;
+    return c;
+  }
   if (m_door.level_distance > 1e-9) {
     u = b.level_s / m_door.level_distance;
     du = b.level_v / m_door.level_distance;

@@ -21,6 +21,8 @@ ordered_json poseJson(const kinematics::Pose& p) {
 
 std::uint8_t ratioByte(int r) { return static_cast<std::uint8_t>(std::clamp(r, 0, 255)); }
 
+const char* itemName(const PlannedMove* move) { return move ? moveKindName(move->kind()) : "Wait"; }
+
 }  // namespace
 
 RobotController::RobotController(ControllerConfig config, GroundTruthLog& log, VacuumHandler& vacuum)
@@ -154,6 +156,21 @@ std::optional<link::DobotReply> RobotController::motion(const link::DobotRequest
     m_queue.push_back(std::move(item));
     return std::nullopt;
   }
+  if (call.command == DobotCommand::Wait) {
+    if (!m_enabled || alarmActive()) {
+      m_log.write(t, "refused", {{"text", request.text}, {"error_id", -1},
+                                 {"reason", alarmActive() ? "an alarm is active" : "the robot is not enabled"}});
+      return reply(-1, request);
+    }
+    QueueItem item;
+    item.type = QueueItem::Type::Wait;
+    item.seq = m_nextSeq++;
+    item.wait = call.wait_ms * 1e-3;
+    m_log.write(t, "queued", {{"seq", item.seq}, {"command", "Wait"}, {"duration", item.wait}});
+    m_queue.push_back(std::move(item));
+    logMode(t);
+    return reply(0, request);
+  }
   return queueMove(call, request, t);
 }
 
@@ -213,50 +230,71 @@ void RobotController::executeDigitalOut(const QueueItem& item, double t) {
   m_do = item.status ? (m_do | bit) : (m_do & ~bit);
   m_log.write(t, "do", {{"seq", item.seq}, {"index", item.index}, {"status", item.status ? 1 : 0}});
   if (item.index == m_config.vacuumDo && before != item.status)
-    m_vacuum.vacuumChanged(item.status, m_set.pose, !m_current.has_value(), t);
+    m_vacuum.vacuumChanged(item.status, m_set.pose, !(m_current && m_current->move), t);
 }
 
+void RobotController::logEnd(const QueueItem& item, double end, bool aborted, const char* why) {
+  ordered_json f{{"seq", item.seq},
+                 {"command", itemName(item.move ? &*item.move : nullptr)},
+                 {"pose", poseJson(m_set.pose)},
+                 {"duration", aborted ? end - m_currentStart : item.duration()},
+                 {"started", m_currentStart},
+                 {"aborted", aborted}};
+  if (why) f["why"] = why;
+  m_log.write(end, "move_end", f);
+}
+
+// One 1 ms step. Queued items run back to back in exact simulated time: an item starts at the
+// previous one's end (not at the next step), a DO executes at the end of the move before it, so
+// the controller's schedule is the sum of the durations (docs/robot-sim.md, section 5).
 void RobotController::step(double t) {
   const kinematics::JointVector qdPrev = m_set.qd;
+  double free = t;  // when the executor can take the next item
   if (m_current) {
-    const PlannedMove& move = *m_current->move;
-    const double local = t - m_currentStart;
-    if (local >= move.duration()) {
-      m_set = move.at(move.duration(), m_set.q);
-      m_log.write(t, "move_end", {{"seq", m_current->seq}, {"command", moveKindName(move.kind())},
-                                  {"pose", poseJson(m_set.pose)}, {"duration", move.duration()},
-                                  {"started", m_currentStart}, {"aborted", false}});
+    const double end = m_currentStart + m_current->duration();
+    if (t >= end) {
+      if (m_current->move) m_set = m_current->move->at(m_current->move->duration(), m_set.q);
+      logEnd(*m_current, end, false);
       m_current.reset();
-    } else {
-      m_set = move.at(local, m_set.q);
+      free = end;
+    } else if (m_current->move) {
+      m_set = m_current->move->at(t - m_currentStart, m_set.q);
     }
   }
-  if (!m_current) {
-    while (!m_queue.empty() && !m_paused && m_enabled && !alarmActive()) {
-      QueueItem item = std::move(m_queue.front());
-      m_queue.pop_front();
-      if (item.type == QueueItem::Type::DigitalOut) {
-        executeDigitalOut(item, t);
-        continue;
-      }
-      if (item.type == QueueItem::Type::Sync) {
-        m_syncDone.push_back({item.token, 0});
-        continue;
-      }
-      const PlannedMove& move = *item.move;
-      m_log.write(t, "move_start", {{"seq", item.seq}, {"command", moveKindName(move.kind())},
-                                    {"start", poseJson(move.start())}, {"target", poseJson(move.target())},
-                                    {"duration", move.duration()}, {"speed_scaling", move.speedScaling()}});
-      m_currentStart = t;
-      m_set = move.at(0.0, m_set.q);
-      if (move.duration() <= 0.0) {
-        m_log.write(t, "move_end", {{"seq", item.seq}, {"command", moveKindName(move.kind())},
-                                    {"pose", poseJson(m_set.pose)}, {"duration", 0.0}, {"started", t}, {"aborted", false}});
-        continue;
-      }
-      m_current = std::move(item);
-      break;
+  while (!m_current && !m_queue.empty() && !m_paused && m_enabled && !alarmActive()) {
+    QueueItem item = std::move(m_queue.front());
+    m_queue.pop_front();
+    if (item.type == QueueItem::Type::DigitalOut) {
+      executeDigitalOut(item, free);
+      continue;
     }
+    if (item.type == QueueItem::Type::Sync) {
+      m_syncDone.push_back({item.token, 0});
+      continue;
+    }
+    m_currentStart = free;
+    if (item.move) {
+      const PlannedMove& move = *item.move;
+      m_log.write(free, "move_start", {{"seq", item.seq}, {"command", moveKindName(move.kind())},
+                                       {"start", poseJson(move.start())}, {"target", poseJson(move.target())},
+                                       {"duration", move.duration()}, {"speed_scaling", move.speedScaling()}});
+    } else {
+      m_log.write(free, "move_start", {{"seq", item.seq}, {"command", "Wait"}, {"duration", item.wait}, {"speed_scaling", 1.0}});
+    }
+    const double end = free + item.duration();
+    if (end <= t) {
+      // Over before this step: done, the next item starts at its end.
+      if (item.move) m_set = item.move->at(item.move->duration(), m_set.q);
+      logEnd(item, end, false);
+      free = end;
+      continue;
+    }
+    if (item.move) m_set = item.move->at(t - free, m_set.q);
+    m_current = std::move(item);
+  }
+  if (!m_current) {
+    m_set.qd.setZero();
+    m_set.velocity = {0.0, 0.0, 0.0, 0.0};
   }
   m_qdd = (m_set.qd - qdPrev) / 0.001;
   m_vacuum.toolMoved(m_set.pose, t);
@@ -271,9 +309,7 @@ std::vector<SyncDone> RobotController::takeSyncDone() {
 
 void RobotController::stopAndClear(double t, const char* why) {
   if (m_current) {
-    m_log.write(t, "move_end", {{"seq", m_current->seq}, {"command", moveKindName(m_current->move->kind())},
-                                {"pose", poseJson(m_set.pose)}, {"duration", t - m_currentStart},
-                                {"started", m_currentStart}, {"aborted", true}, {"why", why}});
+    logEnd(*m_current, t, true, why);
     m_current.reset();
   }
   std::size_t dropped = 0;
@@ -342,7 +378,7 @@ link::FeedbackPacket RobotController::feedback(double t) const {
   p.digital_outputs = m_do;
   p.robot_mode = static_cast<std::uint64_t>(mode());
   p.time_stamp = static_cast<std::uint64_t>(std::llround(t * 1000.0));
-  p.speed_scaling = m_current ? m_current->move->speedScaling() : 1.0;
+  p.speed_scaling = m_current && m_current->move ? m_current->move->speedScaling() : 1.0;
   const auto wire = [](const kinematics::JointVector& q) {
     return link::Double6{q[0] * kDeg, q[1] * kDeg, q[2], q[3] * kDeg, 0.0, 0.0};
   };
@@ -367,7 +403,7 @@ link::FeedbackPacket RobotController::feedback(double t) const {
   p.xyz_velocity_ratio = ratioByte(m_speedL);
   p.xyz_acceleration_ratio = ratioByte(m_accL);
   p.enable_status = m_enabled ? 1 : 0;
-  p.running_status = m_current ? 1 : 0;
+  p.running_status = m_current && m_current->move ? 1 : 0;
   p.error_status = alarmActive() ? 1 : 0;
   return p;
 }

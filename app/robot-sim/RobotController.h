@@ -91,9 +91,11 @@ class RobotController {
 
  private:
   struct QueueItem {
-    enum class Type { Move, DigitalOut, Sync } type{Type::Move};
+    enum class Type { Move, DigitalOut, Sync, Wait } type{Type::Move};
     std::uint64_t seq{0};
     std::optional<PlannedMove> move;
+    double wait{0.0};  // Wait: rest [s]
+    [[nodiscard]] double duration() const { return type == Type::Wait ? wait : move ? move->duration() : 0.0; }
     int index{0};
     bool status{false};
     std::uint64_t token{0};
@@ -101,6 +103,7 @@ class RobotController {
   std::optional<link::DobotReply> queueMove(const link::DobotCall& call, const link::DobotRequest& request, double t);
   void logMode(double t);
   void executeDigitalOut(const QueueItem& item, double t);
+  void logEnd(const QueueItem& item, double end, bool aborted, const char* why = nullptr);
   link::DobotReply reply(int errorId, const link::DobotRequest& request, std::string values = {}) const;
 
   ControllerConfig m_config;
@@ -123,8 +126,8 @@ class RobotController {
   std::deque<QueueItem> m_queue;
   std::uint64_t m_nextSeq{1};
   kinematics::JointVector m_queueEndJoints{kinematics::JointVector::Zero()};
-  std::optional<QueueItem> m_current;
-  double m_currentStart{0.0};
+  std::optional<QueueItem> m_current;  // the move or rest being executed
+  double m_currentStart{0.0};          // its exact start [s] (the previous item's end, or the step it was taken)
   Setpoint m_set;
   kinematics::JointVector m_qdd{kinematics::JointVector::Zero()};
   std::vector<SyncDone> m_syncDone;

@@ -67,6 +67,24 @@ class EncoderObserver final : public QModbusTcpConnectionObserver {
   std::function<void(QTcpSocket*)> m_onAccept;
 };
 
+// The encoder's Modbus server: before a read is served, the simulation catches up with the wall
+// clock, so the count is that of the instant of the read (to one 1 ms step), not of the last
+// timer tick (up to K ms of simulated time older at --time-scale K).
+class EncoderServer final : public QModbusTcpServer {
+ public:
+  EncoderServer(std::function<void()> beforeRead, QObject* parent)
+      : QModbusTcpServer(parent), m_beforeRead(std::move(beforeRead)) {}
+
+ protected:
+  bool readData(QModbusDataUnit* newData) const override {
+    m_beforeRead();
+    return QModbusTcpServer::readData(newData);
+  }
+
+ private:
+  std::function<void()> m_beforeRead;
+};
+
 constexpr double kForever = std::numeric_limits<double>::infinity();
 
 }  // namespace
@@ -105,7 +123,7 @@ bool SimServer::listenChannel(Channel channel, QString& error) {
 
 bool SimServer::listenEncoder(QString& error) {
   if (!m_modbus) {
-    m_modbus = new QModbusTcpServer(this);
+    m_modbus = new EncoderServer([this] { catchUp(); }, this);
     m_modbus->installConnectionObserver(new EncoderObserver([this](QTcpSocket* s) {
       logConnection(Channel::Detections, "encoder_open", s->peerAddress().toString() + ":" + QString::number(s->peerPort()));
     }));
@@ -600,13 +618,36 @@ void SimServer::stepOnce() {
   }
 }
 
+std::int64_t SimServer::targetStep() const {
+  return static_cast<std::int64_t>(std::floor(m_settings.timeScale * static_cast<double>(wallNs()) / 1e6));
+}
+
 void SimServer::tick() {
   if (!m_running) return;
   purgeDead();
-  const auto target = static_cast<std::int64_t>(std::floor(m_settings.timeScale * static_cast<double>(wallNs()) / 1e6));
+  // Requests that arrived while the process was not scheduled are read before the steps they
+  // waited through are caught up with: a client that kept the motion queue ahead in wall time
+  // finds it not run dry.
+  std::vector<QTcpSocket*> pending;
+  for (const auto& [socket, c] : m_connections)
+    if (c->socket && socket->bytesAvailable() > 0) pending.push_back(socket);
+  for (QTcpSocket* socket : pending) onReadyRead(socket);
+  const auto target = targetStep();
   while (m_running && m_step < target) stepOnce();
   updateEncoder();
   flushOutboxes();
+}
+
+void SimServer::catchUp() {
+  // Inside the Modbus server's request handling: no step that could close a port (a scheduled
+  // drop or relisten) runs here; the timer's tick does those.
+  if (m_running) {
+    const auto target = targetStep();
+    double firstScheduled = kForever;
+    for (const Scheduled& s : m_scheduled) firstScheduled = std::min(firstScheduled, s.at);
+    while (m_running && m_step < target && static_cast<double>(m_step + 1) * 0.001 < firstScheduled) stepOnce();
+  }
+  updateEncoder();
 }
 
 }  // namespace pickline::robotsim

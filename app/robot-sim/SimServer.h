@@ -104,6 +104,8 @@ class SimServer : public QObject {
   void sendItem(Connection& c, const QByteArray& bytes);  // feedback / detections: coalescing
   void flushOutboxes();
   void tick();
+  void catchUp();  // steps up to the wall clock and refreshes the encoder (before a Modbus read)
+  [[nodiscard]] std::int64_t targetStep() const;
   void stepOnce();
   void closeTarget(FaultTarget target, const char* why);
   void setListening(FaultTarget target, bool on);

@@ -1,5 +1,6 @@
 // The controller's clock from time-stamped packets (sliding-window maximum of remote - rate *
-// local) and the belt's travel against it (mean intercept at the nominal speed).
+// local) and the belt's travel against it (mean intercept at the nominal speed, or the middle of
+// the intercept bounds of bracketed readings).
 #include "pickline/link/clock_sync.hpp"
 
 #include <algorithm>
@@ -56,31 +57,54 @@ BeltTrack::BeltTrack(double speed, std::size_t window, double jump)
       capacity_(std::max<std::size_t>(window, 1)),
       jump_(jump > 0.0 ? jump : 50.0) {}
 
-bool BeltTrack::add(double t, double s) {
-  if (!std::isfinite(t) || !std::isfinite(s)) return true;
+bool BeltTrack::add(double t, double s) { return add(t, t, s); }
+
+bool BeltTrack::add(double t_lo, double t_hi, double s) {
+  if (!std::isfinite(t_lo) || !std::isfinite(t_hi) || !std::isfinite(s)) return true;
+  if (t_hi < t_lo) std::swap(t_lo, t_hi);
   bool kept = true;
-  if (valid() && std::abs(s - position_at(t)) > jump_) {
+  if (valid() && (s - position_at(t_hi) > jump_ || position_at(t_lo) - s > jump_)) {
     reset();
     kept = false;
   }
-  readings_.emplace_back(t, s);
-  sum_residual_ += s - speed_ * t;
+  const Reading r{t_lo, t_hi, s, next_seq_++};
+  readings_.push_back(r);
+  sum_residual_ += s - speed_ * 0.5 * (t_lo + t_hi);
+  if (t_hi > t_lo) {
+    ++bracketed_;
+    const double lo = s - speed_ * t_hi;
+    const double hi = s - speed_ * t_lo;
+    while (!lo_max_.empty() && lo_max_.back().second <= lo) lo_max_.pop_back();
+    lo_max_.emplace_back(r.seq, lo);
+    while (!hi_min_.empty() && hi_min_.back().second >= hi) hi_min_.pop_back();
+    hi_min_.emplace_back(r.seq, hi);
+  }
   if (readings_.size() > capacity_) {
-    const auto [t0, s0] = readings_.front();
-    sum_residual_ -= s0 - speed_ * t0;
+    const Reading old = readings_.front();
     readings_.pop_front();
+    sum_residual_ -= old.s - speed_ * 0.5 * (old.t_lo + old.t_hi);
+    if (old.t_hi > old.t_lo) --bracketed_;
+    if (!lo_max_.empty() && lo_max_.front().first == old.seq) lo_max_.pop_front();
+    if (!hi_min_.empty() && hi_min_.front().first == old.seq) hi_min_.pop_front();
   }
   return kept;
 }
 
+double BeltTrack::intercept() const noexcept {
+  if (readings_.empty()) return 0.0;
+  if (bracketed_ > 0 && !lo_max_.empty() && !hi_min_.empty())
+    return 0.5 * (lo_max_.front().second + hi_min_.front().second);
+  return sum_residual_ / static_cast<double>(readings_.size());
+}
+
 double BeltTrack::position_at(double t) const noexcept {
   if (readings_.empty()) return 0.0;
-  return sum_residual_ / static_cast<double>(readings_.size()) + speed_ * t;
+  return intercept() + speed_ * t;
 }
 
 double BeltTrack::time_at(double s) const noexcept {
   if (readings_.empty()) return 0.0;
-  return (s - sum_residual_ / static_cast<double>(readings_.size())) / speed_;
+  return (s - intercept()) / speed_;
 }
 
 double BeltTrack::measured_speed() const noexcept {
@@ -88,17 +112,18 @@ double BeltTrack::measured_speed() const noexcept {
   if (n < 2) return 0.0;
   double mt = 0.0;
   double ms = 0.0;
-  for (const auto& [t, s] : readings_) {
-    mt += t;
-    ms += s;
+  for (const Reading& r : readings_) {
+    mt += 0.5 * (r.t_lo + r.t_hi);
+    ms += r.s;
   }
   mt /= static_cast<double>(n);
   ms /= static_cast<double>(n);
   double stt = 0.0;
   double sts = 0.0;
-  for (const auto& [t, s] : readings_) {
+  for (const Reading& r : readings_) {
+    const double t = 0.5 * (r.t_lo + r.t_hi);
     stt += (t - mt) * (t - mt);
-    sts += (t - mt) * (s - ms);
+    sts += (t - mt) * (r.s - ms);
   }
   return stt > 0.0 ? sts / stt : 0.0;
 }
@@ -106,9 +131,9 @@ double BeltTrack::measured_speed() const noexcept {
 double BeltTrack::residual_rms() const noexcept {
   if (readings_.empty()) return 0.0;
   double sum = 0.0;
-  for (const auto& [t, s] : readings_) {
-    const double r = s - position_at(t);
-    sum += r * r;
+  for (const Reading& r : readings_) {
+    const double e = r.s - position_at(0.5 * (r.t_lo + r.t_hi));
+    sum += e * e;
   }
   return std::sqrt(sum / static_cast<double>(readings_.size()));
 }
@@ -117,6 +142,9 @@ void BeltTrack::reset() noexcept {
   if (!readings_.empty()) ++restarts_;
   readings_.clear();
   sum_residual_ = 0.0;
+  bracketed_ = 0;
+  lo_max_.clear();
+  hi_min_.clear();
 }
 
 }  // namespace pickline::link

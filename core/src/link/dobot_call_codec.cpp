@@ -129,6 +129,11 @@ DobotCheck check_call(const DobotCall& call, const DobotRules& rules) {
         }
       }
       return ok();
+    case DobotCommand::Wait:
+      if (!(std::isfinite(call.wait_ms) && call.wait_ms >= 0.0 && call.wait_ms <= kMaxWaitMs))
+        return fail(parameter_range_error(1), fmt::format("Wait parameter 1 (duration) must be in [0, {:g}] ms, got {}",
+                                                          kMaxWaitMs, format_number(call.wait_ms)));
+      return ok();
     case DobotCommand::GetPose:
       if (call.user_tool) {
         if (auto r = range_int(call, 1, "user", (*call.user_tool)[0], 0, 9); !r.ok()) return r;
@@ -186,6 +191,8 @@ DobotRequest encode_call(const DobotCall& call, const DobotRules& rules) {
   } else if (c == DobotCommand::DO) {
     r.params.push_back(std::to_string(call.index));
     r.params.push_back(call.status ? "1" : "0");
+  } else if (c == DobotCommand::Wait) {
+    r.params.push_back(format_number(call.wait_ms));
   } else if (c == DobotCommand::EnableRobot) {
     if (call.payload) {
       r.params.push_back(format_number(call.payload->load));
@@ -284,6 +291,15 @@ DobotCallParse parse_call(const DobotRequest& request, DobotPort port, const Dob
       return out;
     }
     call.status = status == 1;
+    out.check = check_call(call, rules);
+    return out;
+  }
+  if (c == DobotCommand::Wait) {
+    if (p.size() != 1) {
+      out.check = count_error("1");
+      return out;
+    }
+    if (auto r = get_number(0, call.wait_ms); !r.ok()) return out.check = r, out;
     out.check = check_call(call, rules);
     return out;
   }

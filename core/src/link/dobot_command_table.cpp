@@ -40,6 +40,7 @@ constexpr std::array<CommandInfo, kDobotCommandCount> kCommands{{
     {DobotCommand::JointMovJ, "JointMovJ", DobotPort::Motion},
     {DobotCommand::Jump, "Jump", DobotPort::Motion},
     {DobotCommand::Sync, "Sync", DobotPort::Motion},
+    {DobotCommand::Wait, "Wait", DobotPort::Motion},
 }};
 
 char lower(char c) noexcept { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }

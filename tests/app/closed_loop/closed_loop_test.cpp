@@ -14,9 +14,11 @@
 namespace pickline::testing {
 namespace {
 
-// K: fast enough for CI, slow enough that the feedback's 8 ms packets (every 8/K ms of wall time)
-// and the client's lead (40 ms of wall time = 1.6 s of the line at K = 40) stay comfortable.
-constexpr double kFastScale = 40.0;
+// K: fast enough for CI (the 200 picks take about 60 s of wall time at K = 20), slow enough that a
+// client or simulator not scheduled for a few ms on a loaded machine stays within the client's lead
+// (100 ms of wall time = 2 s of the line at K = 20). At K = 40 a loaded 2-core machine (load 16)
+// loses picks to stalls of 30+ ms; at K = 20 it does not (docs/closed-loop.md, section 6).
+constexpr double kFastScale = 20.0;
 constexpr double kScale = 20.0;
 
 std::string scaleText(double k) { return std::to_string(static_cast<int>(k)); }
@@ -77,10 +79,10 @@ TEST(ClosedLoop, TwoHundredPicksAllAccountedForLikeTheSimulatorLogAndTheOfflineS
   sim.run({"--time-scale", scaleText(kFastScale), "--count", "200", "--seed", "1", "--stream-start", "enable"});
   const std::string events = tempPath("events") + ".jsonl";
   auto args = clientArgs(sim.ports);
-  args.insert(args.end(), {"--time-scale", scaleText(kFastScale), "--count", "200", "--timeout", "100", "--lead-ms", "25", "--events", events});
+  args.insert(args.end(), {"--time-scale", scaleText(kFastScale), "--count", "200", "--timeout", "150", "--lead-ms", "100", "--events", events});
   Child client;
   client.start(PICKLINE_CLI, args, false);
-  ASSERT_EQ(client.wait(110.0), 0) << client.err();
+  ASSERT_EQ(client.wait(160.0), 0) << client.err();
   const json summary = json::parse(client.out());
   ASSERT_TRUE(waitUntil([&] { return allFatesLogged(sim, 200); }, 20.0));
   const json simEnd = simSummary(sim);

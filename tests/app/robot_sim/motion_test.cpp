@@ -283,6 +283,43 @@ TEST(Motion, RefusedMovesCarryTheProtocolIdAndAreNeverExecuted) {
   (void)before;
 }
 
+// Wait(ms) (the Pickline extension of the motion queue) and exact queue timing: each queued item
+// starts at the previous one's end in simulated time, not at the next 1 ms step, and a DO runs at
+// the end of the move before it. Expected instants: the sums of the logged durations.
+TEST(Motion, WaitRestsInTheQueueAndItemsRunBackToBackInExactTime) {
+  SimSession s({"--time-scale", "20"});
+  EXPECT_EQ(s.move("Wait(10)").error_id, -1) << "not enabled";
+  ASSERT_EQ(s.dash("EnableRobot()").error_id, 0);
+  EXPECT_EQ(s.move("Wait(-1)").error_id, link::parameter_range_error(1));
+  EXPECT_EQ(s.move("Wait(60000.001)").error_id, link::parameter_range_error(1));
+  EXPECT_EQ(s.move("Wait()").error_id, link::kErrorParameterCount);
+  EXPECT_EQ(s.dash("Wait(10)").error_id, link::kErrorUnknownCommand) << "a motion-port command";
+  ASSERT_EQ(s.move("Wait(250.5)").error_id, 0);
+  ASSERT_EQ(s.move("MovL(150,200,0,0,User=1)").error_id, 0);
+  ASSERT_EQ(s.dash("DO(1,1)").error_id, 0);  // after the MovL's reply: queued behind it
+  ASSERT_EQ(s.move("Wait(0.125)").error_id, 0);
+  ASSERT_EQ(s.move("MovL(-150,200,0,0,User=1)").error_id, 0);
+  ASSERT_EQ(s.sync().error_id, 0);
+  const auto seqs = queuedMoves(s.sim);
+  ASSERT_EQ(seqs.size(), 4u);
+  const auto w1 = loggedMove(s.sim, seqs[0]);
+  const auto m1 = loggedMove(s.sim, seqs[1]);
+  const auto w2 = loggedMove(s.sim, seqs[2]);
+  const auto m2 = loggedMove(s.sim, seqs[3]);
+  ASSERT_TRUE(w1 && m1 && w2 && m2);
+  EXPECT_NEAR(w1->end - w1->start, 0.2505, 1e-9);
+  EXPECT_NEAR(m1->start, w1->end, 1e-9) << "the MovL starts where the rest ends";
+  EXPECT_NEAR(m1->end - m1->start, m1->duration, 1e-9);
+  EXPECT_GT(m1->duration, 0.5);
+  EXPECT_NEAR(w2->start, m1->end, 1e-9);
+  EXPECT_NEAR(w2->end - w2->start, 0.000125, 1e-9) << "shorter than one 1 ms step";
+  EXPECT_NEAR(m2->start, w2->end, 1e-9);
+  EXPECT_NEAR(m2->end, w1->start + 0.2505 + m1->duration + 0.000125 + m2->duration, 1e-9);
+  const auto dos = s.sim.events("do");
+  ASSERT_EQ(dos.size(), 1u);
+  EXPECT_NEAR(dos[0].at("t").get<double>(), m1->end, 1e-9) << "the DO at the end of the move before it";
+}
+
 TEST(Motion, BaseFrameTargetsAndSync) {
   SimSession s({"--time-scale", "5"});
   ASSERT_EQ(s.dash("EnableRobot()").error_id, 0);

@@ -73,6 +73,40 @@ TEST(BeltTrack, InterceptAveragesTheReadingNoiseAndTimeAtInvertsIt) {
   EXPECT_LT(b.residual_rms(), 0.05);
 }
 
+TEST(BeltTrack, BracketedReadingsAreExactWhateverTheDelays) {
+  // Belt at 100 mm/s, travel 5000 mm at t = 0. Each count is taken at t_i; its request left up
+  // to 20 ms before (a busy server) and its reply came back within 1 ms: the midpoint stamp is
+  // 4.75 ms late on average (0.475 mm of belt), the intersection of the intervals is not.
+  pl::BeltTrack b(100.0, 400, 50.0);
+  pl::BeltTrack mid(100.0, 400, 50.0);
+  std::mt19937_64 rng(pickline::testing::property_seed() + 2);
+  std::uniform_real_distribution<double> before(0.0, 0.02);
+  std::uniform_real_distribution<double> after(0.0, 0.001);
+  for (int i = 0; i < 2000; ++i) {
+    const double t = 0.005 * i;
+    const double s = 5000.0 + 100.0 * t;
+    const double lo = t - before(rng);
+    const double hi = t + after(rng);
+    EXPECT_TRUE(b.add(lo, hi, s));
+    mid.add(0.5 * (lo + hi), s);
+  }
+  EXPECT_EQ(b.samples(), 400u);
+  // The bounds: within v * (the smallest delay of 400 uniform ones) of the truth, by hand about
+  // 100 * 0.02 / 400 = 0.005 mm below and 100 * 0.001 / 400 = 0.00025 mm above.
+  EXPECT_LE(b.bracket_lower(), 5000.0 + 1e-9);
+  EXPECT_GE(b.bracket_upper(), 5000.0 - 1e-9);
+  EXPECT_LT(b.bracket_upper() - b.bracket_lower(), 0.05);
+  EXPECT_NEAR(b.position_at(10.0), 6000.0, 0.025);
+  EXPECT_NEAR(b.time_at(6000.0), 10.0, 2.5e-4);
+  // The mean of the midpoints is off by the mean asymmetry: (0.5 - 10) / 2 ms * 100 mm/s.
+  EXPECT_NEAR(mid.position_at(10.0) - 6000.0, 0.475, 0.05);
+  // A swapped interval is taken the right way round; a count from the far past restarts.
+  EXPECT_TRUE(b.add(10.001, 10.0, 6000.05));
+  EXPECT_FALSE(b.add(10.0, 10.001, 100.0));
+  EXPECT_EQ(b.samples(), 1u);
+  EXPECT_DOUBLE_EQ(b.bracket_lower(), 100.0 - 100.0 * 10.001);
+}
+
 TEST(BeltTrack, AJumpRestartsTheModel) {
   pl::BeltTrack b(100.0, 100, 50.0);
   for (int i = 0; i < 100; ++i) b.add(0.01 * i, 1000.0 + i);

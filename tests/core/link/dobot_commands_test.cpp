@@ -137,6 +137,37 @@ TEST(DobotCommands, CheckCallRefusesBeforeSending) {
   EXPECT_LT(check_call(m).error_id, -30000);
 }
 
+// Wait(ms), the timed rest of the motion queue (a Pickline extension, docs/link-protocols.md):
+// one number of milliseconds in [0, 60000], motion port only.
+TEST(DobotCommands, WaitIsAMotionPortRestOfZeroToSixtySeconds) {
+  const auto parse = [](const std::string& text, DobotPort port) {
+    const auto request = parse_request(text);
+    EXPECT_TRUE(request.ok()) << text;
+    return parse_call(*request.value, port);
+  };
+  const auto ok = parse("Wait(250.125)", DobotPort::Motion);
+  ASSERT_TRUE(ok.check.ok()) << ok.check.message;
+  EXPECT_EQ(ok.call.command, DobotCommand::Wait);
+  EXPECT_DOUBLE_EQ(ok.call.wait_ms, 250.125);
+  EXPECT_EQ(command_port(DobotCommand::Wait), DobotPort::Motion);
+  EXPECT_FALSE(is_motion(DobotCommand::Wait));  // not a move: no target, no pose
+  EXPECT_TRUE(parse("wait(0)", DobotPort::Motion).check.ok());
+  EXPECT_TRUE(parse("Wait(60000)", DobotPort::Motion).check.ok());
+  EXPECT_EQ(parse("Wait(60000.5)", DobotPort::Motion).check.error_id, -40001);
+  EXPECT_EQ(parse("Wait(-1)", DobotPort::Motion).check.error_id, -40001);
+  EXPECT_NE(parse("Wait(-1)", DobotPort::Motion).check.message.find("[0, 60000] ms, got -1"), std::string::npos);
+  EXPECT_EQ(parse("Wait()", DobotPort::Motion).check.error_id, -20000);
+  EXPECT_EQ(parse("Wait(1,2)", DobotPort::Motion).check.error_id, -20000);
+  EXPECT_EQ(parse("Wait(abc)", DobotPort::Motion).check.error_id, -30001);
+  EXPECT_EQ(parse("Wait(10)", DobotPort::Dashboard).check.error_id, -10000);
+  DobotCall c;
+  c.command = DobotCommand::Wait;
+  c.wait_ms = 12.5;
+  EXPECT_EQ(encode_request(encode_call(c)), "Wait(12.5)");
+  c.wait_ms = std::nan("");
+  EXPECT_EQ(check_call(c).error_id, -40001);
+}
+
 // Round trip over random valid calls of every command: encode -> text -> parse gives the call
 // back (coordinates to the 6 decimals written on the wire).
 TEST(DobotCommands, RandomRoundTrips) {
@@ -190,6 +221,9 @@ TEST(DobotCommands, RandomRoundTrips) {
         c.joints.q = {angle(rng), angle(rng), coord(rng) / 5.0, angle(rng)};
         if (coin(rng)) c.options.speed = ratio(rng);
         break;
+      case DobotCommand::Wait:
+        c.wait_ms = std::abs(coord(rng)) * 60.0;  // 0 .. 54000 ms
+        break;
       default:
         break;
     }
@@ -215,6 +249,8 @@ TEST(DobotCommands, RandomRoundTrips) {
       ASSERT_TRUE(back.call.payload.has_value());
       EXPECT_NEAR(back.call.payload->load, c.payload->load, 5.1e-7);
     }
+    EXPECT_NEAR(back.call.wait_ms, c.wait_ms, 5.1e-7) << text;
+    expected.wait_ms = back.call.wait_ms;
     expected.target = back.call.target;
     expected.joints = back.call.joints;
     expected.payload = back.call.payload;

@@ -7,6 +7,7 @@
 //! Units: s, mm.
 
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <vector>
 
@@ -53,16 +54,26 @@ class ClockSync {
 };
 
 //! Belt travel s [mm] against time t [s] for a belt at a known nominal speed v:
-//! s(t) = intercept + v t. The intercept is the mean of (s_i - v t_i) over the newest readings,
-//! so the readings' timing noise averages out; a reading further than `jump` from the model
-//! (a restarted counter, a slipped belt) restarts it. measured_speed() is the least-squares
-//! slope of the same readings, to check v.
+//! s(t) = intercept + v t, over the newest readings. A reading is either stamped with one time
+//! (the intercept is then the mean of (s_i - v t_i), so timing noise averages out) or bracketed
+//! by the instants its request left and its reply came back (the count was taken somewhere in
+//! [t_lo, t_hi]): then each reading bounds the intercept to [s_i - v t_hi_i, s_i - v t_lo_i],
+//! and the estimate is the middle of the intersection over the window - the fastest round trips
+//! decide, whatever the delays' distribution (like ClockSync's fastest packet). A reading further
+//! than `jump` from the model (a restarted counter, a slipped belt) restarts it.
+//! measured_speed() is the least-squares slope of the readings (at their midpoints), to check v.
 class BeltTrack {
  public:
   //! speed > 0 [mm/s]; window >= 1 readings; jump > 0 [mm].
   explicit BeltTrack(double speed = 100.0, std::size_t window = 400, double jump = 50.0);
   //! A reading: travel s [mm] at time t [s]. Returns false when it restarted the model.
   bool add(double t, double s);
+  //! A reading taken at an unknown instant in [t_lo, t_hi] [s] (t_lo <= t_hi; swapped otherwise).
+  bool add(double t_lo, double t_hi, double s);
+  //! The intercept's bounds from the bracketed readings in the window: lower > upper when they
+  //! contradict each other (a stale count); both 0 without bracketed readings.
+  [[nodiscard]] double bracket_lower() const noexcept { return lo_max_.empty() ? 0.0 : lo_max_.front().second; }
+  [[nodiscard]] double bracket_upper() const noexcept { return hi_min_.empty() ? 0.0 : hi_min_.front().second; }
   [[nodiscard]] bool valid() const noexcept { return !readings_.empty(); }
   //! Travel at time t [mm] (0 when not valid).
   [[nodiscard]] double position_at(double t) const noexcept;
@@ -79,11 +90,22 @@ class BeltTrack {
   [[nodiscard]] std::size_t restarts() const noexcept { return restarts_; }
 
  private:
+  struct Reading {
+    double t_lo;
+    double t_hi;
+    double s;
+    std::uint64_t seq;
+  };
+  [[nodiscard]] double intercept() const noexcept;
   double speed_;
   std::size_t capacity_;
   double jump_;
-  std::deque<std::pair<double, double>> readings_;
-  double sum_residual_{0.0};
+  std::deque<Reading> readings_;
+  double sum_residual_{0.0};  // sum of s - v * midpoint
+  std::size_t bracketed_{0};  // readings in the window with t_hi > t_lo
+  std::uint64_t next_seq_{0};
+  std::deque<std::pair<std::uint64_t, double>> lo_max_;  // sliding maximum of s - v t_hi
+  std::deque<std::pair<std::uint64_t, double>> hi_min_;  // sliding minimum of s - v t_lo
   std::size_t restarts_{0};
 };
 

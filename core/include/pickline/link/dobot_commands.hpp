@@ -45,10 +45,14 @@ enum class DobotCommand {
   JointMovJ,      //!< motion: point to point to a joint target
   Jump,           //!< motion: the door move (up, across, down) with the Arch parameters
   Sync,           //!< motion: replies once every queued command has been executed
+  Wait,           //!< motion: Wait(ms), a timed rest in the motion queue (Pickline extension, see the docs)
 };
 
 //! Number of commands in DobotCommand.
-inline constexpr std::size_t kDobotCommandCount = 24;
+inline constexpr std::size_t kDobotCommandCount = 25;
+
+//! Longest Wait(ms) [ms] (one minute: a longer rest is a chain of them).
+inline constexpr double kMaxWaitMs = 60000.0;
 
 //! Which server port a command belongs to.
 enum class DobotPort {
@@ -115,6 +119,7 @@ struct DobotCall {
   std::optional<std::array<int, 2>> user_tool;    //!< GetPose(user,tool)
   CartesianPose target;                           //!< MovJ, MovL, Jump
   JointPose joints;                               //!< JointMovJ
+  double wait_ms{0.0};                            //!< Wait: rest duration [ms], 0..kMaxWaitMs
   MotionOptions options;                          //!< MovJ, MovL, JointMovJ, Jump
   bool operator==(const DobotCall&) const = default;
 };
