@@ -15,10 +15,6 @@ namespace pickline::sim {
 
 namespace {
 
-double tool_rotation(const kinematics::ScaraParameters& robot, const kinematics::JointVector& q) noexcept {
-  return robot.base.yaw + q[0] + q[1] + q[3];
-}
-
 detail::RobotState to_state(const SchedulerRobot& r) {
   detail::RobotState s;
   s.x = r.point.x;
@@ -34,7 +30,7 @@ detail::RobotState to_state(const SchedulerRobot& r) {
 
 PickScheduler::PickScheduler(const cell::Cell& cell) : cell_(cell) {
   if (auto v = cell_.validate(); !v.ok()) {
-    error_ = Validation::invalid("cell" + v.field, v.message);
+    error_ = v;  // the cell file's pointer, as every cell error
     return;
   }
   reset_robot(0);
@@ -44,17 +40,11 @@ void PickScheduler::reset_robot(std::size_t index, std::optional<std::size_t> ne
   if (!ok()) return;
   const auto& points = cell_.output.place_points;
   index = std::min(index, points.size() - 1);
-  const auto& p = points[index];
-  robot_.point = {p.x, p.y, p.z};
-  kinematics::JointVector mid;
-  for (int j = 0; j < kinematics::kJointCount; ++j)
-    mid[j] = 0.5 * (cell_.robot.joint_limits[j].min + cell_.robot.joint_limits[j].max);
-  // Tool rotation with q4 in the middle of its range.
-  const auto ik = kinematics::inverse(cell_.robot, kinematics::Pose{p.x, p.y, p.z, 0.0},
-                                      cell_.strategy.elbow_rule, mid);
-  robot_.joints = ik.q;  // reachable: Cell::validate() checked the place points
-  robot_.joints[3] = mid[3];
-  robot_.rotation = tool_rotation(cell_.robot, robot_.joints);
+  // The simulation's start state at that place point: elbow by the cell's rule, q4 mid-range.
+  const detail::RobotState r = detail::robot_at_place(cell_, index);
+  robot_.point = {r.x, r.y, r.z};
+  robot_.joints = r.q;
+  robot_.rotation = r.rotation;
   robot_.place_index = index;
   robot_.next_place = next ? std::min(*next, points.size() - 1) : (index + 1) % points.size();
 }

@@ -313,7 +313,7 @@ LineSimulation::LineSimulation(const cell::Cell& cell, const SimulationConfig& c
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   if (auto v = cell.validate(); !v.ok()) {
-    m.error = Validation::invalid("cell" + v.field, v.message);
+    m.error = v;  // the cell file's pointer, as every cell error
     return;
   }
   if (auto v = config.validate(); !v.ok()) {

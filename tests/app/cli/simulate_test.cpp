@@ -197,8 +197,8 @@ TEST(CliSimulate, Table4RowsEqualSimulateOnACellWithTheTable1Set) {
     const auto& t = kTable1[i];
     cell["motion"] = {{"max_velocity", t.F}, {"max_acceleration", t.a_max}, {"max_jerk", t.J_max}};
     cell["conveyor"]["speed"] = t.v_c;
-    cell["heights"]["lift_height"] = t.L;
-    cell["heights"]["lower_height"] = t.L;
+    cell["heights"]["up_height"] = t.L;
+    cell["heights"]["down_height"] = t.L;
     const auto path = temp_dir() / (std::string("table1_") + t.set + ".json");
     write_file(path, cell.dump(2));
     for (const char* m : {"proposed", "ni"}) {

@@ -488,7 +488,7 @@ TEST(WorkpieceStream, IsThePublicStreamOfTheSimulation) {
   EXPECT_EQ(ps::generate_workpieces(cell, stream, 5, 1).error.field, "stream.rate");
   stream.rate = 10.0;
   cell.conveyor.speed = -1.0;
-  EXPECT_EQ(ps::generate_workpieces(cell, stream, 5, 1).error.field, "cell/conveyor/speed");
+  EXPECT_EQ(ps::generate_workpieces(cell, stream, 5, 1).error.field, "/conveyor/speed");
   // A -x belt carries the pieces towards -x.
   pc::Cell m;
   m.conveyor.direction = pc::BeltDirection::NegativeX;
@@ -505,7 +505,7 @@ TEST(LineSimulationStepping, BadInputIsReportedAndNothingRuns) {
   cell.robot.link_lengths[0] = -1.0;
   ps::LineSimulation s(cell, config(10, 6.0));
   EXPECT_FALSE(s.ok());
-  EXPECT_EQ(s.error().field, "cell/robot/link_lengths/0");
+  EXPECT_EQ(s.error().field, "/robot/link_lengths/0");
   EXPECT_FALSE(s.advance_to(1.0));
   EXPECT_FALSE(s.next_event_time());
   EXPECT_TRUE(s.workpieces().empty());

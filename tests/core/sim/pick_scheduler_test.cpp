@@ -228,7 +228,7 @@ TEST(PickScheduler, InvalidCellIsReportedAndNothingHappens) {
   cell.conveyor.speed = -1.0;
   ps::PickScheduler s(cell);
   EXPECT_FALSE(s.ok());
-  EXPECT_EQ(s.error().field, "cell/conveyor/speed");
+  EXPECT_EQ(s.error().field, "/conveyor/speed");
   ps::Workpiece w;
   s.add(w);
   EXPECT_EQ(s.undecided(), 0u);
