@@ -6,6 +6,9 @@ find_package(nlohmann_json 3.10 REQUIRED)
 # simulator and the GUI.
 add_subdirectory(link)
 
+# pickline-robot-sim: the controller simulator (its own executable, on pickline_link).
+add_subdirectory(robot-sim)
+
 # pickline-cli: headless front end. Every app/cli/command_*.cpp registers its own sub-command
 # (see app/cli/command_registry.hpp), so the sources are compiled straight into the executable.
 file(GLOB pickline_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
@@ -14,7 +17,9 @@ set_target_properties(pickline_cli PROPERTIES OUTPUT_NAME pickline-cli
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_compile_definitions(pickline_cli PRIVATE
   PICKLINE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources" PICKLINE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(pickline_cli PRIVATE pickline::core CLI11::CLI11 fmt::fmt
+# `run` (closed-loop picking) drives the live layer: pickline_link (Qt Core/Network/SerialBus, no
+# Widgets).
+target_link_libraries(pickline_cli PRIVATE pickline::core pickline::link CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json pickline::warnings)
 
 if(PICKLINE_BUILD_GUI)
