@@ -6,7 +6,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
-set(PICKLINE_CORE_AREAS common motion path pick kinematics cell sim link)
+set(PICKLINE_CORE_AREAS common motion path pick kinematics cell sim link record)
 set(pickline_core_sources)
 foreach(area IN LISTS PICKLINE_CORE_AREAS)
   file(GLOB area_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/*.cpp)
