@@ -7,7 +7,7 @@ DetectionsSession::DetectionsSession(LinkManager& manager, DetectionsSessionConf
     : QObject(parent), m_manager(&manager) {
   qRegisterMetaType<pickline::comms::DetectionSample>();
   qRegisterMetaType<pickline::link::DetectionFault>();
-  m_link = manager.createTcpLink(config.link);
+  m_link = manager.createLink(config.link);
   connect(m_link, &LinkInterface::bytesReceived, this, &DetectionsSession::onBytes);
   connect(m_link, &LinkInterface::connected, this, [this] { m_decoder.drop_pending(); });
 }

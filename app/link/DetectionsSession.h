@@ -34,7 +34,7 @@ class DetectionsSession : public QObject {
  public:
   DetectionsSession(LinkManager& manager, DetectionsSessionConfig config, QObject* parent = nullptr);
   ~DetectionsSession() override;
-  [[nodiscard]] TcpLink* link() const { return m_link; }
+  [[nodiscard]] LinkInterface* link() const { return m_link; }
   void connectSession();
   void disconnectSession();
   //! Counters over every connection (lines, detections, malformed per reason).
@@ -47,7 +47,7 @@ class DetectionsSession : public QObject {
  private:
   void onBytes(const LinkChunk& chunk);
   QPointer<LinkManager> m_manager;
-  QPointer<TcpLink> m_link;
+  QPointer<LinkInterface> m_link;
   link::DetectionStreamDecoder m_decoder;
 };
 

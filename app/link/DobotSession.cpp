@@ -36,7 +36,7 @@ DobotSession::DobotSession(LinkManager& manager, DobotSessionConfig config, QObj
     c.connectTimeoutMs = m_config.connectTimeoutMs;
     c.heartbeatTimeoutMs = heartbeatMs;
     c.backoff = m_config.backoff;
-    return manager.createTcpLink(c);
+    return manager.createLink(c);
   };
   m_dashboard = make("dashboard", m_config.dashboardPort, 0);
   m_motion = make("motion", m_config.motionPort, 0);

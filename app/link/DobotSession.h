@@ -53,9 +53,9 @@ class DobotSession : public QObject {
   ~DobotSession() override;
 
   [[nodiscard]] const DobotSessionConfig& config() const { return m_config; }
-  [[nodiscard]] TcpLink* dashboardLink() const { return m_dashboard; }
-  [[nodiscard]] TcpLink* motionLink() const { return m_motion; }
-  [[nodiscard]] TcpLink* feedbackLink() const { return m_feedback; }
+  [[nodiscard]] LinkInterface* dashboardLink() const { return m_dashboard; }
+  [[nodiscard]] LinkInterface* motionLink() const { return m_motion; }
+  [[nodiscard]] LinkInterface* feedbackLink() const { return m_feedback; }
 
   void connectSession();
   void disconnectSession();
@@ -113,7 +113,7 @@ class DobotSession : public QObject {
     bool internal{false};  // the session's own GetErrorID
   };
   struct Port {
-    QPointer<TcpLink> link;
+    QPointer<LinkInterface> link;
     link::DobotReplyDecoder decoder;
     std::deque<Pending> waiting;   // dashboard: not sent yet
     std::deque<Pending> inFlight;  // sent, reply expected
@@ -138,9 +138,9 @@ class DobotSession : public QObject {
 
   QPointer<LinkManager> m_manager;
   const DobotSessionConfig m_config;
-  QPointer<TcpLink> m_dashboard;
-  QPointer<TcpLink> m_motion;
-  QPointer<TcpLink> m_feedback;
+  QPointer<LinkInterface> m_dashboard;
+  QPointer<LinkInterface> m_motion;
+  QPointer<LinkInterface> m_feedback;
   Port m_dash;
   Port m_move;
   link::FeedbackStreamDecoder m_feedbackDecoder;

@@ -13,7 +13,7 @@ EncoderSession::EncoderSession(LinkManager& manager, EncoderSessionConfig config
       m_unwrapper(m_config.link.registers.counter_bits),
       m_speed(m_config.speed) {
   qRegisterMetaType<pickline::comms::EncoderSample>();
-  m_link = manager.createModbusLink(m_config.link);
+  m_link = manager.createLink(m_config.link);
   connect(m_link, &LinkInterface::bytesReceived, this, &EncoderSession::onBytes);
 }
 

@@ -37,7 +37,7 @@ class EncoderSession : public QObject {
   ~EncoderSession() override;
 
   [[nodiscard]] const EncoderSessionConfig& config() const { return m_config; }
-  [[nodiscard]] ModbusEncoderLink* link() const { return m_link; }
+  [[nodiscard]] LinkInterface* link() const { return m_link; }
   void connectSession();
   void disconnectSession();
 
@@ -59,7 +59,7 @@ class EncoderSession : public QObject {
 
   QPointer<LinkManager> m_manager;
   const EncoderSessionConfig m_config;
-  QPointer<ModbusEncoderLink> m_link;
+  QPointer<LinkInterface> m_link;
   link::CounterUnwrapper m_unwrapper;
   link::BeltSpeedEstimator m_speed;
   qint64 m_t0{0};

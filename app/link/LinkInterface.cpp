@@ -3,6 +3,7 @@
 #include "LinkInterface.h"
 
 #include <QMutexLocker>
+#include <QPointer>
 #include <QThread>
 #include <algorithm>
 #include <chrono>
@@ -10,10 +11,27 @@
 
 namespace pickline::comms {
 
-qint64 monotonicNs() {
+namespace {
+std::atomic<ClockHook*> g_clockHook{nullptr};
+std::atomic<QThread*> g_clockHookThread{nullptr};
+}  // namespace
+
+qint64 rawMonotonicNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
+}
+
+qint64 monotonicNs() {
+  const qint64 t = rawMonotonicNs();
+  ClockHook* hook = g_clockHook.load(std::memory_order_acquire);
+  if (hook && QThread::currentThread() == g_clockHookThread.load(std::memory_order_acquire)) return hook->onRead(t);
+  return t;
+}
+
+void setMonotonicClockHook(ClockHook* hook) {
+  g_clockHookThread.store(hook ? QThread::currentThread() : nullptr, std::memory_order_release);
+  g_clockHook.store(hook, std::memory_order_release);
 }
 
 QString toString(LinkState state) {
@@ -159,7 +177,7 @@ void LinkInterface::doDisconnect() {
   m_reconnectTimer->stop();
   closeTransport();
   setState(LinkState::Disconnected);
-  if (wasConnected) emit disconnected();
+  if (wasConnected) emitUp(false);
 }
 
 void LinkInterface::doWrite(const QByteArray& data) {
@@ -207,7 +225,7 @@ void LinkInterface::attemptSucceeded() {
     ++m_stats.connects;
   }
   setState(LinkState::Connected);
-  emit connected();
+  emitUp(true);
 }
 
 void LinkInterface::connectionLost(const QString& reason) {
@@ -215,7 +233,7 @@ void LinkInterface::connectionLost(const QString& reason) {
   if (state() == LinkState::WaitingToReconnect || state() == LinkState::Disconnected ||
       state() == LinkState::Failed)
     return;  // already handled (a socket reports error and disconnect for one loss)
-  if (wasConnected) emit disconnected();
+  if (wasConnected) emitUp(false);
   countError();
   emit errorOccurred(QStringLiteral("%1: %2").arg(m_name, reason));
   if (!m_wanted) {
@@ -238,9 +256,13 @@ void LinkInterface::connectionLost(const QString& reason) {
   m_reconnectTimer->start(std::max(1, static_cast<int>(std::lround(delay * 1000.0))));
 }
 
-void LinkInterface::deliver(QByteArray data, qint64 requestNs) {
+void LinkInterface::deliver(QByteArray data, qint64 requestNs) { deliverStamped(std::move(data), monotonicNs(), requestNs); }
+
+void LinkInterface::replaySetState(LinkState state) { setState(state); }
+
+void LinkInterface::deliverStamped(QByteArray data, qint64 receivedNs, qint64 requestNs) {
   LinkChunk chunk;
-  chunk.receivedNs = monotonicNs();
+  chunk.receivedNs = receivedNs;
   chunk.requestNs = requestNs;
   chunk.sequence = ++m_sequence;
   std::shared_ptr<LinkRecorder> recorder;
@@ -253,7 +275,54 @@ void LinkInterface::deliver(QByteArray data, qint64 requestNs) {
   }
   if (recorder) recorder->record(m_name, RecordDirection::Received, data, chunk.receivedNs);
   chunk.data = std::move(data);
-  emit bytesReceived(chunk);
+  emitChunk(chunk);
+}
+
+void LinkInterface::setSignalTap(QObject* context, SignalTap* tap) {
+  m_tap.store(tap);
+  m_tapContext.store(context);
+}
+
+void LinkInterface::emitChunk(const LinkChunk& chunk) {
+  QObject* context = m_tapContext.load();
+  SignalTap* tap = m_tap.load();
+  if (!context || !tap) {
+    emit bytesReceived(chunk);
+    return;
+  }
+  QPointer<LinkInterface> self(this);
+  QMetaObject::invokeMethod(
+      context,
+      [self, tap, chunk] {
+        if (!self) return;
+        tap->tapChunk(self, chunk);
+        emit self->bytesReceived(chunk);
+      },
+      Qt::QueuedConnection);
+}
+
+void LinkInterface::emitUp(bool up) {
+  QObject* context = m_tapContext.load();
+  SignalTap* tap = m_tap.load();
+  if (!context || !tap) {
+    if (up)
+      emit connected();
+    else
+      emit disconnected();
+    return;
+  }
+  QPointer<LinkInterface> self(this);
+  QMetaObject::invokeMethod(
+      context,
+      [self, tap, up] {
+        if (!self) return;
+        tap->tapSignal(self, up);
+        if (up)
+          emit self->connected();
+        else
+          emit self->disconnected();
+      },
+      Qt::QueuedConnection);
 }
 
 }  // namespace pickline::comms

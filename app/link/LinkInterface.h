@@ -35,6 +35,11 @@ class LinkInterface : public QObject {
   //! Every chunk read or written goes to `recorder` (nullptr: none). Any thread.
   void setRecorder(std::shared_ptr<LinkRecorder> recorder);
 
+  //! Record mode: bytesReceived(), connected() and disconnected() are emitted on `context`'s
+  //! thread, each in one posted call that tells `tap` first (nullptr: emitted on the link's
+  //! thread as usual). Set it before connecting. docs/recording.md.
+  void setSignalTap(QObject* context, SignalTap* tap);
+
   //! Starts connecting (and reconnecting after a loss, per the backoff). Any thread.
   void connectLink();
   //! Closes the connection and stops reconnecting. Any thread.
@@ -71,6 +76,10 @@ class LinkInterface : public QObject {
   void connectionLost(const QString& reason);
   //! For the transports: a read (stamped, counted, recorded, emitted).
   void deliver(QByteArray data, qint64 requestNs = 0);
+  //! For replay: a read with the time stamps it was recorded with.
+  void deliverStamped(QByteArray data, qint64 receivedNs, qint64 requestNs);
+  //! For replay: the state the recorded link was in (stateChanged; no connected/disconnected).
+  void replaySetState(LinkState state);
   //! For the transports: an error that does not (yet) drop the link (counted and emitted).
   void reportError(const QString& message);
   //! True while the user wants the link up.
@@ -82,6 +91,8 @@ class LinkInterface : public QObject {
   void doWrite(const QByteArray& data);
   void setState(LinkState state);
   void countError();
+  void emitChunk(const LinkChunk& chunk);
+  void emitUp(bool up);
 
   const QString m_name;
   const link::ReconnectBackoff m_backoff;
@@ -94,6 +105,8 @@ class LinkInterface : public QObject {
   LinkStatistics m_stats;
   RoundTripWindow m_rtt;
   std::shared_ptr<LinkRecorder> m_recorder;
+  std::atomic<QObject*> m_tapContext{nullptr};
+  std::atomic<SignalTap*> m_tap{nullptr};
 };
 
 }  // namespace pickline::comms

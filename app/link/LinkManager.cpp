@@ -14,7 +14,13 @@ LinkManager::LinkManager(QObject* parent)
 }
 
 LinkManager::~LinkManager() {
-  const QList<LinkInterface*> links = m_links;
+  QList<LinkInterface*> links;
+  for (LinkInterface* l : m_links) {
+    if (l->thread() == m_thread)
+      links.append(l);
+    else
+      delete l;  // a replay link on its creator's thread
+  }
   m_links.clear();
   QMetaObject::invokeMethod(
       m_context, [links] { qDeleteAll(links); }, Qt::BlockingQueuedConnection);
@@ -23,9 +29,9 @@ LinkManager::~LinkManager() {
   m_thread->wait();
 }
 
-void LinkManager::adopt(LinkInterface* link) {
+void LinkManager::adopt(LinkInterface* link, bool toWorker) {
   if (m_recorder) link->setRecorder(m_recorder);
-  link->moveToThread(m_thread);
+  if (toWorker) link->moveToThread(m_thread);
   m_links.append(link);
   emit linkAdded(link);
 }
@@ -40,6 +46,24 @@ ModbusEncoderLink* LinkManager::createModbusLink(const ModbusLinkConfig& config)
   auto* l = new ModbusEncoderLink(config);
   adopt(l);
   return l;
+}
+
+LinkInterface* LinkManager::createLink(const TcpLinkConfig& config) {
+  if (!m_factory) return createTcpLink(config);
+  LinkInterface* l = m_factory(config.name);
+  adopt(l, false);
+  return l;
+}
+
+LinkInterface* LinkManager::createLink(const ModbusLinkConfig& config) {
+  if (!m_factory) return createModbusLink(config);
+  LinkInterface* l = m_factory(config.name);
+  adopt(l, false);
+  return l;
+}
+
+void LinkManager::setLinkFactory(std::function<LinkInterface*(const QString& name)> factory) {
+  m_factory = std::move(factory);
 }
 
 LinkInterface* LinkManager::link(const QString& name) const {
@@ -59,7 +83,7 @@ void LinkManager::disconnectAll() {
 
 void LinkManager::destroyLink(LinkInterface* link) {
   if (!m_links.removeOne(link)) return;
-  if (QThread::currentThread() == m_thread)
+  if (QThread::currentThread() == link->thread())
     delete link;
   else
     QMetaObject::invokeMethod(

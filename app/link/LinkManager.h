@@ -6,6 +6,7 @@
 #include <QList>
 #include <QObject>
 #include <QThread>
+#include <functional>
 #include <memory>
 
 #include "LinkInterface.h"
@@ -24,6 +25,13 @@ class LinkManager : public QObject {
   TcpLink* createTcpLink(const TcpLinkConfig& config);
   //! A new Modbus TCP encoder link on the worker thread.
   ModbusEncoderLink* createModbusLink(const ModbusLinkConfig& config);
+  //! A link for a session: a TcpLink, or what the link factory makes (replay).
+  LinkInterface* createLink(const TcpLinkConfig& config);
+  //! A link for the encoder session: a ModbusEncoderLink, or what the link factory makes.
+  LinkInterface* createLink(const ModbusLinkConfig& config);
+  //! Makes the links of createLink() from their names instead of real transports (a replay:
+  //! ReplayLink). Links it makes stay on the thread that creates them. nullptr: real transports.
+  void setLinkFactory(std::function<LinkInterface*(const QString& name)> factory);
   //! Every link, in creation order.
   [[nodiscard]] QList<LinkInterface*> links() const { return m_links; }
   //! The link with that name, or nullptr.
@@ -41,7 +49,8 @@ class LinkManager : public QObject {
   void linkAdded(pickline::comms::LinkInterface* link);
 
  private:
-  void adopt(LinkInterface* link);
+  void adopt(LinkInterface* link, bool toWorker = true);
+  std::function<LinkInterface*(const QString& name)> m_factory;
   QThread* m_thread;
   QObject* m_context;  // lives on the worker thread: deletes links there
   QList<LinkInterface*> m_links;

@@ -11,7 +11,23 @@
 namespace pickline::comms {
 
 //! Nanoseconds of the monotonic clock that every link stamps its chunks with (std::chrono::steady_clock).
+//! With a ClockHook installed, reads on the hook's thread go through it (record and replay).
 [[nodiscard]] qint64 monotonicNs();
+
+//! Sees every monotonicNs() read made on one thread (the thread that installed it): a recorder
+//! writes each value down, a deterministic replay returns the recorded values in the same order
+//! (docs/recording.md). Reads on other threads (the links' worker) are not hooked.
+class ClockHook {
+ public:
+  virtual ~ClockHook() = default;
+  //! `real`: the clock's value; returns what the caller gets.
+  virtual qint64 onRead(qint64 real) = 0;
+};
+//! Installs `hook` for monotonicNs() reads on the calling thread (nullptr removes it). One hook
+//! at a time; the caller keeps it alive until it is removed.
+void setMonotonicClockHook(ClockHook* hook);
+//! The steady clock, never hooked [ns].
+[[nodiscard]] qint64 rawMonotonicNs();
 
 //! Connection state of a link.
 enum class LinkState {
@@ -68,6 +84,17 @@ struct LinkStatistics {
   [[nodiscard]] double lastMessageAgeMs(qint64 nowNs) const {
     return lastReceivedNs == 0 ? -1.0 : static_cast<double>(nowNs - lastReceivedNs) * 1e-6;
   }
+};
+
+class LinkInterface;
+//! Sees a link's received chunks and its connected()/disconnected() signals on the consumers'
+//! thread, just before they are emitted there (LinkInterface::setSignalTap): a recording made
+//! with it shows each at the place in the consumers' event order where they took it.
+class SignalTap {
+ public:
+  virtual ~SignalTap() = default;
+  virtual void tapChunk(LinkInterface* link, const LinkChunk& chunk) = 0;
+  virtual void tapSignal(LinkInterface* link, bool connected) = 0;
 };
 
 //! Direction of a recorded chunk.
