@@ -6,6 +6,9 @@ find_package(nlohmann_json 3.10 REQUIRED)
 # simulator and the GUI.
 add_subdirectory(link)
 
+# pickline_history: the cell's history in SQLite (Qt Core + Sql), for the CLI and the GUI.
+add_subdirectory(history)
+
 # pickline-robot-sim: the controller simulator (its own executable, on pickline_link).
 add_subdirectory(robot-sim)
 
@@ -19,7 +22,7 @@ target_compile_definitions(pickline_cli PRIVATE
   PICKLINE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources" PICKLINE_VERSION="${PROJECT_VERSION}")
 # `run` (closed-loop picking) drives the live layer: pickline_link (Qt Core/Network/SerialBus, no
 # Widgets).
-target_link_libraries(pickline_cli PRIVATE pickline::core pickline::link CLI11::CLI11 fmt::fmt
+target_link_libraries(pickline_cli PRIVATE pickline::core pickline::link pickline::history CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json pickline::warnings)
 
 if(PICKLINE_BUILD_GUI)

@@ -81,13 +81,23 @@ if(link_layer_tests AND TARGET pickline_link)
   gtest_discover_tests(pickline_app_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "link" TIMEOUT 120)
 endif()
 
+# History (app/history, issue 10): real SQLite files, checked with the sqlite3 C library as well.
+file(GLOB history_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/history/*_test.cpp)
+if(history_tests AND TARGET pickline_history)
+  find_package(SQLite3 REQUIRED)
+  add_executable(pickline_app_history_tests ${history_tests})
+  target_link_libraries(pickline_app_history_tests PRIVATE pickline::history SQLite::SQLite3 GTest::gtest pickline::warnings)
+  gtest_discover_tests(pickline_app_history_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "history" TIMEOUT 120)
+endif()
+
 # Closed loop end to end (issue 9, sections 4 and 6): the real pickline-cli `run` against the real
 # pickline-robot-sim, both child processes on loopback TCP. Serial: they run in (scaled) real time.
 file(GLOB closed_loop_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop/*_test.cpp)
 if(closed_loop_tests AND TARGET pickline_robot_sim)
   add_executable(pickline_closed_loop_tests ${closed_loop_tests})
+  find_package(SQLite3 REQUIRED)  # issue 10: the history file read without the code under test
   target_link_libraries(pickline_closed_loop_tests PRIVATE GTest::gtest GTest::gtest_main
-    nlohmann_json::nlohmann_json pickline::warnings)
+    nlohmann_json::nlohmann_json SQLite::SQLite3 pickline::warnings)
   target_include_directories(pickline_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop)
   target_compile_definitions(pickline_closed_loop_tests PRIVATE PICKLINE_CLI="$<TARGET_FILE:pickline_cli>"
     PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>" PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -131,6 +141,9 @@ if(PICKLINE_BUILD_BENCHMARK)
     set(target pickline_${name})
     add_executable(${target} ${bench_source})
     target_link_libraries(${target} PRIVATE pickline::core benchmark::benchmark pickline::warnings)
+    if(name MATCHES "^history_" AND TARGET pickline_history)  # the SQLite history (own main)
+      target_link_libraries(${target} PRIVATE pickline::history)
+    endif()
     if(name MATCHES "^link_" AND TARGET pickline_link)  # benchmarks of the Qt link layer
       set_target_properties(${target} PROPERTIES AUTOMOC ON)
       target_link_libraries(${target} PRIVATE pickline::link)
