@@ -36,6 +36,7 @@
 #include "LinkManager.h"
 #include "pickline/link/clock_sync.hpp"
 #include "pickline/sim/pick_scheduler.hpp"
+#include "run_hooks.hpp"
 
 namespace pickline::cli {
 
@@ -226,6 +227,7 @@ class ClosedLoop {
   bool m_robotConnectedOnce{false};
 
   sim::RunContext m_context;
+  int m_linkMask{-1};  // issue 10: last links state reported by the "links" event
   RunOutcome m_outcome;
   bool m_finished{false};
 };
@@ -237,6 +239,7 @@ ClosedLoop::ClosedLoop(const RunConfig& config)
       m_clock(config.timeScale, 256),
       m_belt(config.cell.conveyor.speed, 400, 50.0),
       m_scheduler(config.cell) {
+  if (m_config.hooks) m_config.hooks->attach(m_manager);  // issue 10 hook: before any link exists
   comms::DobotSessionConfig rc;
   rc.host = m_config.robotHost;
   rc.dashboardPort = m_config.dashboardPort;
@@ -295,6 +298,10 @@ ClosedLoop::ClosedLoop(const RunConfig& config)
     m_belt.reset();
     m_horizon = -1e300;
   });
+  if (m_config.hooks) {  // issue 10 hook: the recorder sees each timer fire before the loop does
+    m_config.hooks->watchTimer(0, m_timer);
+    m_config.hooks->watchTimer(1, m_sendTimer);
+  }
   m_sendTimer.setTimerType(Qt::PreciseTimer);
   m_sendTimer.setSingleShot(true);
   QObject::connect(&m_sendTimer, &QTimer::timeout, &m_ctx, [this] { dispatch(); });
@@ -320,6 +327,9 @@ sim::ToolSample ClosedLoop::toCell(const link::CartesianPose& p, double t) const
 }
 
 void ClosedLoop::event(const std::string& json) {
+  // issue 10 hook: the clock is read whether or not a hook listens (a replay reads the same clock).
+  const double wall = wallNow();
+  if (m_config.hooks) m_config.hooks->event(json, wall);
   if (!m_events) return;
   std::fputs(json.c_str(), m_events);
   std::fputc('\n', m_events);
@@ -402,6 +412,9 @@ void ClosedLoop::processDetection(const comms::DetectionSample& s) {
   r.epoch = m_detectionEpoch;
   r.detected = true;
   const auto& conv = m_cell.conveyor;
+  const bool plusDir = conv.direction == cell::BeltDirection::PositiveX;
+  r.detection_x = plusDir ? conv.entry_x + d.x : conv.entry_x - d.x;  // issue 10: history
+  r.detection_y = plusDir ? conv.center_y + d.y : conv.center_y - d.y;
   const bool plus = conv.direction == cell::BeltDirection::PositiveX;
   // Belt frame (origin on the centre line at the entry, x downstream) -> cell frame.
   const double x = plus ? conv.entry_x + d.x : conv.entry_x - d.x;
@@ -495,6 +508,14 @@ void ClosedLoop::onAlarms(const std::vector<link::DobotAlarm>& alarms) {
 
 void ClosedLoop::onConnectionChange() {
   const bool up = allLinksUp();
+  // issue 10 hook: one event per change of the links' states (history link_events).
+  const int mask = (m_robot->isConnected() ? 1 : 0) | (m_encoder->link()->isConnected() ? 2 : 0) |
+                   (m_detections->link()->isConnected() ? 4 : 0);
+  if (mask != m_linkMask) {
+    m_linkMask = mask;
+    event(fmt::format(R"({{"event":"links","robot":{},"encoder":{},"detections":{}}})", (mask & 1) != 0,
+                      (mask & 2) != 0, (mask & 4) != 0));
+  }
   if (!up && m_linksDownSince < 0.0) m_linksDownSince = wallNow();
   if (up) m_linksDownSince = -1.0;
   const bool robotUp = m_robot->isConnected();
@@ -649,13 +670,14 @@ void ClosedLoop::finish(const std::string& end, int exitCode, const std::string&
   m_outcome.exitCode = exitCode;
   m_outcome.error = error;
   event(fmt::format(R"({{"event":"end","end":{}}})", quoted(end)));
+  if (m_config.hooks) m_config.hooks->finished(m_outcome);  // issue 10 hook
   QCoreApplication::exit(exitCode);
 }
 
 void ClosedLoop::tick() {
   if (m_finished) return;
   const double wall = wallNow();
-  if (const int sig = g_signal.load(); sig != 0) {
+  if (const int sig = m_config.hooks ? m_config.hooks->stopSignal(g_signal.load()) : g_signal.load(); sig != 0) {
     finish("stopped", 0, "");
     return;
   }
@@ -1065,7 +1087,20 @@ RunOutcome ClosedLoop::run() {
   m_encoder->connectSession();
   m_detections->connectSession();
   m_timer.start();
-  QCoreApplication::exec();
+  if (m_config.hooks && m_config.hooks->drivesLoop()) {
+    // issue 10 hook: a replay runs the loop from the recording (docs/recording.md).
+    m_config.hooks->drive([this](int id) {
+      if (id == 0) {
+        tick();
+      } else {
+        m_sendTimer.stop();
+        dispatch();
+      }
+    });
+    if (!m_finished) finish("recording_ended", 1, "the recording ends before the run did (orphaned by a crash?)");
+  } else {
+    QCoreApplication::exec();
+  }
   m_timer.stop();
   if (m_events) std::fclose(m_events);
   return m_outcome;

@@ -15,6 +15,8 @@
 
 namespace pickline::cli {
 
+class RunHooks;
+
 //! How the client times the moves on the controller.
 enum class RunTiming {
   Queue,  //!< timed rests (`Wait(ms)`) keep the controller's queue ahead: its own clock times every move
@@ -44,6 +46,7 @@ struct RunConfig {
   int placeArch{0};             //!< --place-arch: Arch index of the place Jumps (zLimit = surface + L_up)
   double countsPerMm{100.0};    //!< --counts-per-mm of the encoder
   std::string eventsPath;       //!< --events FILE: one JSON line per event (flushed)
+  std::shared_ptr<RunHooks> hooks;  //!< issue 10: --history, --record, replay (run_hooks.hpp); may be null
 };
 
 //! Result of a run: the summary and the exit code (0 completed, 1 link failed / alarm / timeout).

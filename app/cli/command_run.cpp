@@ -11,6 +11,7 @@
 
 #include "closed_loop_run.hpp"
 #include "command_registry.hpp"
+#include "run_record_options.hpp"
 #include "sim_common.hpp"
 
 namespace pickline::cli {
@@ -116,6 +117,7 @@ RunConfig make_config(const RunOptions& o) {
 
 const CommandRegistration kRun{[](CLI::App& root) {
   auto o = std::make_shared<RunOptions>();
+  auto ro = std::make_shared<RecordOptions>();  // issue 10: --history, --record
   auto* cmd = root.add_subcommand("run", "Closed-loop picking against a live controller (JSON summary)");
   cmd->add_option("--robot", o->robot, "controller address (Dobot TCP/IP: dashboard, motion, feedback ports)")
       ->required();
@@ -139,12 +141,14 @@ const CommandRegistration kRun{[](CLI::App& root) {
   cmd->add_option("--place-arch", o->place_arch, "Arch index of the place Jumps (0)");
   cmd->add_option("--counts-per-mm", o->counts_per_mm, "encoder counts per mm of belt travel (100)");
   cmd->add_option("--events", o->events, "write one JSON line per event (workpieces, links, alarms) to FILE");
-  cmd->callback([o] {
-    const RunConfig config = make_config(*o);
+  addRecordOptions(cmd, *ro);
+  cmd->callback([o, ro] {
+    RunConfig config = make_config(*o);
     int argc = 1;
     char name[] = "pickline-cli";
     char* argv[] = {name, nullptr};
     QCoreApplication app(argc, argv);
+    config.hooks = makeRunHooks(*ro, config, o->cell_path.empty() ? "built-in" : o->cell_path);
     const RunOutcome out = runClosedLoop(config);
     fmt::print("{}", sim::run_summary_json(out.summary));
     std::fflush(stdout);

@@ -178,6 +178,10 @@ std::string run_record_json(const RunRecord& r) {
   j["cause"] = r.picked ? ordered(nullptr) : ordered(std::string(to_string(r.cause)));
   j["detection_time"] = number(r.detection_time);
   j["arrival_time"] = number(r.arrival_time);
+  if (r.detected) {
+    j["detection_x"] = number(r.detection_x);
+    j["detection_y"] = number(r.detection_y);
+  }
   j["decision_time"] = number(r.decision_time);
   if (r.place_index >= 0) {
     j["planned_pick_time"] = number(r.planned_pick_time);

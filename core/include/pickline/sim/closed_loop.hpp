@@ -52,6 +52,8 @@ struct RunRecord {
   bool detected{false};      //!< false: an id gap, never reported (cause NotDetected)
   double detection_time{0.0};  //!< when its detection reached the client [s]
   double arrival_time{0.0};    //!< when its centre passed the belt entry, from detection + encoder [s]
+  double detection_x{0.0};     //!< its centre in the camera image, cell frame [mm]
+  double detection_y{0.0};     //!< [mm]
   bool decided{false};         //!< picked or missed for good
   bool picked{false};          //!< picked and placed
   RunMissCause cause{RunMissCause::Unfinished};  //!< when not picked
