@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <fstream>
 #include <regex>
+#include <sstream>
 #include <set>
 
 #include "closed_loop_harness.hpp"
@@ -175,6 +177,73 @@ TEST(Replay, RecordedRunReplayedAtTenTimesGivesTheSameSummaryAndTheSameHistoryRo
   const std::string runs = "SELECT started_utc, ended_utc, end_reason, summary_json FROM runs";
   EXPECT_EQ(a.rows(runs), b.rows(runs));
   EXPECT_EQ(b.scalar("SELECT source FROM runs"), "replay");
+
+  // The history command on the live file: shifts, CSV of the shift, the report.
+  const json summary = json::parse(recorded);
+  Child shifts;
+  shifts.start(PICKLINE_CLI, {"history", live, "--shifts"}, false);
+  ASSERT_EQ(shifts.wait(30.0), 0) << shifts.err();
+  const json shiftList = json::parse(shifts.out());
+  ASSERT_GE(shiftList.size(), 1u);
+  const std::string shift = pa.front().front();  // the shift of the first pick (from SQLite)
+  Child csv;
+  csv.start(PICKLINE_CLI, {"history", live, "--shift", shift, "--csv"}, false);
+  ASSERT_EQ(csv.wait(30.0), 0) << csv.err();
+  std::size_t lines = 0, pickedLines = 0;
+  std::istringstream in(csv.out());
+  for (std::string line; std::getline(in, line);) {
+    ++lines;
+    pickedLines += line.find(",picked,") != std::string::npos;
+  }
+  std::size_t inShift = 0;
+  for (const auto& row : pa) inShift += row.front() == shift;
+  EXPECT_EQ(lines, 1 + inShift);  // header + the shift's rows
+  Child report;
+  report.start(PICKLINE_CLI, {"history", live, "--shift", shift, "--report"}, false);
+  ASSERT_EQ(report.wait(30.0), 0) << report.err();
+  const json rep = json::parse(report.out());
+  EXPECT_EQ(rep.at("workpieces").get<std::size_t>(), inShift);
+  EXPECT_EQ(rep.at("picked").get<std::size_t>(), pickedLines);
+  if (inShift == pa.size()) EXPECT_EQ(rep.at("picked"), summary.at("picked"));
+  EXPECT_GT(rep.at("running_s").get<double>(), 0.0);
+  EXPECT_GT(rep.at("availability").get<double>(), 0.0);
+}
+
+TEST(Replay, BadInputGetsAClearErrorAndExitTwo) {
+  const std::string notRec = tempPath("not") + ".plrec";
+  std::ofstream(notRec) << "hello";
+  Child a;
+  a.start(PICKLINE_CLI, {"replay", notRec}, false);
+  EXPECT_EQ(a.wait(30.0), 2);
+  EXPECT_NE(a.err().find("not a Pickline recording"), std::string::npos) << a.err();
+  Child b;
+  b.start(PICKLINE_CLI, {"replay", notRec, "--speed", "60"}, false);
+  EXPECT_EQ(b.wait(30.0), 2);
+  EXPECT_NE(b.err().find("--speed: must be in [0.1, 50], got 60"), std::string::npos) << b.err();
+  Child c;
+  c.start(PICKLINE_CLI, {"history", notRec}, false);
+  EXPECT_EQ(c.wait(30.0), 2);
+  EXPECT_NE(c.err().find("not an SQLite database"), std::string::npos) << c.err();
+  Child d;
+  d.start(PICKLINE_CLI, {"history", tempPath("missing") + ".sqlite"}, false);
+  EXPECT_EQ(d.wait(30.0), 2);
+  EXPECT_NE(d.err().find("no such file"), std::string::npos) << d.err();
+  Child e;
+  e.start(PICKLINE_CLI, {"history", notRec, "--outcome", "lost"}, false);
+  EXPECT_EQ(e.wait(30.0), 2);
+  EXPECT_NE(e.err().find("--outcome: must be picked, missed or unfinished, got 'lost'"), std::string::npos) << e.err();
+  Child f;
+  f.start(PICKLINE_CLI, {"run", "--robot", "127.0.0.1", "--encoder", "127.0.0.1:1", "--detections", "127.0.0.1:2",
+                         "--history", "/nonexistent-dir/x.sqlite"},
+          false);
+  EXPECT_EQ(f.wait(30.0), 2);
+  EXPECT_NE(f.err().find("--history"), std::string::npos) << f.err();
+  Child g;
+  g.start(PICKLINE_CLI, {"run", "--robot", "127.0.0.1", "--encoder", "127.0.0.1:1", "--detections", "127.0.0.1:2",
+                         "--history", tempPath("h") + ".sqlite", "--shift-pattern", "6h"},
+          false);
+  EXPECT_EQ(g.wait(30.0), 2);
+  EXPECT_NE(g.err().find("--shift-pattern: shift start '6h'"), std::string::npos) << g.err();
 }
 
 }  // namespace pickline::testing
