@@ -412,14 +412,13 @@ void ClosedLoop::processDetection(const comms::DetectionSample& s) {
   r.epoch = m_detectionEpoch;
   r.detected = true;
   const auto& conv = m_cell.conveyor;
-  const bool plusDir = conv.direction == cell::BeltDirection::PositiveX;
-  r.detection_x = plusDir ? conv.entry_x + d.x : conv.entry_x - d.x;  // issue 10: history
-  r.detection_y = plusDir ? conv.center_y + d.y : conv.center_y - d.y;
   const bool plus = conv.direction == cell::BeltDirection::PositiveX;
   // Belt frame (origin on the centre line at the entry, x downstream) -> cell frame.
   const double x = plus ? conv.entry_x + d.x : conv.entry_x - d.x;
   const double y = plus ? conv.center_y + d.y : conv.center_y - d.y;
   const double phi = plus ? d.angle : d.angle + std::numbers::pi;
+  r.detection_x = x;  // issue 10: the history's detection position
+  r.detection_y = y;
   // Exposure instant from the latched count, the arrival at the entry from the travel since.
   const double exposure = m_belt.time_at(m_encoder->positionOfRawCount(d.encoder_count));
   r.detection_time = std::max(ctrlAt(s.receivedNs), exposure);
