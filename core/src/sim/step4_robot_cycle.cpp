@@ -313,7 +313,7 @@ LineSimulation::LineSimulation(const cell::Cell& cell, const SimulationConfig& c
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   if (auto v = cell.validate(); !v.ok()) {
-    m.error = Validation::invalid("cell" + v.field, v.message);
+    m.error = v;  // the cell file's pointer, as every cell error
     return;
   }
   if (auto v = config.validate(); !v.ok()) {
@@ -391,6 +391,18 @@ std::vector<WorkpieceState> LineSimulation::workpiece_states() const {
 RobotSample LineSimulation::robot() const {
   if (!ok()) return {};
   return impl_->timeline.at(impl_->now);
+}
+
+const TimelineEntry* LineSimulation::current_move() const noexcept {
+  if (!ok()) return nullptr;
+  const auto& en = impl_->timeline.entries;
+  const double t = impl_->now;
+  const auto it =
+      std::partition_point(en.begin(), en.end(), [t](const TimelineEntry& e) { return e.start <= t; });
+  if (it == en.begin()) return nullptr;
+  const TimelineEntry& e = *(it - 1);
+  if (it == en.end() && t >= e.end()) return nullptr;
+  return &e;
 }
 
 const MoveTimeline& LineSimulation::timeline() const noexcept { return impl_->timeline; }

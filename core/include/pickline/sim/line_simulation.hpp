@@ -149,8 +149,8 @@ struct WorkpieceState {
 //! status and moves continuously.
 class LineSimulation {
  public:
-  //! Validates (fields prefixed "cell" for the cell, as simulate() reports them) and generates
-  //! the workpieces. The clock starts at 0, the first arrival.
+  //! Validates (cell errors named by the cell file's pointer, as simulate() reports them) and
+  //! generates the workpieces. The clock starts at 0, the first arrival.
   LineSimulation(const cell::Cell& cell, const SimulationConfig& config);
   ~LineSimulation();
   LineSimulation(LineSimulation&&) noexcept;
@@ -187,6 +187,9 @@ class LineSimulation {
   [[nodiscard]] std::vector<WorkpieceState> workpiece_states() const;
   //! The robot at time(): current move, phase, TCP and joints.
   [[nodiscard]] RobotSample robot() const;
+  //! The timeline entry the robot executes at time() (its door path, start, duration, workpiece);
+  //! null while it is idle after its last entry or before its first. Valid until the next advance.
+  [[nodiscard]] const TimelineEntry* current_move() const noexcept;
   //! The executed moves (those committed so far; the present cycle may end after time()).
   [[nodiscard]] const MoveTimeline& timeline() const noexcept;
   //! The event log so far, in id order. An entry is final once its workpiece is Missed or
