@@ -10,8 +10,12 @@ set_target_properties(pickline_cli PROPERTIES OUTPUT_NAME pickline-cli
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_compile_definitions(pickline_cli PRIVATE
   PICKLINE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources" PICKLINE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(pickline_cli PRIVATE pickline::core CLI11::CLI11 fmt::fmt
+target_link_libraries(pickline_cli PRIVATE pickline::core pickline::vision CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json pickline::warnings)
+
+add_subdirectory(acquisition)
+add_subdirectory(camera-sim)
+target_link_libraries(pickline_cli PRIVATE pickline::acquisition)
 
 if(PICKLINE_BUILD_GUI)
   add_subdirectory(gui)
