@@ -29,7 +29,10 @@ foreach(dir IN LISTS core_area_dirs)
     GTest::gmock pickline::warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   if(TARGET pickline_vision AND area STREQUAL "vision")
-    target_link_libraries(${target} PRIVATE pickline::vision)
+    # The vision tests draw their own scenes with OpenCV (independent of the renderer under test).
+    find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+    target_link_libraries(${target} PRIVATE pickline::vision ${OpenCV_LIBS})
+    target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   endif()
   target_compile_definitions(${target} PRIVATE
     PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")

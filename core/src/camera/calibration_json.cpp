@@ -159,7 +159,7 @@ CalibrationLoadResult load_calibration_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     CalibrationLoadResult r;
-    r.error = Validation::invalid("", fmt::format("cannot read calibration file '{}'", path.string()));
+    r.error = Validation::invalid("file", fmt::format("cannot read calibration file '{}'", path.string()));
     return r;
   }
   std::stringstream ss;
@@ -182,9 +182,9 @@ std::string to_json_text(const Calibration& calibration) {
 Validation save_calibration_file(const Calibration& calibration, const std::filesystem::path& path) {
   if (auto v = calibration.validate(); !v.ok()) return v;
   std::ofstream out(path, std::ios::binary);
-  if (!out) return Validation::invalid("", fmt::format("cannot write calibration file '{}'", path.string()));
+  if (!out) return Validation::invalid("file", fmt::format("cannot write calibration file '{}'", path.string()));
   out << to_json_text(calibration);
-  if (!out) return Validation::invalid("", fmt::format("cannot write calibration file '{}'", path.string()));
+  if (!out) return Validation::invalid("file", fmt::format("cannot write calibration file '{}'", path.string()));
   return Validation::valid();
 }
 

@@ -9,8 +9,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <numbers>
+#include <mutex>
 #include <random>
 
 #include "opencv_image.hpp"
@@ -22,7 +24,6 @@ namespace pickline::vision {
 namespace {
 
 constexpr int kNoisePad = 65537;  // noise table slack: frames start at different offsets
-constexpr int kShift = 8;         // fixed-point bits of the drawing coordinates (1/256 px)
 
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
   std::uint64_t z = a * 0x9E3779B97F4A7C15ULL + b * 0xD1B54A32D192ED03ULL + 0x632BE59BD9B4E019ULL;
@@ -71,6 +72,12 @@ struct BeltRenderer::Private {
   cv::Mat texture;                // belt texture, height x texture_width, CV_8UC1 or CV_8UC3 (RGB)
   std::vector<std::uint16_t> gain;  // lighting x gain per pixel, Q8
   std::vector<std::int8_t> noise;   // N(0, sigma) samples
+  // The last checkerboard composed over the belt (it lies still: only the noise changes per frame).
+  std::mutex board_mutex;
+  cv::Mat board_work;
+  camera::CheckerboardPattern board_pattern;
+  camera::BoardPose board_pose;
+  double board_margin{-1.0};
 
   void build();
   cv::Mat base(double belt_travel) const;
@@ -80,16 +87,6 @@ struct BeltRenderer::Private {
     if (channels == 1) return cv::Scalar(std::clamp(luminance(rgb) * scale, 0.0, 255.0));
     return cv::Scalar(std::clamp(rgb[0] * scale, 0.0, 255.0), std::clamp(rgb[1] * scale, 0.0, 255.0),
                       std::clamp(rgb[2] * scale, 0.0, 255.0));
-  }
-  std::vector<cv::Point> to_fixed(const std::vector<camera::BeltPoint>& outline) const {
-    std::vector<cv::Point> pts;
-    pts.reserve(outline.size());
-    for (const auto& b : outline) {
-      const auto p = config.camera.to_pixel(b);
-      pts.emplace_back(static_cast<int>(std::lround(p.u * (1 << kShift))),
-                       static_cast<int>(std::lround(p.v * (1 << kShift))));
-    }
-    return pts;
   }
 };
 
@@ -170,29 +167,117 @@ cv::Mat BeltRenderer::Private::base(double belt_travel) const {
   return img;
 }
 
+namespace {
+
+constexpr int kSuper = 4;  // supersampling of piece edges: exact area coverage, unlike cv::LINE_AA
+
+// Coverage [0, 1] of a shape over a pixel rectangle, from a kSuper x kSuper supersampled mask
+// (drawn without anti-aliasing) averaged down. `draw` gets the mask and the offset (ROI origin)
+// in supersampled fixed-point pixels.
+template <class Draw>
+cv::Mat coverage(cv::Rect roi, Draw&& draw) {
+  cv::Mat mask = cv::Mat::zeros(roi.height * kSuper, roi.width * kSuper, CV_8U);
+  draw(mask);
+  cv::Mat small;
+  cv::resize(mask, small, roi.size(), 0, 0, cv::INTER_AREA);
+  cv::Mat a;
+  small.convertTo(a, CV_32F, 1.0 / 255.0);
+  return a;
+}
+
+// Sets the mask pixels whose centres lie inside a convex polygon (vertices in mask pixel
+// coordinates, pixel centres at integers): per row, the polygon's span [x0, x1) from its edges.
+// OpenCV's cv::fillConvexPoly includes edge pixels on one side and is biased by half a pixel.
+void fill_convex(cv::Mat& mask, const std::vector<cv::Point2d>& poly) {
+  double ymin = 1e300, ymax = -1e300;
+  for (const auto& p : poly) ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
+  const int r0 = std::max(0, static_cast<int>(std::ceil(ymin))), r1 = std::min(mask.rows - 1, static_cast<int>(std::floor(ymax)));
+  for (int r = r0; r <= r1; ++r) {
+    double x0 = 1e300, x1 = -1e300;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const auto& a = poly[i];
+      const auto& b = poly[(i + 1) % poly.size()];
+      if ((a.y <= r && b.y >= r) || (b.y <= r && a.y >= r)) {
+        const double x = std::abs(b.y - a.y) < 1e-12 ? std::min(a.x, b.x) : a.x + (r - a.y) * (b.x - a.x) / (b.y - a.y);
+        const double xe = std::abs(b.y - a.y) < 1e-12 ? std::max(a.x, b.x) : x;
+        x0 = std::min(x0, x), x1 = std::max(x1, xe);
+      }
+    }
+    const int c0 = std::max(0, static_cast<int>(std::ceil(x0))), c1 = std::min(mask.cols, static_cast<int>(std::ceil(x1)));
+    if (c1 > c0) std::memset(mask.ptr<std::uint8_t>(r) + c0, 255, static_cast<std::size_t>(c1 - c0));
+  }
+}
+
+void fill_disc(cv::Mat& mask, cv::Point2d c, double radius) {
+  const int r0 = std::max(0, static_cast<int>(std::ceil(c.y - radius))), r1 = std::min(mask.rows - 1, static_cast<int>(std::floor(c.y + radius)));
+  for (int r = r0; r <= r1; ++r) {
+    const double h = std::sqrt(std::max(0.0, radius * radius - (r - c.y) * (r - c.y)));
+    const int c0 = std::max(0, static_cast<int>(std::ceil(c.x - h))), c1 = std::min(mask.cols, static_cast<int>(std::ceil(c.x + h)));
+    if (c1 > c0) std::memset(mask.ptr<std::uint8_t>(r) + c0, 255, static_cast<std::size_t>(c1 - c0));
+  }
+}
+
+// img = img (1 - a) + color a over the ROI.
+void blend(cv::Mat& img, cv::Rect roi, const cv::Mat& a, const cv::Scalar& color) {
+  cv::Mat part = img(roi);
+  const int ch = img.channels();
+  for (int r = 0; r < roi.height; ++r) {
+    auto* p = part.ptr<std::uint8_t>(r);
+    const auto* w = a.ptr<float>(r);
+    for (int c = 0; c < roi.width; ++c) {
+      if (w[c] <= 0.0f) continue;
+      for (int k = 0; k < ch; ++k) {
+        const double v = p[c * ch + k] * (1.0 - w[c]) + color[k] * w[c];
+        p[c * ch + k] = cv::saturate_cast<std::uint8_t>(v);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 void BeltRenderer::Private::draw_piece(cv::Mat& img, const camera::ScenePiece& p) const {
   const auto rgb = rendered_color(p.kind);
   // Each sheet a little lighter or darker than the next (dye lots, dust): +-6 %.
   const double scale = 0.94 + 0.12 * static_cast<double>(mix(config.seed, p.id + 7) >> 11) * 0x1.0p-53;
   const auto& shape = sim::shape_of(p.kind);
+  const auto& cam = config.camera;
+  const auto c = cam.to_pixel(p.position);
+  const double reach = shape.circumradius / cam.mm_per_px + 2.0;
+  cv::Rect roi(static_cast<int>(std::floor(c.u - reach)), static_cast<int>(std::floor(c.v - reach)),
+               static_cast<int>(std::ceil(2 * reach)) + 1, static_cast<int>(std::ceil(2 * reach)) + 1);
+  roi &= cv::Rect(0, 0, img.cols, img.rows);
+  if (roi.width <= 0 || roi.height <= 0) return;
+  // Supersampled coordinates inside the ROI: pixel centre (u, v) -> kSuper (u - x0 + 0.5) - 0.5.
+  auto sup = [&](camera::PixelPoint q) {
+    return cv::Point2d(kSuper * (q.u - roi.x + 0.5) - 0.5, kSuper * (q.v - roi.y + 0.5) - 0.5);
+  };
+  auto polygon = [&](const std::vector<camera::BeltPoint>& outline) {
+    std::vector<cv::Point2d> pts;
+    for (const auto& b : outline) pts.push_back(sup(cam.to_pixel(b)));
+    return pts;
+  };
+  cv::Mat a;
   if (camera::is_round(p.kind)) {
-    const auto c = config.camera.to_pixel(p.position);
-    const double r = 0.5 * shape.length / config.camera.mm_per_px;
-    cv::circle(img, cv::Point(static_cast<int>(std::lround(c.u * (1 << kShift))), static_cast<int>(std::lround(c.v * (1 << kShift)))),
-               static_cast<int>(std::lround(r * (1 << kShift))), color(rgb, scale), cv::FILLED, cv::LINE_AA, kShift);
-    return;
+    const double r = 0.5 * shape.length / cam.mm_per_px;
+    a = coverage(roi, [&](cv::Mat& m) { fill_disc(m, sup(c), kSuper * r); });
+  } else {
+    const auto outline = camera::workpiece_outline(p.kind, p.position, p.angle);
+    a = coverage(roi, [&](cv::Mat& m) { fill_convex(m, polygon(outline)); });
   }
-  const auto outline = camera::workpiece_outline(p.kind, p.position, p.angle);
-  cv::fillConvexPoly(img, to_fixed(outline), color(rgb, scale), cv::LINE_AA, kShift);
+  blend(img, roi, a, color(rgb, scale));
   if (p.kind == sim::WorkpieceKind::PcbCable) {
     // Copper traces along the cable: four 1 mm lines inside the polyimide.
-    const double c = std::cos(p.angle), s = std::sin(p.angle);
-    for (double off : {-4.5, -1.5, 1.5, 4.5}) {
-      std::vector<camera::BeltPoint> trace;
-      for (auto [lx, ly] : {std::pair{-46.0, off - 0.5}, {46.0, off - 0.5}, {46.0, off + 0.5}, {-46.0, off + 0.5}})
-        trace.push_back({p.position.x + c * lx - s * ly, p.position.y + s * lx + c * ly});
-      cv::fillConvexPoly(img, to_fixed(trace), color(rgb, scale * 0.82), cv::LINE_AA, kShift);
-    }
+    const double cs = std::cos(p.angle), sn = std::sin(p.angle);
+    const cv::Mat t = coverage(roi, [&](cv::Mat& m) {
+      for (double off : {-4.5, -1.5, 1.5, 4.5}) {
+        std::vector<camera::BeltPoint> trace;
+        for (auto [lx, ly] : {std::pair{-46.0, off - 0.5}, {46.0, off - 0.5}, {46.0, off + 0.5}, {-46.0, off + 0.5}})
+          trace.push_back({p.position.x + cs * lx - sn * ly, p.position.y + sn * lx + cs * ly});
+        fill_convex(m, polygon(trace));
+      }
+    });
+    blend(img, roi, t, color(rgb, scale * 0.82));
   }
 }
 
@@ -312,24 +397,41 @@ Validation BeltRenderer::render_checkerboard(const CheckerboardScene& board, std
   if (auto v = check_output(d_->config, out); !v.ok()) return v;
   if (auto v = board.pattern.validate(); !v.ok()) return v;
   if (auto v = check_range("margin", board.margin, 0.0, 1000.0, "mm"); !v.ok()) return v;
-  cv::Mat work = d_->base(0.0);
-  const int nx = board.pattern.corners_x(), ny = board.pattern.corners_y();
-  const double sq = board.pattern.square;
-  auto quad = [&](double x0, double y0, double x1, double y1) {
-    std::vector<camera::BeltPoint> q;
-    for (auto [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}})
-      q.push_back(camera::board_to_belt(board.pose, {x, y}));
-    return d_->to_fixed(q);
-  };
-  // Paper, then the dark squares: square (i, j) spans [i, i+1] x [j, j+1] squares, i in [-1, nx-1].
-  cv::fillConvexPoly(work, quad(-sq - board.margin, -sq - board.margin, nx * sq + board.margin, ny * sq + board.margin),
-                     d_->color({222, 222, 218}, 1.0), cv::LINE_AA, kShift);
-  for (int j = -1; j < ny; ++j)
-    for (int i = -1; i < nx; ++i)
-      if (((i + j) & 1) == 0)
-        cv::fillConvexPoly(work, quad(i * sq, j * sq, (i + 1) * sq, (j + 1) * sq), d_->color({24, 24, 24}, 1.0),
-                           cv::LINE_AA, kShift);
-  d_->finish(work, frame_index, out);
+  std::lock_guard<std::mutex> lock(d_->board_mutex);
+  const bool cached = !d_->board_work.empty() && d_->board_pattern == board.pattern && d_->board_pose == board.pose &&
+                      d_->board_margin == board.margin;
+  if (!cached) {
+    cv::Mat work = d_->base(0.0);
+    const int nx = board.pattern.corners_x(), ny = board.pattern.corners_y();
+    const double sq = board.pattern.square;
+    const cv::Rect all(0, 0, work.cols, work.rows);
+    auto quad = [&](double x0, double y0, double x1, double y1) {
+      std::vector<cv::Point2d> q;
+      for (auto [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
+        const auto px = d_->config.camera.to_pixel(camera::board_to_belt(board.pose, {x, y}));
+        q.emplace_back(kSuper * (px.u + 0.5) - 0.5, kSuper * (px.v + 0.5) - 0.5);
+      }
+      return q;
+    };
+    // Paper, then the dark squares: square (i, j) spans [i, i+1] x [j, j+1] squares, i in [-1, nx-1];
+    // exact coverage like the pieces.
+    const cv::Mat paper = coverage(all, [&](cv::Mat& m) {
+      fill_convex(m, quad(-sq - board.margin, -sq - board.margin, nx * sq + board.margin, ny * sq + board.margin));
+    });
+    blend(work, all, paper, d_->color({222, 222, 218}, 1.0));
+    const cv::Mat dark = coverage(all, [&](cv::Mat& m) {
+      for (int j = -1; j < ny; ++j)
+        for (int i = -1; i < nx; ++i)
+          if (((i + j) & 1) == 0)
+            fill_convex(m, quad(i * sq, j * sq, (i + 1) * sq, (j + 1) * sq));
+    });
+    blend(work, all, dark, d_->color({24, 24, 24}, 1.0));
+    d_->board_work = work;
+    d_->board_pattern = board.pattern;
+    d_->board_pose = board.pose;
+    d_->board_margin = board.margin;
+  }
+  d_->finish(d_->board_work, frame_index, out);
   return Validation::valid();
 }
 

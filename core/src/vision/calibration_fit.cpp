@@ -1,5 +1,5 @@
-// Calibration (calibrate.hpp): checkerboard corners (cv::findChessboardCorners + cornerSubPix,
-// cv::findChessboardCornersSB as the fallback), reordered into the board frame; the lens model by
+// Calibration (calibrate.hpp): checkerboard corners (cv::findChessboardCorners + cornerSubPix),
+// reordered into the board frame; the lens model by
 // cv::calibrateCamera when three or more views are given; the homography of the first view's
 // undistorted corners to board millimetres; reprojection RMS in px and mm; degeneracy checks.
 #include <opencv2/calib3d.hpp>
@@ -107,8 +107,6 @@ std::vector<camera::PixelPoint> find_board_corners(const camera::ImageView& imag
       const int win = std::clamp(static_cast<int>(spacing / 3.0), 3, 25);
       cv::cornerSubPix(gray, corners, cv::Size(win, win), cv::Size(-1, -1),
                        cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
-    } else {
-      found = cv::findChessboardCornersSB(gray, size, corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY);
     }
     if (!found || corners.size() != static_cast<std::size_t>(pattern.cols * pattern.rows)) return {};
     return to_board_order(corners, pattern.cols, pattern.rows);
@@ -187,6 +185,22 @@ CalibrationResult calibrate(const std::vector<CalibrationView>& views, const Cal
                     fmt::format("degenerate views: the focal length is not determined (fx = {:.1f} +- {:.1f} px); "
                                 "tilt the board differently in each view",
                                 fx, sfx));
+      // The views must differ in orientation: the focal length is unobservable from boards that are
+      // all parallel to each other (e.g. all lying flat under a top-down camera).
+      double spread = 0.0;
+      for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = a + 1; b < n; ++b) {
+          cv::Matx33d Ra, Rb;
+          cv::Rodrigues(rvecs[a], Ra);
+          cv::Rodrigues(rvecs[b], Rb);
+          const cv::Vec3d na(Ra(0, 2), Ra(1, 2), Ra(2, 2)), nb(Rb(0, 2), Rb(1, 2), Rb(2, 2));
+          spread = std::max(spread, std::acos(std::clamp(na.dot(nb), -1.0, 1.0)));
+        }
+      if (spread < 5.0 * 3.14159265358979323846 / 180.0)
+        return fail(r, CalibrationStatus::DegeneratePose, "image",
+                    fmt::format("degenerate views: the board's orientation differs by only {:.1f} deg between views (at least "
+                                "5 deg needed for a lens model); tilt the board differently in each view",
+                                spread * 180.0 / 3.14159265358979323846));
       camera::LensModel lens;
       lens.fx = fx;
       lens.fy = fy;
@@ -212,7 +226,9 @@ CalibrationResult calibrate(const std::vector<CalibrationView>& views, const Cal
     return fail(r, CalibrationStatus::DegeneratePose, "image", fmt::format("calibration failed: {}", e.what()));
   }
 
-  // Degenerate pose: the horizon inside the image, or a local scale that changes too much.
+  // Degenerate pose: the board plane's horizon inside the image, or a local scale that changes too
+  // much across it. Both from the homography alone at the image corners (a lens model would be
+  // extrapolated there, beyond the corners it was fitted to).
   const camera::PixelMapping mapping(cal);
   const auto& h = cal.homography;
   std::array<double, 4> scales{};
@@ -220,15 +236,15 @@ CalibrationResult calibrate(const std::vector<CalibrationView>& views, const Cal
                                                         {image_size.width - 1.0, image_size.height - 1.0}}};
   double w0 = 0.0;
   for (std::size_t i = 0; i < 4; ++i) {
-    camera::PixelPoint p = corners_img[i];
-    if (cal.lens) p = camera::undistort_pixel(*cal.lens, p);
+    const auto& p = corners_img[i];
     const double w = h[6] * p.u + h[7] * p.v + h[8];
     if (i == 0) w0 = w;
     if (!(w * w0 > 0))
       return fail(r, CalibrationStatus::DegeneratePose, views.front().name,
                   fmt::format("{}: degenerate pose: the board plane's horizon lies inside the image", views.front().name));
-    const auto J = mapping.belt_jacobian(corners_img[i]);
-    scales[i] = std::abs(J[0] * J[3] - J[1] * J[2]);
+    // |det J| of (u, v) -> board for a homography: det(H) / w^3.
+    const double det = h[0] * (h[4] * h[8] - h[5] * h[7]) - h[1] * (h[3] * h[8] - h[5] * h[6]) + h[2] * (h[3] * h[7] - h[4] * h[6]);
+    scales[i] = std::abs(det / (w * w * w));
   }
   const double smax = *std::max_element(scales.begin(), scales.end()), smin = *std::min_element(scales.begin(), scales.end());
   if (!(smin > 0) || std::sqrt(smax / smin) > o.max_scale_ratio)
@@ -236,7 +252,6 @@ CalibrationResult calibrate(const std::vector<CalibrationView>& views, const Cal
                 fmt::format("{}: degenerate pose: the board is seen too obliquely (the scale changes by {:.1f}x across the image, "
                             "at most {:.1f}x allowed)",
                             views.front().name, std::sqrt(smax / std::max(smin, 1e-300)), o.max_scale_ratio));
-
   // Reprojection RMS of the reference view, in pixels (board -> image) and millimetres (image -> board).
   double sum_px = 0.0, sum_mm = 0.0;
   const auto& corners = r.views.front().corners;

@@ -22,7 +22,7 @@ inline constexpr std::string_view kCalibrationFormatName = "pickline-camera-cali
 //! Result of parsing or loading a calibration.
 struct CalibrationLoadResult {
   Calibration calibration;  //!< valid when ok()
-  Validation error;         //!< JSON pointer + message (file errors: empty pointer, the path in the message)
+  Validation error;         //!< JSON pointer + message (file errors: field "file", the path in the message)
   [[nodiscard]] bool ok() const noexcept { return error.ok(); }
 };
 
