@@ -66,7 +66,31 @@ if(cli_tests)
     PICKLINE_CLI="$<TARGET_FILE:pickline_cli>" PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
   add_dependencies(pickline_cli_tests pickline_cli)
+  # The vision commands' tests draw their own images (OpenCV) and use the camera simulator's snapshots.
+  if(TARGET pickline_vision)
+    find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+    target_link_libraries(pickline_cli_tests PRIVATE pickline::vision ${OpenCV_LIBS})
+    target_include_directories(pickline_cli_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_compile_definitions(pickline_cli_tests PRIVATE PICKLINE_CAMERA_SIM="$<TARGET_FILE:pickline_camera_sim>")
+    add_dependencies(pickline_cli_tests pickline_camera_sim)
+  endif()
   gtest_discover_tests(pickline_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")
+endif()
+
+# Acquisition over real GigE Vision: pickline-camera-sim runs as a process on 127.0.0.1 and the
+# tests receive its frames through Aravis. One GigE Vision camera per address and port: the tests
+# hold a resource lock so that ctest -j never starts two at once.
+file(GLOB acquisition_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/acquisition/*_test.cpp)
+if(acquisition_tests AND TARGET pickline_acquisition)
+  add_executable(pickline_acquisition_tests ${acquisition_tests})
+  target_link_libraries(pickline_acquisition_tests PRIVATE pickline::acquisition pickline::vision pickline::core
+    GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt pickline::warnings)
+  target_include_directories(pickline_acquisition_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(pickline_acquisition_tests PRIVATE
+    PICKLINE_CAMERA_SIM="$<TARGET_FILE:pickline_camera_sim>" PICKLINE_CLI="$<TARGET_FILE:pickline_cli>")
+  add_dependencies(pickline_acquisition_tests pickline_camera_sim pickline_cli)
+  gtest_discover_tests(pickline_acquisition_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "acquisition" RESOURCE_LOCK gige_loopback_3956 TIMEOUT 120)
 endif()
 
 if(PICKLINE_BUILD_GUI)

@@ -24,6 +24,7 @@ struct AcquireOptions {
   std::string save;
   double lost_timeout{1.0};
   int packet_size{0};
+  int socket_buffer{4 << 20};
 };
 
 void run_acquire(const AcquireOptions& o) {
@@ -33,6 +34,7 @@ void run_acquire(const AcquireOptions& o) {
   spec->frame_rate = o.fps;
   spec->lost_timeout = o.lost_timeout;
   spec->packet_size = o.packet_size;
+  spec->socket_buffer = o.socket_buffer;
   if (!o.save.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.save, ec);
@@ -114,6 +116,8 @@ const CommandRegistration kAcquire{[](CLI::App& root) {
   cmd->add_option("--lost-timeout", o->lost_timeout, "no frame for this long = link lost [s]")->check(CLI::Range(0.01, 3600.0));
   cmd->add_option("--packet-size", o->packet_size, "GigE Vision packet size [bytes] (default: the camera's)")
       ->check(CLI::Range(0, 65000));
+  cmd->add_option("--socket-buffer", o->socket_buffer, "GigE Vision receive buffer [bytes] (0 = one payload)")
+      ->check(CLI::Range(0, 1 << 30));
   cmd->callback([o] { run_acquire(*o); });
 }};
 

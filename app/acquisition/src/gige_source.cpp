@@ -94,7 +94,13 @@ Validation GigESource::open() {
     close();
     return Validation::invalid("source", fmt::format("camera '{}': cannot open the stream: {}", spec_.target, why));
   }
-  if (ARV_IS_GV_STREAM(stream_)) g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
+  if (ARV_IS_GV_STREAM(stream_)) {
+    if (spec_.socket_buffer > 0)
+      g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
+                   std::max(spec_.socket_buffer, 2 * payload), nullptr);
+    else
+      g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
+  }
   for (int i = 0; i < kBuffers; ++i) arv_stream_push_buffer(stream_, arv_buffer_new(static_cast<size_t>(payload), nullptr));
   g_signal_connect(arv_camera_get_device(camera_), "control-lost", G_CALLBACK(on_control_lost), this);
 
@@ -115,7 +121,7 @@ Validation GigESource::open() {
   }
   stats_ = {};
   have_id_ = false;
-  aravis_failures_ = 0;
+  pending_failures_ = 0;
   control_lost = false;
   state_ = LinkState::Connected;
   last_frame_ = std::chrono::steady_clock::now();
@@ -150,15 +156,19 @@ GrabResult GigESource::grab(double timeout) {
     ArvBuffer* buffer = arv_stream_timeout_pop_buffer(stream_, static_cast<guint64>(std::max<long long>(1, wait_us.count())));
     if (buffer == nullptr) continue;
     const std::uint64_t id = arv_buffer_get_frame_id(buffer);
-    if (have_id_) stats_.lost += missing_between(last_id_, id);
-    have_id_ = true;
-    last_id_ = id;
     if (arv_buffer_get_status(buffer) != ARV_BUFFER_STATUS_SUCCESS) {
-      ++stats_.lost;
+      // An incomplete frame: its id may be unknown (0); it is counted when the next whole frame
+      // shows the gap (and at least once per failure).
+      ++pending_failures_;
       ++stats_.incomplete;
       arv_stream_push_buffer(stream_, buffer);
       continue;
     }
+    if (have_id_) stats_.lost += std::max<std::uint64_t>(missing_between(last_id_, id), pending_failures_);
+    else stats_.lost += pending_failures_;
+    pending_failures_ = 0;
+    have_id_ = true;
+    last_id_ = id;
     last_frame_ = std::chrono::steady_clock::now();
     state_ = LinkState::Streaming;
     const ArvPixelFormat pf = arv_buffer_get_image_pixel_format(buffer);

@@ -34,7 +34,7 @@ class GigESource final : public FrameSource {
   bool have_id_{false};
   std::uint64_t last_id_{0};
   std::chrono::steady_clock::time_point last_frame_;
-  std::uint64_t aravis_failures_{0};
+  std::uint64_t pending_failures_{0};
 };
 
 }  // namespace pickline::acquisition::detail

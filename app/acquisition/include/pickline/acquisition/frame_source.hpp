@@ -75,7 +75,11 @@ struct SourceSpec {
   std::string target;     //!< address / id / path / index
   double frame_rate{0.0};  //!< GigE: set the camera's frame rate [1/s] (0 = leave it); folder: timestamp spacing (0 = 30)
   double lost_timeout{1.0};  //!< no frame for this long while streaming = lost [s], in (0, 3600]
-  int packet_size{0};        //!< GigE packet size [bytes] (0 = negotiate)
+  int packet_size{0};        //!< GigE packet size [bytes] (0 = the camera's)
+  //! GigE receive socket buffer [bytes]; 0 = Aravis' automatic size (one payload). A few frames of
+  //! slack (the default, 4 MiB; the kernel caps it at net.core.rmem_max) keep a busy host from
+  //! dropping packets on loopback.
+  int socket_buffer{4 << 20};
 
   //! "gige:ADDR|ID", "file:PATH", "dir:PATH", "usb:N", or a bare path (folder or file). Error names `option`.
   [[nodiscard]] static std::optional<SourceSpec> parse(std::string_view text, std::string* error = nullptr);
