@@ -108,6 +108,9 @@ if(PICKLINE_BUILD_GUI)
     if(layer STREQUAL "app" AND TARGET pickline_gui_lib)
       target_link_libraries(${target} PRIVATE pickline_gui_lib)
     endif()
+    if(name MATCHES "^camera_" AND TARGET pickline_vision)
+      target_link_libraries(${target} PRIVATE pickline::vision)  # renders and detects the frames it shows
+    endif()
     target_compile_definitions(${target} PRIVATE PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
     add_test(NAME ${layer}.${name} COMMAND ${target})

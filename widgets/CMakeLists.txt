@@ -16,5 +16,5 @@ add_library(pickline::widgets ALIAS pickline_widgets)
 target_include_directories(pickline_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pickline_widgets
   PUBLIC pickline::core Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGLWidgets
-  PRIVATE Qt6::Charts Qt6::Svg ${VTK_LIBRARIES} pickline::warnings)
+  PRIVATE Qt6::Charts Qt6::Svg ${VTK_LIBRARIES} pickline::vision pickline::warnings)
 vtk_module_autoinit(TARGETS pickline_widgets MODULES ${VTK_LIBRARIES})

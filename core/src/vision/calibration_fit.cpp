@@ -95,7 +95,10 @@ std::vector<camera::PixelPoint> find_board_corners(const camera::ImageView& imag
     const cv::Mat gray = to_gray(image);
     const cv::Size size(pattern.cols, pattern.rows);
     std::vector<cv::Point2f> corners;
-    bool found = cv::findChessboardCorners(gray, size, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+    // FAST_CHECK first rejects images without a board quickly (a textured belt otherwise takes
+    // the full search, tens of seconds).
+    bool found = cv::findChessboardCorners(gray, size, corners,
+                                           cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK);
     if (found) {
       // Sub-pixel: a search window of about a third of a square (at least 5 px) on each side.
       double spacing = 1e9;
