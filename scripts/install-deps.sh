@@ -18,7 +18,8 @@ PACKAGES=(
   # live links: Modbus TCP (encoder), SQLite driver for Qt SQL (history)
   qt6-serialbus-dev libqt6sql6-sqlite
   # 3D view and vision (GigE Vision cameras through Aravis)
-  libvtk9-dev libopencv-dev libaravis-dev aravis-tools-cli
+  # (pkg-config aravis-0.8 needs libusb-1.0's .pc: a private requirement of Aravis)
+  libvtk9-dev libopencv-dev libaravis-dev aravis-tools-cli libusb-1.0-0-dev
   # plant side: MQTT client library, and the broker the tests start on 127.0.0.1
   libmosquitto-dev mosquitto
   # codec fuzzing (libFuzzer ships with clang's runtime)

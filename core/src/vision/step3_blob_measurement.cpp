@@ -12,14 +12,6 @@
 
 namespace pickline::vision::detail {
 
-namespace {
-float median_of(std::vector<float>& v) {
-  if (v.empty()) return 0.0f;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-}  // namespace
 
 BlobMeasure measure_blob(const cv::Mat& full, const std::vector<cv::Point>& blob_work, double scale,
                          const BackgroundModel& model, const Segmentation& seg, const DetectorConfig& config) {
@@ -47,37 +39,42 @@ BlobMeasure measure_blob(const cv::Mat& full, const std::vector<cv::Point>& blob
     cv::dilate(support, support, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
   }
 
-  // Residual at full resolution against the same background model.
-  const cv::Mat bg = model.render_full(roi, scale);
-  cv::Mat img, R;
-  full(roi).convertTo(img, CV_32F);
-  cv::absdiff(img, bg, img);
+  // Residual at full resolution against the same background model, in 8 bits (the model rounded to
+  // the nearest grey level: at most half a level off, symmetric, far below any edge contrast).
+  cv::Mat bg8, diff, R;
+  model.render_full(roi, scale).convertTo(bg8, CV_8U);
+  cv::absdiff(full(roi), bg8, diff);
   if (ch == 3) {
     std::vector<cv::Mat> c3;
-    cv::split(img, c3);
+    cv::split(diff, c3);
     cv::max(c3[0], c3[1], R);
     cv::max(R, c3[2], R);
   } else {
-    R = img;
+    R = diff;
   }
 
   // Contrast: median residual over the supported pixels above the detection threshold (every
-  // third row and column: a median needs no more).
-  std::vector<float> inside;
-  inside.reserve(static_cast<std::size_t>(roi.area() / 4 + 1));
+  // third row and column: a median needs no more), from a histogram.
+  std::array<int, 256> hist{};
+  int count = 0;
+  const int above = static_cast<int>(std::floor(seg.threshold));
   for (int r = 0; r < roi.height; r += 3) {
     const auto* sp = support.ptr<std::uint8_t>(r);
-    const auto* p = R.ptr<float>(r);
+    const auto* p = R.ptr<std::uint8_t>(r);
     for (int c = 0; c < roi.width; c += 3)
-      if (sp[c] && p[c] > seg.threshold) inside.push_back(p[c]);
+      if (sp[c] && p[c] > above) ++hist[p[c]], ++count;
   }
-  if (inside.size() < 4) return m;
-  const double contrast = median_of(inside);
+  if (count < 4) return m;
+  int acc = 0, level = 0;
+  for (; level < 256; ++level) {
+    acc += hist[static_cast<std::size_t>(level)];
+    if (2 * acc >= count) break;
+  }
+  const double contrast = level;
   m.contrast = contrast;
 
   cv::Mat bin;
   cv::threshold(R, bin, 0.5 * contrast, 255, cv::THRESH_BINARY);
-  bin.convertTo(bin, CV_8U);
   bin &= support;
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(bin, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <map>
 #include <numbers>
 
 #include "pickline/camera/camera_model.hpp"
@@ -172,6 +173,77 @@ StreamEvaluation evaluate_stream(const StreamEvaluationConfig& config) {
       ++out.pieces;
       if (times_reported[id] == 0) ++out.missed_pieces;
     }
+  return out;
+}
+
+Validation StreamObservationConfig::validate() const {
+  if (auto v = render.validate(); !v.ok()) return with_prefix("render.", v);
+  if (auto v = detector.validate(); !v.ok()) return with_prefix("detector.", v);
+  if (auto v = tracker.validate(); !v.ok()) return with_prefix("tracker.", v);
+  if (auto v = check_range("t_begin", t_begin, -1e9, 1e9, "s"); !v.ok()) return v;
+  if (!(t_end > t_begin) || (t_end - t_begin) * render.camera.frame_rate > 1e6)
+    return Validation::invalid("t_end", fmt::format("t_end must be after t_begin ({}) and at most 1e6 frames later, got {}",
+                                                    t_begin, t_end));
+  return check_range_open_low("match_radius", match_radius, 0.0, 100.0, "mm");
+}
+
+std::vector<PieceObservation> observe_stream(const camera::StreamScene& scene, const StreamObservationConfig& config,
+                                             Validation* error) {
+  std::vector<PieceObservation> out;
+  if (auto v = config.validate(); !v.ok()) {
+    if (error) *error = v;
+    return out;
+  }
+  if (error) *error = Validation::valid();
+  const camera::CameraModel& cam = config.render.camera;
+  const BeltRenderer renderer(config.render);
+  const Detector detector(config.detector, camera::ideal_calibration(cam, {9, 7, 20.0}, {cam.center.x, cam.center.y, cam.yaw}));
+  camera::Tracker tracker(config.tracker);
+  const double half_view = 0.5 * std::hypot(cam.width, cam.height) * cam.mm_per_px;
+  const double view_lo = cam.center.x - half_view, view_hi = cam.center.x + half_view;
+  std::map<std::uint64_t, PieceObservation> by_id;
+  camera::Image img = camera::Image::zeros(cam.width, cam.height, config.render.format);
+  const double period = 1.0 / cam.frame_rate;
+  auto match = [&](const camera::TrackReport& rep) {
+    const auto truth = scene.pieces_at(rep.exposure_time, view_lo, view_hi);
+    const camera::ScenePiece* best = nullptr;
+    double bd = config.match_radius;
+    for (const auto& p : truth) {
+      const double d = std::hypot(p.position.x - rep.position.x, p.position.y - rep.position.y);
+      if (d <= bd) bd = d, best = &p;
+    }
+    if (best == nullptr) return;
+    auto& o = by_id[best->id];
+    if (o.reported) return;  // the tracker never reports twice; a second match would be another piece's report
+    o.reported = true;
+    o.kind = rep.kind;
+    o.position = rep.position;
+    o.exposure_time = rep.exposure_time;
+    o.encoder_count = rep.encoder_count;
+  };
+  const auto frames = static_cast<std::size_t>(std::floor((config.t_end - config.t_begin) / period)) + 1;
+  for (std::size_t k = 0; k < frames; ++k) {
+    const double t = config.t_begin + static_cast<double>(k) * period;
+    const auto pieces = scene.pieces_at(t, view_lo, view_hi);
+    camera::TrackerFrame tf;
+    tf.frame_id = k + 1;
+    tf.exposure_time = t;
+    tf.encoder_count = static_cast<std::int64_t>(std::llround(config.tracker.counts_per_mm * scene.belt_travel(t)));
+    std::vector<camera::ScenePiece> visible;
+    for (const auto& p : pieces)
+      if (cam.touches(camera::workpiece_outline(p.kind, p.position, p.angle))) {
+        visible.push_back(p);
+        if (!by_id.count(p.id)) by_id[p.id].id = p.id;
+      }
+    if (!visible.empty()) {
+      (void)renderer.render(visible, scene.belt_travel(t), scene.belt_speed(t), cam.exposure, k + 1, img.mutable_view());
+      const auto r = detector.detect(img.view());
+      if (r.ok()) tf.detections = r.detections;
+    }
+    for (const auto& rep : tracker.update(tf).reports) match(rep);
+  }
+  for (const auto& rep : tracker.finish()) match(rep);
+  for (auto& [id, o] : by_id) out.push_back(o);
   return out;
 }
 

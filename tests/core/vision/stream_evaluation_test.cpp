@@ -4,6 +4,11 @@
 
 #include "pickline/vision/stream_evaluation.hpp"
 
+#include <cmath>
+
+#include "pickline/camera/camera_model.hpp"
+#include "pickline/camera/scene.hpp"
+
 namespace pv = pickline::vision;
 
 TEST(StreamEvaluation, ShortStreamsOfEveryKind) {
@@ -29,4 +34,36 @@ TEST(StreamEvaluation, ShortStreamsOfEveryKind) {
   pv::StreamEvaluationConfig bad;
   bad.frames = 0;
   EXPECT_EQ(pv::evaluate_stream(bad).error.field, "frames");
+}
+
+TEST(ObserveStream, TheLineSimulationsStreamAsVisionReportsIt) {
+  // The default cell's stream (mixed kinds, regular, seed 7) through the camera: every piece that
+  // crosses the view whole is reported once, with its kind, where it was at the reporting exposure.
+  pickline::cell::Cell cell;
+  pickline::sim::SimulationConfig sc;
+  sc.count = 8;
+  sc.seed = 7;
+  sc.stream.rate = 30;
+  const pickline::camera::StreamScene scene(pickline::camera::line_stream(cell, sc), cell.conveyor.speed);
+  pv::StreamObservationConfig c;
+  c.render.camera = pickline::camera::camera_model_for(cell);
+  c.render.format = pickline::camera::PixelFormat::Rgb8;
+  c.t_begin = 0.0;
+  c.t_end = scene.pieces().back().entry_time + 6.0;  // the last piece has crossed the view
+  pickline::Validation error;
+  const auto obs = pv::observe_stream(scene, c, &error);
+  ASSERT_TRUE(error.ok()) << error.message;
+  ASSERT_EQ(obs.size(), 8u);
+  for (const auto& o : obs) {
+    const auto& piece = scene.pieces()[o.id];
+    EXPECT_TRUE(o.reported) << o.id;
+    EXPECT_EQ(o.kind, piece.kind) << o.id;
+    // Truth at the reporting exposure: x = speed (t - entry), y as generated.
+    EXPECT_NEAR(o.position.x, cell.conveyor.speed * (o.exposure_time - piece.entry_time), 0.3) << o.id;
+    EXPECT_NEAR(o.position.y, piece.y, 0.3) << o.id;
+    EXPECT_EQ(o.encoder_count, std::llround(10.0 * cell.conveyor.speed * o.exposure_time));
+  }
+  c.t_end = c.t_begin;
+  (void)pv::observe_stream(scene, c, &error);
+  EXPECT_EQ(error.field, "t_end");
 }

@@ -6,9 +6,11 @@
 //! simulation can use to replace its camera model.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "pickline/camera/calibration.hpp"
+#include "pickline/camera/scene.hpp"
 #include "pickline/camera/tracker.hpp"
 #include "pickline/common/validation.hpp"
 #include "pickline/sim/line_simulation.hpp"
@@ -57,5 +59,33 @@ struct StreamEvaluation {
 
 //! Runs the evaluation (single-threaded; set OpenCV's thread count outside for a one-core figure).
 [[nodiscard]] StreamEvaluation evaluate_stream(const StreamEvaluationConfig& config);
+
+//! The camera over a whole stream, for the line simulation: what vision reports for each piece.
+struct StreamObservationConfig {
+  RenderConfig render;            //!< camera model and look (frame rate, exposure from render.camera)
+  DetectorConfig detector;        //!< detector settings
+  camera::TrackerConfig tracker;  //!< tracker settings (counts_per_mm of the encoder model)
+  double t_begin{0.0};            //!< first exposure [s] (line-simulation time)
+  double t_end{60.0};             //!< last exposure [s], > t_begin, at most 1e6 frames later
+  double match_radius{5.0};       //!< a report this close to a piece is that piece [mm]
+  [[nodiscard]] Validation validate() const;
+};
+
+//! One piece of the stream as vision saw it.
+struct PieceObservation {
+  std::uint64_t id{0};                     //!< stream id
+  bool reported{false};                    //!< reported by the tracker (else: "not detected")
+  std::optional<sim::WorkpieceKind> kind;  //!< the reported kind (nullopt: unknown)
+  camera::BeltPoint position;              //!< reported position at exposure [mm]
+  double exposure_time{0.0};               //!< exposure instant of the reporting frame [s]
+  std::int64_t encoder_count{0};           //!< encoder count latched then
+};
+
+//! Renders, detects and tracks every frame of [t_begin, t_end] in which a piece is in view (frames
+//! without one are skipped: nothing to see), with the camera model's exact calibration, and matches
+//! each report to the nearest piece. One entry per piece of the scene entering the view, by id.
+[[nodiscard]] std::vector<PieceObservation> observe_stream(const camera::StreamScene& scene,
+                                                           const StreamObservationConfig& config,
+                                                           Validation* error = nullptr);
 
 }  // namespace pickline::vision
