@@ -27,6 +27,10 @@ struct BenchOptions {
   bool ideal{false};
   bool check{false};
   double exposure_ms{5.0};
+  double noise{2.0};
+  double texture{6.0};
+  double belt_brightness{30.0};
+  double vignetting{0.3};
 };
 
 double quantile(std::vector<double> v, double q) { return v.empty() ? 0.0 : sim::percentile(std::move(v), q); }
@@ -88,6 +92,10 @@ void run_bench(const BenchOptions& o) {
       c.render.format = format;
       c.render.seed = o.seed;
       c.render.camera.exposure = o.exposure_ms * 1e-3;
+      c.render.noise_sigma = o.noise;
+      c.render.belt_texture = o.texture;
+      c.render.belt_brightness = o.belt_brightness;
+      c.render.vignetting = o.vignetting;
       c.belt_speed = o.belt_speed;
       c.calibrate = !o.ideal;
       const auto e = vision::evaluate_stream(c);
@@ -130,6 +138,8 @@ void run_bench(const BenchOptions& o) {
   j["seed"] = o.seed;
   j["belt_speed_mm_s"] = o.belt_speed;
   j["exposure_ms"] = o.exposure_ms;
+  j["look"] = {{"noise_dn", o.noise}, {"belt_texture_dn", o.texture}, {"belt_brightness_dn", o.belt_brightness},
+               {"vignetting", o.vignetting}};
   j["calibration"] = o.ideal ? "ideal" : "rendered checkerboard";
   j["overall"] = summary(total);
   j["runs"] = runs;
@@ -147,6 +157,10 @@ const CommandRegistration kDetectBench{[](CLI::App& root) {
   cmd->add_option("--format", o->format, "mono, color or both")->check(CLI::IsMember({"mono", "color", "both"}));
   cmd->add_option("--belt-speed", o->belt_speed, "belt speed [mm/s]")->check(CLI::Range(1.0, 2000.0));
   cmd->add_option("--exposure-ms", o->exposure_ms, "exposure [ms] (motion blur = speed x exposure)")->check(CLI::Range(0.01, 33.0));
+  cmd->add_option("--noise", o->noise, "sensor noise sigma [DN]")->check(CLI::Range(0.0, 50.0));
+  cmd->add_option("--texture", o->texture, "belt texture amplitude [DN]")->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--belt-brightness", o->belt_brightness, "mean belt grey [DN]")->check(CLI::Range(0.0, 255.0));
+  cmd->add_option("--vignetting", o->vignetting, "brightness lost at the corners [-]")->check(CLI::Range(0.0, 0.9));
   cmd->add_flag("--ideal-calibration", o->ideal, "use the camera model's exact calibration instead of a rendered checkerboard");
   cmd->add_flag("--check", o->check, "exit 1 when a target is missed");
   cmd->callback([o] { run_bench(*o); });

@@ -100,7 +100,8 @@ class CameraViewTest : public QObject {
     const QColor at = shot.pixelColor(items[0].anchor.toPoint() + QPoint(3, 3));
     QVERIFY2(at.red() > 2 * at.blue(), qPrintable(at.name()));
     if (qEnvironmentVariableIsSet("PICKLINE_SCREENSHOT_DIR"))
-      shot.save(QDir(qEnvironmentVariable("PICKLINE_SCREENSHOT_DIR")).filePath(QStringLiteral("camera-view.png")));
+      shot.convertToFormat(QImage::Format_Indexed8, Qt::DiffuseDither)
+          .save(QDir(qEnvironmentVariable("PICKLINE_SCREENSHOT_DIR")).filePath(QStringLiteral("camera-view.png")));
   }
 
   void withoutCalibrationLabelsArePixelsAndThereIsNoGrid() {
