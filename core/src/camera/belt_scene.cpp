@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "../sim/sim_internal.hpp"
 #include "pickline/camera/scene.hpp"
+#include "pickline/sim/workpiece_stream.hpp"
 
 namespace pickline::camera {
 
@@ -34,9 +34,11 @@ std::vector<ScenePiece> StreamScene::pieces_at(double t, double x_min, double x_
 
 std::vector<StreamPiece> line_stream(const cell::Cell& cell, const sim::SimulationConfig& config) {
   if (!config.validate().ok() || !cell.validate().ok()) return {};
-  // The line simulation's generator (step 1 of sim::simulate): the same seed gives the same
-  // kinds, arrival times, y and orientations as `pickline-cli simulate`.
-  const auto generated = sim::detail::generate_workpieces(cell, config);
+  // The line simulation's public generator (sim/workpiece_stream.hpp, step 1 of sim::simulate):
+  // the same seed gives the same kinds, arrival times, y and orientations as `pickline-cli simulate`.
+  const auto stream = sim::generate_workpieces(cell, config.stream, config.count, config.seed);
+  if (!stream.ok()) return {};
+  const auto& generated = stream.workpieces;
   const double dir = cell.conveyor.direction == cell::BeltDirection::PositiveX ? 1.0 : -1.0;
   std::vector<StreamPiece> out;
   out.reserve(generated.size());
