@@ -4,14 +4,19 @@
 // JSON summary on stderr at the end. The encoder count comes from a belt model (constant speed)
 // on the frames' camera clock: count = counts_per_mm * speed * ((timestamp - t0) + exposure / 2 +
 // time_offset), which is how pickline-camera-sim's belt moves (its start line prints t0_ns).
+// With --serve HOST:PORT the lines also go to every TCP client, as a smart camera sends them: the
+// workbench's DetectionsSession (app/link) connects there, so the live cell's detections source is
+// this vision pipeline instead of ground truth.
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "command_registry.hpp"
+#include "detection_server.hpp"
 #include "pickline/acquisition/frame_source.hpp"
 #include "pickline/camera/detection_line.hpp"
 #include "pickline/camera/scene.hpp"
@@ -34,7 +39,22 @@ struct TrackOptions {
   int min_observations{3};
   std::string out;
   double lost_timeout{1.0};
+  std::string serve;
+  double wait_client{0.0};
 };
+
+// "HOST:PORT" of --serve.
+std::pair<std::string, int> parse_serve(const std::string& text) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
+    throw UsageError{fmt::format("--serve: expected HOST:PORT (e.g. 127.0.0.1:5030), got '{}'", text)};
+  const std::string port_text = text.substr(colon + 1);
+  int port = -1;
+  if (port_text.size() > 5 || port_text.find_first_not_of("0123456789") != std::string::npos ||
+      (port = std::stoi(port_text)) > 65535)
+    throw UsageError{fmt::format("--serve: port must be an integer in [0, 65535], got '{}'", port_text)};
+  return {text.substr(0, colon), port};
+}
 
 void run_track(const TrackOptions& o) {
   const camera::Calibration calibration = load_calibration_option(o.calib);
@@ -51,6 +71,14 @@ void run_track(const TrackOptions& o) {
     out = std::fopen(o.out.c_str(), "w");
     if (out == nullptr) throw UsageError{fmt::format("--out: cannot write '{}'", o.out)};
   }
+  DetectionLineServer server;
+  if (!o.serve.empty()) {
+    const auto [host, port] = parse_serve(o.serve);
+    if (auto failed = server.listen(host, port); !failed.empty()) throw CommandFailure{"--serve: " + failed};
+    fmt::print(stderr, "{}\n", nlohmann::ordered_json{{"serving", fmt::format("{}:{}", host, server.port())}}.dump());
+    std::fflush(stderr);
+    if (o.wait_client > 0.0) server.accept_clients(o.wait_client);
+  }
   const vision::Detector detector({}, calibration);
   camera::Tracker tracker(tc);
   const camera::BeltEncoderModel encoder{o.counts_per_mm, o.belt_speed, 0.0, 0};
@@ -58,14 +86,18 @@ void run_track(const TrackOptions& o) {
   if (auto v = source->open(); !v.ok()) throw CommandFailure{"--source: " + v.message};
 
   std::size_t frames = 0, detections = 0, reports = 0, errors = 0;
+  std::optional<std::int64_t> first_count, last_count;  // encoder counts of the first and last frame processed
   std::string last_error;
   bool lost = false;
   auto emit = [&](const std::vector<camera::TrackReport>& rs) {
     for (const auto& r : rs) {
-      std::fputs(camera::format_detection_line(r).c_str(), out);
+      const std::string line = camera::format_detection_line(r);
+      std::fputs(line.c_str(), out);
+      if (!o.serve.empty()) server.send(line);
       ++reports;
     }
     std::fflush(out);
+    if (!o.serve.empty()) server.accept_clients();
   };
   const auto start = std::chrono::steady_clock::now();
   while (true) {
@@ -97,6 +129,8 @@ void run_track(const TrackOptions& o) {
     tf.frame_id = g.frame.frame_id;
     tf.exposure_time = t;
     tf.encoder_count = encoder.count_at(t);
+    if (!first_count) first_count = tf.encoder_count;
+    last_count = tf.encoder_count;
     tf.detections = r.detections;
     emit(tracker.update(tf).reports);
   }
@@ -111,6 +145,12 @@ void run_track(const TrackOptions& o) {
   j["detections"] = detections;
   j["reports"] = reports;
   j["errors"] = errors;
+  j["first_encoder_count"] = first_count ? nlohmann::ordered_json(*first_count) : nlohmann::ordered_json(nullptr);
+  j["last_encoder_count"] = last_count ? nlohmann::ordered_json(*last_count) : nlohmann::ordered_json(nullptr);
+  if (!o.serve.empty()) {
+    j["connections"] = server.connections();
+    j["clients_dropped"] = server.dropped();
+  }
   j["error"] = last_error.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(last_error);
   fmt::print(stderr, "{}\n", j.dump());
   if (out != stdout) std::fclose(out);
@@ -132,6 +172,10 @@ const CommandRegistration kTrack{[](CLI::App& root) {
   cmd->add_option("--min-observations", o->min_observations, "sightings before a workpiece is reported");
   cmd->add_option("--out", o->out, "write the detection lines here instead of stdout");
   cmd->add_option("--lost-timeout", o->lost_timeout, "no frame for this long = link lost [s]")->check(CLI::Range(0.01, 3600.0));
+  cmd->add_option("--serve", o->serve, "also send the lines to every TCP client of HOST:PORT (a smart camera's "
+                                       "detections port; the workbench's detections link connects there)");
+  cmd->add_option("--wait-client", o->wait_client, "with --serve: wait up to this long for the first client "
+                                                   "before opening the source [s]")->check(CLI::Range(0.0, 3600.0));
   cmd->callback([o] { run_track(*o); });
 }};
 
