@@ -5,10 +5,13 @@
 // be picked are dropped with their cause. A decision is taken when the clock reaches the time
 // the robot becomes free, from the state at that time, so the clock may advance in any steps.
 // Step 5 (step5_statistics.cpp) turns the log into figures.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include "sim_internal.hpp"
 
@@ -78,6 +81,8 @@ struct LineSimulation::Impl {
   std::size_t next_place{0};
   bool done{false};  // every decision is taken
 
+  std::optional<std::vector<Workpiece>> supplied;  // workpieces given by the caller instead of generated
+
   double now{0.0};
   MoveTimeline timeline;
   std::size_t arrival_cursor{0};  // first piece arriving after `now`
@@ -94,12 +99,17 @@ struct LineSimulation::Impl {
 };
 
 void LineSimulation::Impl::start() {
-  auto stream = generate_workpieces(cell, config.stream, config.count, config.seed);
-  if (!stream.ok()) {  // Cell and config were validated: not expected.
-    error = stream.error;
-    return;
+  if (supplied) {
+    pieces = std::move(*supplied);
+    supplied.reset();
+  } else {
+    auto stream = generate_workpieces(cell, config.stream, config.count, config.seed);
+    if (!stream.ok()) {  // Cell and config were validated: not expected.
+      error = stream.error;
+      return;
+    }
+    pieces = std::move(stream.workpieces);
   }
-  pieces = std::move(stream.workpieces);
   frame = detail::belt_frame(cell);
   area = detail::pick_area(cell, frame);
   const std::size_t n = pieces.size();
@@ -422,6 +432,52 @@ LineSimulation::LineSimulation(const cell::Cell& cell, const SimulationConfig& c
   }
   m.cell = cell;
   m.config = config;
+  m.start();
+  if (m.error.ok()) advance_to(0.0);
+}
+
+namespace {
+// The caller's workpieces: what the generator guarantees, checked.
+Validation check_supplied(const std::vector<Workpiece>& ws) {
+  if (ws.empty() || ws.size() > kMaxWorkpieces)
+    return Validation::invalid("workpieces",
+                               fmt::format("workpieces must hold 1 to {} workpieces, got {}", kMaxWorkpieces, ws.size()));
+  for (std::size_t i = 0; i < ws.size(); ++i) {
+    const auto& w = ws[i];
+    const auto bad = [i](const char* f, const std::string& rule) {
+      const std::string field = fmt::format("workpieces[{}].{}", i, f);
+      return Validation::invalid(field, field + " " + rule);
+    };
+    if (w.id != i) return bad("id", fmt::format("must equal its index {}, got {}", i, w.id));
+    if (!std::isfinite(w.arrival_time) || (i > 0 && w.arrival_time < ws[i - 1].arrival_time))
+      return bad("arrival_time", fmt::format("must be finite and not before the previous one [s], got {}", w.arrival_time));
+    if (!std::isfinite(w.y)) return bad("y", fmt::format("must be finite [mm], got {}", w.y));
+    if (!std::isfinite(w.orientation)) return bad("orientation", fmt::format("must be finite [rad], got {}", w.orientation));
+    if (!std::isfinite(w.detection_time) || w.detection_time < 0.0)
+      return bad("detection_time", fmt::format("must be finite and >= 0 [s], got {}", w.detection_time));
+  }
+  return {};
+}
+}  // namespace
+
+LineSimulation::LineSimulation(const cell::Cell& cell, const SimulationConfig& config, std::vector<Workpiece> workpieces)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  if (auto v = cell.validate(); !v.ok()) {
+    m.error = Validation::invalid("cell" + v.field, v.message);
+    return;
+  }
+  if (auto v = config.validate(); !v.ok()) {
+    m.error = v;
+    return;
+  }
+  if (auto v = check_supplied(workpieces); !v.ok()) {
+    m.error = v;
+    return;
+  }
+  m.cell = cell;
+  m.config = config;
+  m.supplied = std::move(workpieces);
   m.start();
   if (m.error.ok()) advance_to(0.0);
 }

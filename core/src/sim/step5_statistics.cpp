@@ -73,4 +73,15 @@ SimulationResult simulate(const cell::Cell& cell, const SimulationConfig& config
   return std::move(sim).result();
 }
 
+SimulationResult simulate(const cell::Cell& cell, const SimulationConfig& config, std::vector<Workpiece> workpieces) {
+  LineSimulation sim(cell, config, std::move(workpieces));
+  if (!sim.ok()) {
+    SimulationResult r;
+    r.error = sim.error();
+    return r;
+  }
+  sim.run_to_end();
+  return std::move(sim).result();
+}
+
 }  // namespace pickline::sim

@@ -285,4 +285,44 @@ TEST(CliAcquireTrack, FolderOfSimulatorFramesGivesOneLinePerWorkpiece) {
   expect_error("track --source dir:" + q(dir), 2, "--calib");
 }
 
+TEST(CliSimulateVision, VisionIsTheCameraOfTheLineSimulation) {
+  // Eight red squares at 10 per minute: the pipeline renders, detects and tracks every one, so none
+  // is "not detected", and the simulation picks them (below the cycle capacity of ~12/min).
+  auto r = run_cli("simulate-vision --count 8 --rate 10 --kind red_square --seed 4");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["generated"], 8);
+  EXPECT_EQ(j["vision"]["entered_view"], 8);
+  EXPECT_EQ(j["vision"]["reported"], 8);
+  EXPECT_EQ(j["vision"]["wrong_kind"], 0);
+  EXPECT_EQ(j["miss_causes"]["not_detected"], 0);
+  EXPECT_EQ(j["picked"], 8);
+  EXPECT_LT(j["vision"]["position_error_mm"]["p99"].get<double>(), 0.5);
+  EXPECT_EQ(j["vision"]["format"], "Mono8");
+  // Colour frames: the same pieces.
+  r = run_cli("simulate-vision --count 3 --rate 30 --kind blue_triangle --pixel-format color");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["vision"]["reported"], 3);
+  EXPECT_EQ(j["miss_causes"]["not_detected"], 0);
+  // Touching pieces are one blob (docs/vision.md, limits): a burst with no gap makes vision miss
+  // some, and exactly those are the simulation's "not detected".
+  r = run_cli("simulate-vision --count 12 --stream burst --burst-size 4 --burst-spacing 0.05 --rate 20 --kind white_round");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["vision"]["not_reported"].get<int>(), 0) << r.out;
+  EXPECT_EQ(j["miss_causes"]["not_detected"], j["vision"]["not_reported"]) << r.out;
+  EXPECT_EQ(j["vision"]["reported"].get<int>() + j["vision"]["not_reported"].get<int>(), 12);
+  expect_error("simulate-vision --pixel-format bayer", 2, "--pixel-format");
+  expect_error("simulate-vision --exposure-ms 100", 2, "--exposure-ms");
+}
+
+TEST(CliAcquireTrack, ServeNeedsAValidAddress) {
+  const auto dir = temp_dir() / "serve-frames";
+  fs::create_directories(dir);
+  expect_error("track --source dir:" + q(dir) + " --calib " + q(sim_calibration()) + " --serve nowhere", 2, "--serve");
+  expect_error("track --source dir:" + q(dir) + " --calib " + q(sim_calibration()) + " --serve 127.0.0.1:99999", 2, "--serve");
+  expect_error("track --source dir:" + q(dir) + " --calib " + q(sim_calibration()) + " --serve 300.1.2.3:5030", 1, "300.1.2.3");
+}
+
 }  // namespace pickline

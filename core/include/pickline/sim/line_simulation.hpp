@@ -152,6 +152,13 @@ class LineSimulation {
   //! Validates (fields prefixed "cell" for the cell, as simulate() reports them) and generates
   //! the workpieces. The clock starts at 0, the first arrival.
   LineSimulation(const cell::Cell& cell, const SimulationConfig& config);
+  //! Runs on the given workpieces instead of generating them (config.count, seed and stream are
+  //! not used for the stream): e.g. the generated stream with `detected` and `detection_time` set by
+  //! the vision pipeline (vision::observe_stream), so that vision's misses are "not detected".
+  //! The workpieces must be in id order with id = index, finite times, arrival times
+  //! non-decreasing, detection_time >= 0, at most kMaxWorkpieces; otherwise ok() is false and the
+  //! error names "workpieces[i].<field>".
+  LineSimulation(const cell::Cell& cell, const SimulationConfig& config, std::vector<Workpiece> workpieces);
   ~LineSimulation();
   LineSimulation(LineSimulation&&) noexcept;
   LineSimulation& operator=(LineSimulation&&) noexcept;
@@ -208,6 +215,9 @@ class LineSimulation {
 //! Runs the line simulation to the end (LineSimulation::run_to_end() then result()). Validates
 //! the cell and config first; never throws for bad input.
 [[nodiscard]] SimulationResult simulate(const cell::Cell& cell, const SimulationConfig& config);
+//! simulate() on the given workpieces (see the LineSimulation constructor that takes them).
+[[nodiscard]] SimulationResult simulate(const cell::Cell& cell, const SimulationConfig& config,
+                                        std::vector<Workpiece> workpieces);
 
 //! Nearest-rank percentile q in [0, 1] of values (copied and sorted); 0 for an empty list.
 [[nodiscard]] double percentile(std::vector<double> values, double q);
