@@ -13,7 +13,7 @@ add_library(pickline_gui_lib STATIC ${pickline_gui_sources} ${PROJECT_SOURCE_DIR
 target_include_directories(pickline_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(pickline_gui_lib PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(pickline_gui_lib PUBLIC pickline::widgets Qt6::Widgets Qt6::Svg
-  PRIVATE Qt6::Concurrent VTK::CommonCore pickline::warnings)
+  PRIVATE Qt6::Concurrent VTK::CommonCore pickline::vision pickline::acquisition pickline::warnings)
 target_compile_definitions(pickline_gui_lib PRIVATE PICKLINE_VERSION="${PROJECT_VERSION}"
   PICKLINE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 

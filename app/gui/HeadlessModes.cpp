@@ -1,7 +1,9 @@
 #include "HeadlessModes.h"
 
+#include "CameraPanel.h"
 #include "MainWindow.h"
 #include "WorkbenchModel.h"
+#include "pickline/widgets/CameraView.h"
 #include "pickline/widgets/ParametersPanel.h"
 #include "pickline/widgets/ProfilePlotWidget.h"
 
@@ -97,6 +99,7 @@ int runScreenshots(MainWindow& window, const QString& dir) {
                                 {MainWindow::View::Profiles, true, QStringLiteral("profiles-door-path")},
                                 {MainWindow::View::Workspace, false, QStringLiteral("workspace")},
                                 {MainWindow::View::Comparison, false, QStringLiteral("comparison")},
+                                {MainWindow::View::Camera, false, QStringLiteral("camera")},
                                 {MainWindow::View::Door3D, false, QStringLiteral("door-path-3d")}};
   int failures = 0;
   for (const auto& shot : shots) {
@@ -104,6 +107,19 @@ int runScreenshots(MainWindow& window, const QString& dir) {
       std::printf("(%s: not available on the '%s' platform; run under xvfb-run on xcb for it)\n", qPrintable(shot.name),
                   qPrintable(QGuiApplication::platformName()));
       continue;
+    }
+    if (shot.view == MainWindow::View::Camera) {
+      auto* camera = window.cameraPanel();
+      // A live source: wait for a few frames (tracks need three sightings before they have ids).
+      if (camera->isRunning()) {
+        QElapsedTimer t;
+        t.start();
+        while (camera->framesShown() < 10 && camera->isRunning() && t.elapsed() < 15000) settle(20);
+      }
+      if (camera->view()->frame().empty()) {
+        std::printf("(camera: no frame; pass --camera SPEC or --camera-image FILE for it)\n");
+        continue;
+      }
     }
     window.setDoorPathMode(shot.door);
     window.showView(shot.view);

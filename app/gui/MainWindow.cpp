@@ -4,6 +4,7 @@
 //   ViewExport                      PNG / SVG of a view, CSV of the plotted samples
 //   ComparisonRunner                the comparison study on a worker thread
 //   widgets::PredictionTable        the pick-prediction dock
+//   CameraPanel                     the Camera tab (acquisition, detection, tracking on its worker)
 #include "MainWindow.h"
 
 #include <vtkVersion.h>
@@ -32,12 +33,15 @@
 #include <algorithm>
 #include <opencv2/core/version.hpp>
 
+#include "CameraPanel.h"
 #include "CellFiles.h"
 #include "CellMapping.h"
 #include "ComparisonRunner.h"
 #include "ParameterCommand.h"
 #include "ViewExport.h"
 #include "WorkbenchModel.h"
+#include "pickline/widgets/CalibrationDialog.h"
+#include "pickline/widgets/CameraView.h"
 #include "pickline/widgets/ComparisonView.h"
 #include "pickline/widgets/DoorPathView3D.h"
 #include "pickline/widgets/ParametersPanel.h"
@@ -72,6 +76,7 @@ struct MainWindow::Private {
   widgets::WorkspaceView* workspace{nullptr};
   widgets::ComparisonView* comparison{nullptr};
   widgets::DoorPathView3D* view3d{nullptr};
+  CameraPanel* camera{nullptr};
   widgets::PredictionTable* pickTable{nullptr};
   QTabWidget* tabs{nullptr};
   QComboBox* plotMode{nullptr};
@@ -151,6 +156,10 @@ void MainWindow::Private::buildViews() {
   comparison = new widgets::ComparisonView(tabs);
   comparison->setObjectName(QStringLiteral("comparisonView"));
   tabs->addTab(comparison, tr("Comparison"));
+
+  camera = new CameraPanel(tabs);
+  camera->setObjectName(QStringLiteral("cameraPanel"));
+  tabs->addTab(camera, tr("Camera"));
 
   if (widgets::DoorPathView3D::platformSupported()) {
     view3d = new widgets::DoorPathView3D(tabs);
@@ -270,8 +279,8 @@ void MainWindow::Private::buildActions() {
 
   auto* viewMenu = q->menuBar()->addMenu(tr("&View"));
   for (int i = 0; i < tabs->count(); ++i) {
-    auto* a = viewMenu->addAction(viewName(static_cast<View>(i)), q,
-                                  [this, i] { q->showView(static_cast<View>(i)); });
+    const auto view = static_cast<View>(i);
+    auto* a = viewMenu->addAction(viewName(view), q, [this, view] { q->showView(view); });
     a->setShortcut(QKeySequence(Qt::CTRL | static_cast<Qt::Key>(Qt::Key_1 + i)));
   }
   viewMenu->addSeparator();
@@ -290,6 +299,13 @@ void MainWindow::Private::buildActions() {
   toolsMenu->addAction(tr("Run &comparison study"), q, [this] {
     q->showView(View::Comparison);
     q->runComparison();
+  });
+  toolsMenu->addAction(tr("Camera &calibration…"), q, [this] {
+    q->showView(View::Camera);
+    widgets::CalibrationDialog dialog(q);
+    QObject::connect(&dialog, &widgets::CalibrationDialog::calibrationAccepted, q,
+                     [this](const camera::Calibration& c) { camera->setCalibration(c); });
+    dialog.exec();
   });
 
   auto* helpMenu = q->menuBar()->addMenu(tr("&Help"));
@@ -315,6 +331,7 @@ void MainWindow::Private::connectModel() {
     refreshPresets();
   });
   QObject::connect(model, &WorkbenchModel::planChanged, q, [this] {
+    camera->setBeltSpeed(model->cell().conveyor.speed);
     updatePlots();
     updateScene();
     updatePlanStatus();
@@ -476,6 +493,8 @@ QWidget* MainWindow::viewWidget(View view) const {
       return d->workspace;
     case View::Comparison:
       return d->comparison;
+    case View::Camera:
+      return d->camera;
     case View::Door3D:
       return d->view3d;
   }
@@ -492,6 +511,8 @@ QString MainWindow::viewName(View view) {
       return QStringLiteral("Workspace");
     case View::Comparison:
       return QStringLiteral("Comparison");
+    case View::Camera:
+      return QStringLiteral("Camera");
     case View::Door3D:
       return QStringLiteral("3D door path");
   }
@@ -509,6 +530,8 @@ bool MainWindow::exportCurrentView(const QString& fileName) {
       return renderWidgetToFile(d->workspace, fileName);
     case View::Comparison:
       return renderWidgetToFile(d->comparison, fileName);
+    case View::Camera:
+      return renderWidgetToFile(d->camera->view(), fileName);
     case View::Door3D:
       return d->view3d && d->view3d->grabFramebuffer().save(fileName);
   }
@@ -542,6 +565,7 @@ widgets::ProfilePlotWidget* MainWindow::profilePlot() const { return d->plots; }
 widgets::WorkspaceView* MainWindow::workspaceView() const { return d->workspace; }
 widgets::ComparisonView* MainWindow::comparisonView() const { return d->comparison; }
 widgets::DoorPathView3D* MainWindow::doorPathView3D() const { return d->view3d; }
+CameraPanel* MainWindow::cameraPanel() const { return d->camera; }
 
 QString MainWindow::libraryVersions() {
   return QStringLiteral("Qt %1 (built with %2), VTK %3, OpenCV %4, Eigen %5.%6.%7")

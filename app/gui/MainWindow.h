@@ -1,5 +1,5 @@
 #pragma once
-//! \file The workbench main window: views in tabs (profiles, workspace, comparison), the
+//! \file The workbench main window: views in tabs (profiles, workspace, comparison, camera), the
 //! parameters and pick-result docks, menus, toolbar, status bar, files, export, undo/redo,
 //! settings. Planning is the WorkbenchModel's; the comparison study runs off the GUI thread.
 
@@ -25,6 +25,7 @@ class DoorPathView3D;
 namespace pickline::gui {
 
 class WorkbenchModel;
+class CameraPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -32,9 +33,9 @@ class MainWindow : public QMainWindow {
   struct Options {
     bool useSettings{true};  //!< restore/save window layout, recent files and the last file
   };
-  //! The views of the central tab widget, in order. Door3D exists only on an OpenGL platform
-  //! (not with QT_QPA_PLATFORM=offscreen): see hasView().
-  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Door3D = 3 };
+  //! The views of the central tab widget, in order (the value is the tab index). Door3D exists only
+  //! on an OpenGL platform (not with QT_QPA_PLATFORM=offscreen), so it is last: see hasView().
+  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Camera = 3, Door3D = 4 };
 
   explicit MainWindow(const Options& options, QWidget* parent = nullptr);
   MainWindow() : MainWindow(Options{}) {}
@@ -73,6 +74,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] widgets::ProfilePlotWidget* profilePlot() const;
   [[nodiscard]] widgets::WorkspaceView* workspaceView() const;
   [[nodiscard]] widgets::ComparisonView* comparisonView() const;
+  //! The Camera tab (live frames or an image with the vision overlays, calibration).
+  [[nodiscard]] CameraPanel* cameraPanel() const;
   //! The 3D view, or nullptr on a platform without OpenGL widgets.
   [[nodiscard]] widgets::DoorPathView3D* doorPathView3D() const;
   [[nodiscard]] QStringList recentFiles() const;

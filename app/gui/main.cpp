@@ -1,6 +1,7 @@
 // pickline: the workbench GUI. Also the headless modes `--screenshot DIR [--cell FILE]` and
 // `--bench-redraw N` / `--bench-live N` used for documentation, checks and the redraw benchmarks.
 
+#include "CameraPanel.h"
 #include "HeadlessModes.h"
 #include "MainWindow.h"
 #include "pickline/widgets/DoorPathView3D.h"
@@ -33,6 +34,17 @@ int main(int argc, char** argv) {
   QCommandLineOption benchLive(QStringLiteral("bench-live"),
                                QStringLiteral("Time N live samples (8 ms feedback) -> redrawn plots and exit."),
                                QStringLiteral("N"));
+  QCommandLineOption cameraSource(QStringLiteral("camera"),
+                                  QStringLiteral("Start the Camera tab on SPEC (gige:127.0.0.1, file:VIDEO, dir:FOLDER, usb:N)."),
+                                  QStringLiteral("SPEC"));
+  QCommandLineOption cameraImage(QStringLiteral("camera-image"), QStringLiteral("Show the image FILE in the Camera tab."),
+                                 QStringLiteral("FILE"));
+  QCommandLineOption cameraCalibration(QStringLiteral("camera-calibration"),
+                                       QStringLiteral("Load the camera calibration FILE (pickline-cli calibrate --out)."),
+                                       QStringLiteral("FILE"));
+  parser.addOption(cameraSource);
+  parser.addOption(cameraImage);
+  parser.addOption(cameraCalibration);
   parser.addOption(screenshot);
   parser.addOption(benchLive);
   parser.addOption(cellFile);
@@ -51,6 +63,23 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: cannot open cell %s: %s\n", qPrintable(file), qPrintable(window.lastError()));
     if (headless) return 2;
   }
+
+  // The camera: calibration first (the detections use it), then an image or a live source.
+  auto* camera = window.cameraPanel();
+  QString cameraError;
+  if (parser.isSet(cameraCalibration) && !camera->loadCalibration(parser.value(cameraCalibration), &cameraError)) {
+    std::fprintf(stderr, "error: --camera-calibration: %s\n", qPrintable(cameraError));
+    if (headless) return 2;
+  }
+  if (parser.isSet(cameraImage) && !camera->openImage(parser.value(cameraImage), &cameraError)) {
+    std::fprintf(stderr, "error: --camera-image: %s\n", qPrintable(cameraError));
+    if (headless) return 2;
+  }
+  if (parser.isSet(cameraSource) && !camera->startSource(parser.value(cameraSource), &cameraError)) {
+    std::fprintf(stderr, "error: --camera: %s\n", qPrintable(cameraError));
+    if (headless) return 2;
+  }
+  if (parser.isSet(cameraSource) || parser.isSet(cameraImage)) window.showView(pickline::gui::MainWindow::View::Camera);
 
   if (parser.isSet(screenshot)) return pickline::gui::runScreenshots(window, parser.value(screenshot));
   if (parser.isSet(bench)) {
