@@ -55,6 +55,17 @@ add_test(NAME architecture.core_is_qt_free
           -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_core_qt_free.cmake)
 set_tests_properties(architecture.core_is_qt_free PROPERTIES LABELS architecture)
 
+# Architecture rule: the motion core never links OpenCV; vision stays in pickline_vision.
+get_target_property(motion_core_links pickline_core LINK_LIBRARIES)
+get_target_property(motion_core_ilinks pickline_core INTERFACE_LINK_LIBRARIES)
+set(motion_core_links ${motion_core_links} ${motion_core_ilinks})
+string(GENEX_STRIP "${motion_core_links}" motion_core_links)
+list(JOIN motion_core_links "," motion_core_links_text)
+add_test(NAME architecture.core_is_opencv_free
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DCORE_LINKS=${motion_core_links_text}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_core_opencv_free.cmake)
+set_tests_properties(architecture.core_is_opencv_free PROPERTIES LABELS architecture)
+
 # CLI contract tests: run the real executable.
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cli/*_test.cpp)
 if(cli_tests)
@@ -106,6 +117,24 @@ if(link_layer_tests AND TARGET pickline_link)
   target_compile_definitions(pickline_app_link_tests PRIVATE PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PICKLINE_PYTHON3="${PICKLINE_PYTHON3}")
   gtest_discover_tests(pickline_app_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "link" TIMEOUT 120)
+endif()
+
+# The live cell's detections source on real parts: pickline-camera-sim (GigE Vision), `pickline-cli
+# track --serve` (vision + tracking, the smart camera's TCP port) and DetectionsSession (app/link).
+# Holds the GigE Vision resource lock like the acquisition tests.
+file(GLOB live_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/live/*_test.cpp)
+if(live_tests AND TARGET pickline_link AND TARGET pickline_acquisition)
+  add_executable(pickline_app_live_tests ${live_tests} ${CMAKE_CURRENT_SOURCE_DIR}/app/link/test_main.cpp)
+  set_target_properties(pickline_app_live_tests PROPERTIES AUTOMOC ON)
+  target_link_libraries(pickline_app_live_tests PRIVATE pickline::link pickline::core GTest::gtest
+    nlohmann_json::nlohmann_json pickline::warnings)
+  target_include_directories(pickline_app_live_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+    ${CMAKE_CURRENT_SOURCE_DIR}/app/link)
+  target_compile_definitions(pickline_app_live_tests PRIVATE
+    PICKLINE_CAMERA_SIM="$<TARGET_FILE:pickline_camera_sim>" PICKLINE_CLI="$<TARGET_FILE:pickline_cli>")
+  add_dependencies(pickline_app_live_tests pickline_camera_sim pickline_cli)
+  gtest_discover_tests(pickline_app_live_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "live;acquisition" RESOURCE_LOCK gige_loopback_3956 TIMEOUT 180)
 endif()
 
 if(PICKLINE_BUILD_GUI)
