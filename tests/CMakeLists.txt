@@ -152,7 +152,11 @@ if(PICKLINE_BUILD_GUI)
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     if(layer STREQUAL "app" AND TARGET pickline_gui_lib)
       target_link_libraries(${target} PRIVATE pickline_gui_lib)
+      # App tests may run the real CLI next to the GUI model.
+      target_compile_definitions(${target} PRIVATE PICKLINE_CLI="$<TARGET_FILE:pickline_cli>")
+      add_dependencies(${target} pickline_cli)
     endif()
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     if(name MATCHES "^camera_" AND TARGET pickline_vision)
       target_link_libraries(${target} PRIVATE pickline::vision)  # renders and detects the frames it shows
     endif()

@@ -34,17 +34,15 @@ Validation validateRequest(PlanRequest& r, bool checkPickProblem) {
     // The core allows 50 million samples (for files); four plots of that many points would stall
     // the window, so the GUI asks for a coarser T_s instead.
     v = Validation::invalid(
-        "sample_period (T_s)",
-        QStringLiteral(
-            "sample_period (T_s) must be at least %1 s to plot this %2 s profile (the plots show at most "
-            "%3 samples), got %4")
+        FieldName{"sample_period", "T_s (sample period)", "s"}, format_value(period),
+        QStringLiteral("at least %1 s to plot this %2 s profile (the plots show at most %3 samples)")
             .arg(r.levelPlan.profile.duration / kMaxPlotSamples, 0, 'g', 3)
             .arg(r.levelPlan.profile.duration, 0, 'g', 4)
             .arg(static_cast<qlonglong>(kMaxPlotSamples))
-            .arg(period, 0, 'g', 4)
             .toStdString());
   }
-  if (v.ok() && checkPickProblem) v = predictionInput(r.cell, r.effector, r.workpiece).validate();
+  if (v.ok() && checkPickProblem)
+    v = cell::validate_pick_problem(r.cell, effectorState(r.cell, r.effector), workpieceState(r.cell, r.workpiece));
   return v;
 }
 
@@ -53,15 +51,17 @@ std::size_t estimatedSamples(const PlanRequest& r) {
   if (!(period > 0.0)) return 0;
   double samples = 0.0;
   if (!r.reuseLevelSamples) samples += r.levelPlan.profile.duration / period + 2.0;
-  // The door path: up, the level move to the farthest point of the pick area (or E + L), down.
+  // The door path: up, the level move to the farthest point of the pick area (or E + L), down,
+  // with the pick move's heights of the one mapping.
   const auto& c = r.cell;
-  const auto& a = predictionInput(c, r.effector, r.workpiece).area;
-  const double toArea = std::hypot(r.effector.x - a.base.x, r.effector.y - a.base.y) + a.r_max;
+  const pick::PredictionInput in =
+      cell::prediction_input(c, effectorState(c, r.effector), workpieceState(c, r.workpiece));
+  const double toArea = std::hypot(r.effector.x - c.robot.base.x, r.effector.y - c.robot.base.y) + in.area.r_max;
   const double level = std::max(toArea, std::max(r.parameters.level.distance, 1.0)) +
                        (std::numbers::pi - 2.0) * c.heights.arc_radius;
-  const auto limits = cell::door_path_limits(c);
-  const double door = motion::rest_to_rest_duration(c.heights.up_height, limits.vertical_limits()) +
-                      motion::rest_to_rest_duration(c.heights.down_height, limits.vertical_limits()) +
+  const auto& limits = in.limits;
+  const double door = motion::rest_to_rest_duration(in.up_height, limits.vertical_limits()) +
+                      motion::rest_to_rest_duration(in.down_height, limits.vertical_limits()) +
                       motion::rest_to_rest_duration(level, limits.level);
   if (std::isfinite(door)) samples += door / period + 2.0;
   return static_cast<std::size_t>(std::min(samples, 1e15));
@@ -83,31 +83,24 @@ WorkbenchPlan computePlan(const PlanRequest& r) {
           ? r.reuseLevelSamples
           : std::make_shared<const std::vector<motion::ProfileState>>(r.levelPlan.profile.sample(period));
 
-  // The pick problem, its critical points and the three methods.
-  plan.input = predictionInput(r.cell, r.effector, r.workpiece);
+  // The one mapping (cell/pick_problem.hpp): the problem in the belt frame; what the GUI shows
+  // (critical points, picks, door path) in the cell frame.
+  const cell::EffectorState effector = effectorState(r.cell, r.effector);
+  plan.input = cell::prediction_input(r.cell, effector, workpieceState(r.cell, r.workpiece));
   plan.inputValidation = plan.input.validate();
   if (plan.inputValidation.ok()) {
-    plan.critical = pick::find_critical_points(plan.input);
+    plan.critical = cell::in_cell_frame(r.cell, pick::find_critical_points(plan.input));
     for (auto m : {pick::Method::Proposed, pick::Method::Ni, pick::Method::Exhaustive})
-      plan.predictions.push_back(pick::predict(plan.input, m));
+      plan.predictions.push_back(cell::in_cell_frame(r.cell, pick::predict(plan.input, m)));
   }
 
-  // The door path of the pick cycle (or of a plain level move of length L from E).
+  // The door path of the pick cycle (or of a plain pick-height move of length L from E along x).
   const auto& sel = plan.selectedPrediction();
-  path::DoorPathInput door;
-  if (sel.reachable) {
-    door = pick::door_path_for(plan.input, sel);
-  } else {
-    door.start = {r.effector.x, r.effector.y, 0.0};
-    door.target_x = r.effector.x + std::max(r.parameters.level.distance, 1.0);
-    door.target_y = r.effector.y;
-    door.up_height = r.cell.heights.up_height;
-    door.down_height = r.cell.heights.down_height;
-    door.blend_radius = r.cell.heights.arc_radius;
-    door.shrink_blend_to_fit = true;
-    door.limits.level = r.cell.motion;
-    door.limits.vertical = r.cell.heights.vertical_limits;
-  }
+  const double z = r.cell.conveyor.surface_z;
+  const cell::CellPoint target =
+      sel.reachable ? cell::CellPoint{sel.pick_point.x, sel.pick_point.y, z}
+                    : cell::CellPoint{r.effector.x + std::max(r.parameters.level.distance, 1.0), r.effector.y, z};
+  const path::DoorPathInput door = cell::pick_move_input(r.cell, effector, target, plan.input.limits);
   const auto result = path::plan_door_path(door);
   if (result.ok()) {
     plan.doorPath = result.path;

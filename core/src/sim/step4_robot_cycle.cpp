@@ -36,10 +36,6 @@ void drop(WorkpieceEvent& e, MissCause cause, double t) {
   e.decision_time = t;
 }
 
-double tool_rotation(const kinematics::ScaraParameters& robot, const kinematics::JointVector& q) noexcept {
-  return robot.base.yaw + q[0] + q[1] + q[3];
-}
-
 }  // namespace
 
 std::string_view to_string(WorkpieceStatus status) noexcept {
@@ -142,19 +138,8 @@ void LineSimulation::Impl::start() {
   });
 
   // The robot starts at the first place point, elbow by the cell's rule.
+  robot = detail::robot_at_place(cell, 0);
   const auto& p0 = cell.output.place_points.front();
-  robot.x = p0.x;
-  robot.y = p0.y;
-  robot.z = p0.z;
-  kinematics::JointVector mid;
-  for (int j = 0; j < kinematics::kJointCount; ++j)
-    mid[j] = 0.5 * (cell.robot.joint_limits[j].min + cell.robot.joint_limits[j].max);
-  // Tool rotation with q4 in the middle of its range.
-  const auto ik = kinematics::inverse(cell.robot, kinematics::Pose{p0.x, p0.y, p0.z, 0.0},
-                                      cell.strategy.elbow_rule, mid);
-  robot.q = ik.q;  // reachable: Cell::validate() checked the place points
-  robot.q[3] = mid[3];
-  robot.rotation = tool_rotation(cell.robot, robot.q);
   next_place = cell.output.place_points.size() > 1 ? 1 : 0;
 
   timeline.robot = cell.robot;
@@ -423,7 +408,7 @@ LineSimulation::LineSimulation(const cell::Cell& cell, const SimulationConfig& c
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   if (auto v = cell.validate(); !v.ok()) {
-    m.error = Validation::invalid("cell" + v.field, v.message);
+    m.error = v;  // the cell file's pointer, as every cell error
     return;
   }
   if (auto v = config.validate(); !v.ok()) {

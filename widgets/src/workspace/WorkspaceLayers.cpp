@@ -47,13 +47,28 @@ const pick::PredictionResult* LayerContext::prediction(pick::Method m) const {
   return nullptr;
 }
 
+// Conveyor I from its entry past the camera and the pick area, for either direction of travel
+// (cell frame: a -x belt enters at its high-x end).
+namespace {
+bool beltForward(const WorkspaceScene& scene) {
+  return scene.cell.conveyor.direction == cell::BeltDirection::PositiveX;
+}
+}  // namespace
+
 double inputBeltStartX(const WorkspaceScene& scene) {
-  return std::min(scene.cell.conveyor.entry_x, scene.cell.camera.fov_x_min - 100.0);
+  const auto& a = scene.input.area;
+  return beltForward(scene) ? std::min(scene.cell.conveyor.entry_x, scene.cell.camera.fov_x_min - 100.0)
+                            : std::min(a.x_min, a.base.x - a.r_max) - 200.0;
 }
 
 double inputBeltEndX(const WorkspaceScene& scene) {
   const auto& a = scene.input.area;
-  return std::max(a.x_max, a.base.x + a.r_max) + 200.0;
+  return beltForward(scene) ? std::max(a.x_max, a.base.x + a.r_max) + 200.0
+                            : std::max(scene.cell.conveyor.entry_x, scene.cell.camera.fov_x_max + 100.0);
+}
+
+double inputBeltDownstreamX(const WorkspaceScene& scene) {
+  return beltForward(scene) ? inputBeltEndX(scene) : inputBeltStartX(scene);
 }
 
 std::pair<double, double> outputBeltX(const WorkspaceScene& scene) {

@@ -107,8 +107,9 @@ struct WorkpieceStream {
 };
 
 //! The workpieces of one seed: `count` in [1, kMaxWorkpieces] arrivals of `stream` on the cell's
-//! conveyor I, with kinds, y, orientation and the camera's detection. Validates the cell (fields
-//! prefixed "cell"), the stream ("stream.") and the count ("count") first; never throws.
+//! conveyor I, with kinds, y, orientation and the camera's detection. Validates the cell (errors
+//! named by the cell file's pointer, e.g. "/conveyor/speed"), the stream ("stream.") and the
+//! count ("count") first; never throws.
 [[nodiscard]] WorkpieceStream generate_workpieces(const cell::Cell& cell, const StreamConfig& stream,
                                                   std::size_t count, std::uint64_t seed);
 
