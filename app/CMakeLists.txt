@@ -22,8 +22,12 @@ target_compile_definitions(pickline_cli PRIVATE
   PICKLINE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources" PICKLINE_VERSION="${PROJECT_VERSION}")
 # `run` (closed-loop picking) drives the live layer: pickline_link (Qt Core/Network/SerialBus, no
 # Widgets).
-target_link_libraries(pickline_cli PRIVATE pickline::core pickline::link pickline::history CLI11::CLI11 fmt::fmt
+target_link_libraries(pickline_cli PRIVATE pickline::core pickline::link pickline::history pickline::vision CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json pickline::warnings)
+
+add_subdirectory(acquisition)
+add_subdirectory(camera-sim)
+target_link_libraries(pickline_cli PRIVATE pickline::acquisition)
 
 if(PICKLINE_BUILD_GUI)
   add_subdirectory(gui)

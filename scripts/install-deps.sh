@@ -19,7 +19,8 @@ PACKAGES=(
   # peer for the encoder-link tests (pymodbus' server imports pyserial and serial-asyncio)
   qt6-serialbus-dev libqt6sql6-sqlite python3-pymodbus python3-serial python3-serial-asyncio
   # 3D view and vision (GigE Vision cameras through Aravis)
-  libvtk9-dev libopencv-dev libaravis-dev aravis-tools-cli
+  # (pkg-config aravis-0.8 needs libusb-1.0's .pc: a private requirement of Aravis)
+  libvtk9-dev libopencv-dev libaravis-dev aravis-tools-cli libusb-1.0-0-dev
   # plant side: MQTT client library, and the broker the tests start on 127.0.0.1
   libmosquitto-dev mosquitto
   # codec fuzzing (libFuzzer ships with clang's runtime)

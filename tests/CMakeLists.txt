@@ -29,7 +29,10 @@ foreach(dir IN LISTS core_area_dirs)
     GTest::gmock pickline::warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   if(TARGET pickline_vision AND area STREQUAL "vision")
-    target_link_libraries(${target} PRIVATE pickline::vision)
+    # The vision tests draw their own scenes with OpenCV (independent of the renderer under test).
+    find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+    target_link_libraries(${target} PRIVATE pickline::vision ${OpenCV_LIBS})
+    target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   endif()
   target_compile_definitions(${target} PRIVATE
     PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
@@ -52,6 +55,17 @@ add_test(NAME architecture.core_is_qt_free
           -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_core_qt_free.cmake)
 set_tests_properties(architecture.core_is_qt_free PROPERTIES LABELS architecture)
 
+# Architecture rule: the motion core never links OpenCV; vision stays in pickline_vision.
+get_target_property(motion_core_links pickline_core LINK_LIBRARIES)
+get_target_property(motion_core_ilinks pickline_core INTERFACE_LINK_LIBRARIES)
+set(motion_core_links ${motion_core_links} ${motion_core_ilinks})
+string(GENEX_STRIP "${motion_core_links}" motion_core_links)
+list(JOIN motion_core_links "," motion_core_links_text)
+add_test(NAME architecture.core_is_opencv_free
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DCORE_LINKS=${motion_core_links_text}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_core_opencv_free.cmake)
+set_tests_properties(architecture.core_is_opencv_free PROPERTIES LABELS architecture)
+
 # CLI contract tests: run the real executable.
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cli/*_test.cpp)
 if(cli_tests)
@@ -63,7 +77,31 @@ if(cli_tests)
     PICKLINE_CLI="$<TARGET_FILE:pickline_cli>" PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
   add_dependencies(pickline_cli_tests pickline_cli)
+  # The vision commands' tests draw their own images (OpenCV) and use the camera simulator's snapshots.
+  if(TARGET pickline_vision)
+    find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+    target_link_libraries(pickline_cli_tests PRIVATE pickline::vision ${OpenCV_LIBS})
+    target_include_directories(pickline_cli_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_compile_definitions(pickline_cli_tests PRIVATE PICKLINE_CAMERA_SIM="$<TARGET_FILE:pickline_camera_sim>")
+    add_dependencies(pickline_cli_tests pickline_camera_sim)
+  endif()
   gtest_discover_tests(pickline_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")
+endif()
+
+# Acquisition over real GigE Vision: pickline-camera-sim runs as a process on 127.0.0.1 and the
+# tests receive its frames through Aravis. One GigE Vision camera per address and port: the tests
+# hold a resource lock so that ctest -j never starts two at once.
+file(GLOB acquisition_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/acquisition/*_test.cpp)
+if(acquisition_tests AND TARGET pickline_acquisition)
+  add_executable(pickline_acquisition_tests ${acquisition_tests})
+  target_link_libraries(pickline_acquisition_tests PRIVATE pickline::acquisition pickline::vision pickline::core
+    GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt pickline::warnings)
+  target_include_directories(pickline_acquisition_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(pickline_acquisition_tests PRIVATE
+    PICKLINE_CAMERA_SIM="$<TARGET_FILE:pickline_camera_sim>" PICKLINE_CLI="$<TARGET_FILE:pickline_cli>")
+  add_dependencies(pickline_acquisition_tests pickline_camera_sim pickline_cli)
+  gtest_discover_tests(pickline_acquisition_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "acquisition" RESOURCE_LOCK gige_loopback_3956 TIMEOUT 120)
 endif()
 
 # Link layer (app/link): real loopback TCP and Modbus peers (a QTcpServer / QModbusTcpServer in the
@@ -137,6 +175,24 @@ if(closed_loop_tests AND TARGET pickline_robot_sim)
     PROPERTIES LABELS "closed_loop" TIMEOUT 180 RUN_SERIAL TRUE)
 endif()
 
+# The live cell's detections source on real parts: pickline-camera-sim (GigE Vision), `pickline-cli
+# track --serve` (vision + tracking, the smart camera's TCP port) and DetectionsSession (app/link).
+# Holds the GigE Vision resource lock like the acquisition tests.
+file(GLOB live_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/live/*_test.cpp)
+if(live_tests AND TARGET pickline_link AND TARGET pickline_acquisition)
+  add_executable(pickline_app_live_tests ${live_tests} ${CMAKE_CURRENT_SOURCE_DIR}/app/link/test_main.cpp)
+  set_target_properties(pickline_app_live_tests PROPERTIES AUTOMOC ON)
+  target_link_libraries(pickline_app_live_tests PRIVATE pickline::link pickline::core GTest::gtest
+    nlohmann_json::nlohmann_json pickline::warnings)
+  target_include_directories(pickline_app_live_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+    ${CMAKE_CURRENT_SOURCE_DIR}/app/link)
+  target_compile_definitions(pickline_app_live_tests PRIVATE
+    PICKLINE_CAMERA_SIM="$<TARGET_FILE:pickline_camera_sim>" PICKLINE_CLI="$<TARGET_FILE:pickline_cli>")
+  add_dependencies(pickline_app_live_tests pickline_camera_sim pickline_cli)
+  gtest_discover_tests(pickline_app_live_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "live;acquisition" RESOURCE_LOCK gige_loopback_3956 TIMEOUT 180)
+endif()
+
 if(PICKLINE_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Test Widgets)
   file(GLOB qt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/widgets/*_test.cpp
@@ -157,6 +213,9 @@ if(PICKLINE_BUILD_GUI)
       add_dependencies(${target} pickline_cli)
     endif()
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    if(name MATCHES "^camera_" AND TARGET pickline_vision)
+      target_link_libraries(${target} PRIVATE pickline::vision)  # renders and detects the frames it shows
+    endif()
     target_compile_definitions(${target} PRIVATE PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
     add_test(NAME ${layer}.${name} COMMAND ${target})
