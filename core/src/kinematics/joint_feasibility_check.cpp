@@ -149,8 +149,11 @@ void keep_earliest(std::optional<JointViolation>& first, const JointViolation& v
 
 }  // namespace
 
-FeasibilityReport check_joint_feasibility(const ScaraParameters& robot, const SampledTrajectory& trajectory,
-                                          const FeasibilityOptions& options) {
+namespace {
+
+// The check; with `record`, the joints of every solved sample are kept too (joint_trajectory()).
+FeasibilityReport check(const ScaraParameters& robot, const SampledTrajectory& trajectory,
+                        const FeasibilityOptions& options, std::vector<JointSample>* record) {
   FeasibilityReport report;
   report.status = FeasibilityStatus::InvalidInput;
   if (auto v = robot.validate(); !v.ok()) {
@@ -231,6 +234,12 @@ FeasibilityReport check_joint_feasibility(const ScaraParameters& robot, const Sa
     if (ik0.status == IkStatus::Ok || ik0.status == IkStatus::JointLimit) hint = ik0.q;
   }
   JointVector q = JointVector::Zero();
+  std::vector<std::size_t> kept_index;  // with `record`: the samples the finite differences use
+  if (record) {
+    record->clear();
+    record->reserve(trajectory.size());
+    kept_index.reserve(trajectory.size());
+  }
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     const auto& s = trajectory[i];
     report.samples = i + 1;
@@ -239,6 +248,7 @@ FeasibilityReport check_joint_feasibility(const ScaraParameters& robot, const Sa
       break;  // no joints to difference past this point
     }
     hint = q;  // continuity of the turns of q1, q2 and q4
+    if (record) record->push_back(JointSample{s.t, q, JointVector::Zero(), JointVector::Zero()});
     min_sing = std::min(min_sing, elbow_margin(q[1]));
     if (!first) {
       for (int j = 0; j < kJointCount; ++j) {
@@ -270,6 +280,10 @@ FeasibilityReport check_joint_feasibility(const ScaraParameters& robot, const Sa
         const double d2 = q[j] - q_prev1[j];
         const double vel = (d1 + d2) * inv_span;                          // central difference
         const double acc = 2.0 * (d2 * inv_h2 - d1 * inv_h1) * inv_span;  // second divided difference
+        if (record) {
+          (*record)[i_prev1].velocity[j] = vel;
+          (*record)[i_prev1].acceleration[j] = acc;
+        }
         const double av = std::abs(vel);
         const double aa = std::abs(acc);
         if (av > report.peak_velocity[j]) report.peak_velocity[j] = av;
@@ -287,6 +301,7 @@ FeasibilityReport check_joint_feasibility(const ScaraParameters& robot, const Sa
       inv_h_prev = inv_h;
       for (int j = 0; j < kJointCount; ++j) {
         const double v = (q[j] - q_prev1[j]) * inv_h;
+        if (record) (*record)[i_prev1].velocity[j] = v;
         report.peak_velocity[j] = std::max(report.peak_velocity[j], std::abs(v));
         if (!first && std::abs(v) > v_lim[j])
           first =
@@ -299,11 +314,52 @@ FeasibilityReport check_joint_feasibility(const ScaraParameters& robot, const Sa
     q_prev1 = q;
     i_prev1 = i;
     ++kept;
+    if (record) kept_index.push_back(i);
   }
   report.min_singularity_distance = min_sing;
   report.violation = first;
   report.status = first ? FeasibilityStatus::Violation : FeasibilityStatus::Feasible;
+  if (record && !kept_index.empty()) {
+    auto& r = *record;
+    const std::size_t n = kept_index.size();
+    // The ends have no central difference: the first sample keeps the first interval's velocity
+    // (what the check bounds there) and its neighbour's acceleration, the last repeats its
+    // neighbour's rates. So every value is one the check compared with the limits.
+    if (n >= 2) {
+      const JointSample a = r[kept_index[n - 2]];
+      JointSample& b = r[kept_index[n - 1]];
+      b.velocity = a.velocity;
+      b.acceleration = a.acceleration;
+      if (n >= 3) r[kept_index[0]].acceleration = r[kept_index[1]].acceleration;
+    }
+    // Samples the differences skipped repeat their predecessor's rates.
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (k < n && kept_index[k] == i) {
+        ++k;
+        continue;
+      }
+      if (i > 0) {
+        r[i].velocity = r[i - 1].velocity;
+        r[i].acceleration = r[i - 1].acceleration;
+      }
+    }
+  }
   return report;
+}
+
+}  // namespace
+
+FeasibilityReport check_joint_feasibility(const ScaraParameters& robot, const SampledTrajectory& trajectory,
+                                          const FeasibilityOptions& options) {
+  return check(robot, trajectory, options, nullptr);
+}
+
+JointTrajectory joint_trajectory(const ScaraParameters& robot, const SampledTrajectory& trajectory,
+                                 const FeasibilityOptions& options) {
+  JointTrajectory out;
+  out.report = check(robot, trajectory, options, &out.samples);
+  return out;
 }
 
 }  // namespace pickline::kinematics

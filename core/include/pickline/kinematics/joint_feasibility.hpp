@@ -101,6 +101,31 @@ struct FeasibilityReport {
                                                         const SampledTrajectory& trajectory,
                                                         const FeasibilityOptions& options = {});
 
+//! The joints at one sample of a checked trajectory.
+struct JointSample {
+  double t{0.0};                                  //!< time of the sample [s]
+  JointVector position{JointVector::Zero()};      //!< q1, q2 [rad], q3 [mm], q4 [rad]
+  JointVector velocity{JointVector::Zero()};      //!< q' [rad/s, mm/s]: the check's central difference
+                                                  //!< (the first interval's at the first sample, the
+                                                  //!< neighbour's at the last)
+  JointVector acceleration{JointVector::Zero()};  //!< q'' [rad/s^2, mm/s^2]: the check's second divided
+                                                  //!< difference (the neighbour's at both ends)
+};
+
+//! A checked trajectory with its joints: what a joint-space plot draws.
+struct JointTrajectory {
+  FeasibilityReport report;          //!< exactly check_joint_feasibility()'s result
+  std::vector<JointSample> samples;  //!< one per sample up to the first unreachable one; a sample
+                                     //!< the finite differences skip (closer than a quarter of the
+                                     //!< spacing, e.g. the exact end point) repeats its predecessor's rates
+};
+
+//! check_joint_feasibility() that also keeps the joints of every sample: the same inverse
+//! kinematics, elbow, turns and finite differences, so the peaks over `samples` are the report's
+//! peak_velocity / peak_acceleration and the violation is at one of the samples.
+[[nodiscard]] JointTrajectory joint_trajectory(const ScaraParameters& robot, const SampledTrajectory& trajectory,
+                                               const FeasibilityOptions& options = {});
+
 //! What to do when a planned move violates a joint limit (a cell setting).
 enum class JointLimitHandling {
   Reject,    //!< give up the pick
