@@ -113,7 +113,7 @@ class ProfilePlotTest : public QObject {
     QCOMPARE(b.size(), std::size_t{6});
     for (std::size_t k = 0; k < 6; ++k) QVERIFY(std::abs(b[k] - r.profile.boundaries[k + 1].t) < 1e-9);
     QVERIFY(w.summaryText().contains("part <b>III</b>"));
-    QVERIFY(w.summaryText().contains(QString::number(r.profile.segmentation.R3, 'f', 1)));
+    QVERIFY(w.summaryText().contains(QString("T = <b>%1 s</b>").arg(r.profile.duration, 0, 'f', 4)));
   }
 
   void zeroLengthSegmentsGetNoLabel() {

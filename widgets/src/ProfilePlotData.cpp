@@ -34,6 +34,31 @@ std::vector<motion::ProfileState> doorPathSamples(const path::DoorPath& path, do
   return out;
 }
 
+std::vector<SegmentRow> segmentRows(const ProfilePlotData& data) {
+  std::vector<SegmentRow> rows;
+  rows.reserve(7 * data.moves.size());
+  for (const auto& m : data.moves) {
+    const auto& p = m.profile;
+    for (int k = 0; k < 7; ++k) {
+      SegmentRow r;
+      r.move = m.label;
+      r.segment = k + 1;
+      r.duration = p.durations[static_cast<std::size_t>(k)];
+      r.start = p.boundaries[static_cast<std::size_t>(k)];
+      r.end = p.boundaries[static_cast<std::size_t>(k) + 1];
+      // Within a segment the jerk is constant: the boundary states carry the next segment's.
+      r.start.j = r.end.j = p.jerks[static_cast<std::size_t>(k)];
+      r.t_start = m.timeOffset + r.start.t;
+      r.start.t += m.timeOffset;
+      r.end.t += m.timeOffset;
+      r.start.s += m.positionOffset;
+      r.end.s += m.positionOffset;
+      rows.push_back(r);
+    }
+  }
+  return rows;
+}
+
 ProfilePlotData scurvePlotData(const motion::ScurveProfile& profile,
                                std::vector<motion::ProfileState> samples) {
   ProfilePlotData d;

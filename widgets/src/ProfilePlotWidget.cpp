@@ -17,6 +17,7 @@
 #include <QLineSeries>
 #include <QMenu>
 #include <QPainter>
+#include <QSignalBlocker>
 #include <QSvgGenerator>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -40,7 +41,21 @@ using profile::valueOf;
 struct ProfilePlotWidget::Private {
   ProfilePlotWidget* q{nullptr};
   ProfilePlotData data;
+  ProfilePlotData pinned;  // A of an A/B comparison (empty: none)
   QLabel* summary{nullptr};
+  QLabel* readout{nullptr};  // cursors and A/B, under the summary
+  QLabel* staleBanner{nullptr};  // an input is invalid: the plots are of the last valid plan
+  QString staleReason;
+  QToolButton* cursorsButton{nullptr};
+  QToolButton* pinButton{nullptr};
+  QToolButton* fitButton{nullptr};
+  QWidget* header{nullptr};
+  bool cursorsOn{false};
+  std::array<double, 2> cursorT{0.0, 0.0};
+  int draggedCursor{-1};
+  double timeCursorT{std::numeric_limits<double>::quiet_NaN()};
+  bool fitLimits{false};
+  QString caption;
   profile::SegmentationBar* segBar{nullptr};
   std::array<std::unique_ptr<profile::ProfileChart>, kPlots> plots;
   profile::Boundaries marks;  // dashed lines and labels
@@ -67,6 +82,10 @@ struct ProfilePlotWidget::Private {
   void showContextMenu(int plot, QPoint globalPos);
   [[nodiscard]] QValueAxis* axisX() const { return plots[0]->axisX(); }
   [[nodiscard]] double interpolate(int q, double t) const;
+  [[nodiscard]] static double interpolateIn(const std::vector<motion::ProfileState>& s, int q, double t);
+  void updateReadout();
+  void updateCursors();
+  bool grabCursor(int plot, double chartX);
 };
 
 void ProfilePlotWidget::Private::build() {
@@ -74,9 +93,13 @@ void ProfilePlotWidget::Private::build() {
   layout->setContentsMargins(0, 0, 0, 0);
   layout->setSpacing(0);
 
-  auto* header = new QWidget(q);
-  auto* hl = new QHBoxLayout(header);
-  hl->setContentsMargins(8, 4, 8, 0);
+  header = new QWidget(q);
+  auto* hv = new QVBoxLayout(header);
+  hv->setContentsMargins(8, 4, 8, 0);
+  hv->setSpacing(2);
+  auto* hl = new QHBoxLayout;
+  hl->setContentsMargins(0, 0, 0, 0);
+  hv->addLayout(hl);
   summary = new QLabel(header);
   summary->setObjectName(QStringLiteral("profileSummary"));
   summary->setTextFormat(Qt::RichText);
@@ -85,11 +108,51 @@ void ProfilePlotWidget::Private::build() {
   summary->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
   summary->setFixedHeight(summary->fontMetrics().height() * 3 / 2 + 4);
   hl->addWidget(summary, 1);
-  auto* reset = new QToolButton(header);
-  reset->setText(tr("Reset zoom"));
-  reset->setToolTip(tr("Show the whole profile (double-click a plot, or press 0)"));
+  const auto tool = [&](const QString& text, const QString& tip, const char* name) {
+    auto* b = new QToolButton(header);
+    b->setText(text);
+    b->setToolTip(tip);
+    b->setObjectName(QString::fromLatin1(name));
+    b->setAutoRaise(false);
+    hl->addWidget(b);
+    return b;
+  };
+  cursorsButton = tool(tr("Cursors A/B"),
+                       tr("Two measurement cursors: drag the lines; the bar below shows Δt, Δv, Δa between them"),
+                       "cursorsButton");
+  cursorsButton->setCheckable(true);
+  QObject::connect(cursorsButton, &QToolButton::toggled, q, [this](bool on) { q->setCursorsEnabled(on); });
+  pinButton = tool(tr("Pin as A"),
+                   tr("Pin the profile shown (A, grey dashed) and compare the next ones (B) with it"),
+                   "pinButton");
+  pinButton->setCheckable(true);
+  QObject::connect(pinButton, &QToolButton::toggled, q, [this](bool on) {
+    if (on && pinned.moves.empty()) q->pinCurrent();
+    if (!on && !pinned.moves.empty()) q->clearPinned();
+  });
+  fitButton = tool(tr("y: fit limits"),
+                   tr("Checked: the y axes show the limits (F, ±a_max, ±J_max, L) too; unchecked: fitted to the "
+                      "curves, a limit off the scale is named in the plot's corner"),
+                   "fitLimitsButton");
+  fitButton->setCheckable(true);
+  QObject::connect(fitButton, &QToolButton::toggled, q, [this](bool on) { q->setFitToLimits(on); });
+  auto* reset = tool(tr("Reset zoom"), tr("Show the whole profile (double-click a plot, or press 0)"), "resetZoom");
   QObject::connect(reset, &QToolButton::clicked, q, [this] { q->resetZoom(); });
-  hl->addWidget(reset);
+  readout = new QLabel(header);
+  readout->setObjectName(QStringLiteral("plotReadout"));
+  readout->setTextFormat(Qt::RichText);
+  readout->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  readout->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  readout->setFixedHeight(readout->fontMetrics().height() + 4);
+  readout->hide();
+  hv->addWidget(readout);
+  staleBanner = new QLabel(header);
+  staleBanner->setObjectName(QStringLiteral("staleBanner"));
+  staleBanner->setWordWrap(true);
+  staleBanner->setStyleSheet(QStringLiteral(
+      "QLabel { color: #805000; background: #fff0c8; border: 1px solid #d09020; border-radius: 3px; padding: 3px; }"));
+  staleBanner->hide();
+  hv->addWidget(staleBanner);
   layout->addWidget(header);
 
   segBar = new profile::SegmentationBar(q);
@@ -109,7 +172,16 @@ void ProfilePlotWidget::Private::build() {
     view->onPanPixels = [this](double dx) { panPixels(dx); };
     view->onReset = [this] { q->resetZoom(); };
     view->onContextMenu = [this, i](QPoint p) { showContextMenu(i, p); };
-    view->onLayout = [this] {
+    view->onCursorGrab = [this, i](double x) { return grabCursor(i, x); };
+    view->onCursorDrag = [this](double t) {
+      if (draggedCursor < 0) return;
+      cursorT[static_cast<std::size_t>(draggedCursor)] = std::clamp(t, axisX()->min(), axisX()->max());
+      updateCursors();
+      emit q->cursorsChanged();
+    };
+    view->onCursorRelease = [this] { draggedCursor = -1; };
+    view->onLayout = [this, i] {
+      plots[i]->applyYRange();  // the number of y ticks follows the plot's height
       updateOverlays();
       scheduleAlign();  // a new size changes the plot areas and the decimation
     };
@@ -121,8 +193,7 @@ void ProfilePlotWidget::Private::build() {
   }
 }
 
-double ProfilePlotWidget::Private::interpolate(int qi, double t) const {
-  const auto& s = data.samples;
+double ProfilePlotWidget::Private::interpolateIn(const std::vector<motion::ProfileState>& s, int qi, double t) {
   if (s.empty() || !std::isfinite(t)) return std::numeric_limits<double>::quiet_NaN();
   if (t <= s.front().t) return valueOf(s.front(), qi);
   if (t >= s.back().t) return valueOf(s.back(), qi);
@@ -135,6 +206,47 @@ double ProfilePlotWidget::Private::interpolate(int qi, double t) const {
   return valueOf(a, qi) + u * (valueOf(b, qi) - valueOf(a, qi));
 }
 
+double ProfilePlotWidget::Private::interpolate(int qi, double t) const { return interpolateIn(data.samples, qi, t); }
+
+bool ProfilePlotWidget::Private::grabCursor(int plot, double chartX) {
+  if (!cursorsOn) return false;
+  const QRectF area = plots[static_cast<std::size_t>(plot)]->chart()->plotArea();
+  const double a = axisX()->min(), b = axisX()->max();
+  if (!(b > a) || area.width() <= 0) return false;
+  int best = -1;
+  double bestDist = 6.0;  // px
+  for (int k = 0; k < 2; ++k) {
+    const double x = area.left() + (cursorT[static_cast<std::size_t>(k)] - a) / (b - a) * area.width();
+    if (std::abs(x - chartX) <= bestDist) {
+      bestDist = std::abs(x - chartX);
+      best = k;
+    }
+  }
+  draggedCursor = best;
+  return best >= 0;
+}
+
+void ProfilePlotWidget::Private::updateCursors() {
+  const double a = axisX()->min(), b = axisX()->max();
+  for (int i = 0; i < kPlots; ++i)
+    for (int k = 0; k < 2; ++k)
+      plots[i]->overlay().placeCursor(k, cursorsOn ? cursorT[static_cast<std::size_t>(k)]
+                                                   : std::numeric_limits<double>::quiet_NaN(),
+                                      a, b, i == 0);
+  updateReadout();
+}
+
+void ProfilePlotWidget::Private::updateReadout() {
+  QStringList parts;
+  const QString c = q->cursorReadout();
+  if (!c.isEmpty()) parts << c;
+  const QString p = q->pinnedReadout();
+  if (!p.isEmpty()) parts << p;
+  const QString html = parts.join(QStringLiteral(" &nbsp;&nbsp;|&nbsp;&nbsp; "));
+  if (readout->text() != html) readout->setText(html);
+  readout->setVisible(!html.isEmpty());
+}
+
 void ProfilePlotWidget::Private::applyData(bool keepZoom) {
   const auto& samples = data.samples;
   marks = profile::boundariesOf(data);
@@ -145,23 +257,33 @@ void ProfilePlotWidget::Private::applyData(bool keepZoom) {
   }
   if (t1 <= t0) t1 = t0 + 1e-3;
 
-  // y ranges: data (one pass over the samples for all four plots) and limits.
+  if (!pinned.samples.empty()) {
+    t0 = std::min(t0, pinned.samples.front().t);
+    t1 = std::max(t1, pinned.samples.back().t);
+  }
+
+  // y ranges: the samples, planned and pinned (one pass over each for all four plots), and the
+  // limits (shown by the axes only when fitLimits).
   std::array<double, kPlots> dataMin{}, dataMax{};
-  for (const auto& s : samples)
-    for (int i = 0; i < kPlots; ++i) {
-      const double v = valueOf(s, i);
-      dataMin[i] = std::min(dataMin[i], v);
-      dataMax[i] = std::max(dataMax[i], v);
-    }
+  for (const std::vector<motion::ProfileState>* set : {&data.samples, &pinned.samples})
+    for (const auto& s : *set)
+      for (int i = 0; i < kPlots; ++i) {
+        const double v = valueOf(s, i);
+        dataMin[i] = std::min(dataMin[i], v);
+        dataMax[i] = std::max(dataMax[i], v);
+      }
   for (int i = 0; i < kPlots; ++i) {
     auto& plot = *plots[i];
     plot.setSamples(&data.samples);
+    plot.setPinnedSamples(pinned.samples.empty() ? nullptr : &pinned.samples);
     const auto [up, lo] = profile::limitLines(data, i);
     plot.setLimits(up, lo);
-    double ymin = dataMin[i], ymax = dataMax[i];
-    for (const auto& p : up) ymax = std::max(ymax, p.y());
-    for (const auto& p : lo) ymin = std::min(ymin, p.y());
-    plot.setExtent(ymin, ymax);
+    double lmin = 0.0, lmax = 0.0;
+    for (const auto& p : up) lmax = std::max(lmax, p.y());
+    for (const auto& p : lo) lmin = std::min(lmin, p.y());
+    plot.setExtent(dataMin[i], dataMax[i]);
+    plot.setLimitExtent(lmin, lmax);
+    plot.setFitToLimits(fitLimits);
     plot.applyYRange();
   }
 
@@ -183,6 +305,7 @@ void ProfilePlotWidget::Private::applyData(bool keepZoom) {
   const QString html = profile::summaryHtml(data);
   if (summary->text() != html) summary->setText(html);
   flush();
+  updateReadout();
 }
 
 // Thinning costs O(visible samples): the series are rebuilt once per change of the data, the
@@ -299,9 +422,15 @@ void ProfilePlotWidget::Private::panPixels(double dx) {
 
 void ProfilePlotWidget::Private::updateOverlays() {
   const double a = axisX()->min(), b = axisX()->max();
-  for (auto& plot : plots) plot->overlay().placeBoundaries(marks.times, a, b);
+  for (auto& plot : plots) {
+    plot->overlay().placeBoundaries(marks.times, a, b);
+    plot->placeYAxis();
+    plot->overlay().placeTimeCursor(timeCursorT, a, b);
+  }
   plots[0]->overlay().placeLabels(marks.labels, marks.spans, a, b);
+  plots[kPlots - 1]->overlay().placeTimeTitle(tr("t [s]"));
   updateCrosshair();
+  updateCursors();
 }
 
 void ProfilePlotWidget::Private::updateCrosshair() {
@@ -450,27 +579,210 @@ QList<QPointF> ProfilePlotWidget::liveSeriesPoints(Quantity quantity) const {
   return d->plots[static_cast<int>(quantity)]->liveLine()->points();
 }
 
+void ProfilePlotWidget::setFitToLimits(bool on) {
+  if (d->fitLimits == on) return;
+  d->fitLimits = on;
+  {
+    QSignalBlocker b(d->fitButton);
+    d->fitButton->setChecked(on);
+  }
+  for (auto& plot : d->plots) {
+    plot->setFitToLimits(on);
+    plot->applyYRange();
+  }
+  d->seriesDirty = true;
+  d->flush();
+}
+
+bool ProfilePlotWidget::fitToLimits() const { return d->fitLimits; }
+
+QStringList ProfilePlotWidget::yTickLabels(Quantity quantity) const {
+  return d->plots[static_cast<int>(quantity)]->yTickLabels();
+}
+
+QString ProfilePlotWidget::limitNote(Quantity quantity) const {
+  return d->plots[static_cast<int>(quantity)]->limitNote();
+}
+
+void ProfilePlotWidget::setCursorsEnabled(bool on) {
+  if (on == d->cursorsOn) return;
+  d->cursorsOn = on;
+  {
+    QSignalBlocker b(d->cursorsButton);
+    d->cursorsButton->setChecked(on);
+  }
+  if (on) {
+    const double a = d->axisX()->min(), b = d->axisX()->max();
+    for (std::size_t k = 0; k < 2; ++k)
+      if (!(d->cursorT[k] >= a && d->cursorT[k] <= b) || d->cursorT[0] == d->cursorT[1])
+        d->cursorT = {a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0};
+  }
+  d->updateCursors();
+  emit cursorsChanged();
+}
+
+bool ProfilePlotWidget::cursorsEnabled() const { return d->cursorsOn; }
+
+void ProfilePlotWidget::setCursorTimes(double tA, double tB) {
+  if (!std::isfinite(tA) || !std::isfinite(tB)) return;
+  d->cursorT = {tA, tB};
+  d->updateCursors();
+  emit cursorsChanged();
+}
+
+QPointF ProfilePlotWidget::cursorTimes() const { return {d->cursorT[0], d->cursorT[1]}; }
+
+double ProfilePlotWidget::valueAt(Quantity quantity, double t) const {
+  return d->interpolate(static_cast<int>(quantity), t);
+}
+
+QString ProfilePlotWidget::cursorReadout() const {
+  if (!d->cursorsOn || d->data.samples.empty()) return {};
+  const double ta = d->cursorT[0], tb = d->cursorT[1];
+  QStringList parts;
+  parts << QStringLiteral("<b style='color:%1'>A</b> %2 s").arg(profile::kCursorColors[0].name()).arg(ta, 0, 'f', 4)
+        << QStringLiteral("<b style='color:%1'>B</b> %2 s").arg(profile::kCursorColors[1].name()).arg(tb, 0, 'f', 4)
+        << QStringLiteral("Δt = %1 s").arg(tb - ta, 0, 'f', 4);
+  // Δa and Δv first: what the users read most.
+  for (int i : {2, 1, 3, 0}) {
+    const double dv = d->interpolate(i, tb) - d->interpolate(i, ta);
+    parts << QStringLiteral("Δ%1 = %2 %3")
+                 .arg(QString::fromLatin1(styles()[i].symbol), profile::formatValue(dv), QString::fromUtf8(styles()[i].unit));
+  }
+  return parts.join(QStringLiteral(" &nbsp; "));
+}
+
+void ProfilePlotWidget::pinCurrent() {
+  if (d->data.moves.empty()) return;
+  d->pinned = d->data;
+  {
+    QSignalBlocker b(d->pinButton);
+    d->pinButton->setChecked(true);
+    d->pinButton->setText(tr("Unpin A"));
+  }
+  d->applyData(true);
+  emit pinnedChanged(true);
+}
+
+void ProfilePlotWidget::clearPinned() {
+  if (d->pinned.moves.empty()) return;
+  d->pinned = ProfilePlotData{};
+  {
+    QSignalBlocker b(d->pinButton);
+    d->pinButton->setChecked(false);
+    d->pinButton->setText(tr("Pin as A"));
+  }
+  for (auto& plot : d->plots) plot->setPinnedSamples(nullptr);
+  d->applyData(true);
+  emit pinnedChanged(false);
+}
+
+bool ProfilePlotWidget::hasPinned() const { return !d->pinned.moves.empty(); }
+const ProfilePlotData& ProfilePlotWidget::pinnedData() const { return d->pinned; }
+
+QList<QPointF> ProfilePlotWidget::pinnedSeriesPoints(Quantity quantity) const {
+  return d->plots[static_cast<int>(quantity)]->pinnedLine()->points();
+}
+
+QString ProfilePlotWidget::pinnedReadout() const {
+  if (d->pinned.moves.empty()) return {};
+  const auto describe = [](const ProfilePlotData& data) {
+    double vPeak = 0.0;
+    for (const auto& s : data.samples) vPeak = std::max(vPeak, std::abs(s.v));
+    return QStringLiteral("T = %1 s, v<sub>peak</sub> = %2 mm/s")
+        .arg(profile::totalDuration(data), 0, 'f', 4)
+        .arg(vPeak, 0, 'f', 1);
+  };
+  const double dT = profile::totalDuration(d->data) - profile::totalDuration(d->pinned);
+  return tr("<span style='color:#777'>A (pinned, dashed): %1</span> &nbsp; B (now): %2 &nbsp; <b>ΔT = %3 s</b>")
+      .arg(describe(d->pinned), describe(d->data))
+      .arg(dT, 0, 'f', 4);
+}
+
+void ProfilePlotWidget::setTimeCursor(double t) {
+  d->timeCursorT = t;
+  const double a = d->axisX()->min(), b = d->axisX()->max();
+  for (auto& plot : d->plots) plot->overlay().placeTimeCursor(t, a, b);
+}
+
+double ProfilePlotWidget::timeCursor() const { return d->timeCursorT; }
+
+void ProfilePlotWidget::setStale(const QString& reason) {
+  if (reason == d->staleReason) return;
+  d->staleReason = reason;
+  d->staleBanner->setText(tr("STALE — the plots show the last valid plan. %1").arg(reason));
+  d->staleBanner->setVisible(!reason.isEmpty());
+  // Greyed plot areas as well: a glance at any plot tells that it is not of the panel's values.
+  for (auto& plot : d->plots) {
+    plot->chart()->setPlotAreaBackgroundBrush(reason.isEmpty() ? QBrush(Qt::white) : QBrush(QColor(0xf1, 0xec, 0xe0)));
+    plot->chart()->setPlotAreaBackgroundVisible(!reason.isEmpty());
+  }
+}
+
+QString ProfilePlotWidget::staleReason() const { return d->staleReason; }
+
+void ProfilePlotWidget::setExportCaption(const QString& text) { d->caption = text; }
+
+QString ProfilePlotWidget::exportCaption() const {
+  const QString moves = profile::captionText(d->data);
+  return d->caption.isEmpty() ? moves : d->caption + QLatin1Char('\n') + moves;
+}
+
 bool ProfilePlotWidget::exportImage(const QString& fileName, int quantity) {
-  QWidget* source =
-      quantity >= 0 && quantity < kPlots ? static_cast<QWidget*>(d->plots[quantity]->view()) : this;
+  // What is exported: the plot(s) (and the segmentation bar with all four) under a caption with
+  // the parameters; the header with its buttons stays on screen.
+  std::vector<QWidget*> parts;
+  if (quantity >= 0 && quantity < kPlots) {
+    parts.push_back(d->plots[quantity]->view());
+  } else {
+    parts.push_back(d->segBar);
+    for (auto& plot : d->plots) parts.push_back(plot->view());
+  }
+  const QString text = exportCaption();
+  QFont captionFont = font();
+  captionFont.setPointSizeF(captionFont.pointSizeF() * 0.9);
+  const QFontMetrics fm(captionFont);
+  int width = 0, plotsHeight = 0;
+  for (auto* w : parts) {
+    width = std::max(width, w->width());
+    plotsHeight += w->height();
+  }
+  const QRect textRect = fm.boundingRect(QRect(0, 0, width - 16, 10000), Qt::TextWordWrap, text);
+  const int top = textRect.height() + 12;
+  const QSize size(width, top + plotsHeight);
+  const auto paint = [&](QPainter& painter) {
+    painter.fillRect(QRect(QPoint(0, 0), size), Qt::white);
+    painter.setFont(captionFont);
+    painter.setPen(QColor(0x20, 0x20, 0x20));
+    painter.drawText(QRect(8, 6, width - 16, textRect.height()), Qt::TextWordWrap, text);
+    int y = top;
+    for (auto* w : parts) {
+      w->render(&painter, QPoint(0, y), QRegion(), QWidget::DrawChildren);
+      y += w->height();
+    }
+  };
   const bool svg = QFileInfo(fileName).suffix().compare(QStringLiteral("svg"), Qt::CaseInsensitive) == 0;
   if (svg) {
     QSvgGenerator gen;
     gen.setFileName(fileName);
-    gen.setSize(source->size());
-    gen.setViewBox(QRect(QPoint(0, 0), source->size()));
+    gen.setSize(size);
+    gen.setViewBox(QRect(QPoint(0, 0), size));
     gen.setTitle(tr("Pickline profile"));
+    gen.setDescription(text);
     QPainter painter;
     if (!painter.begin(&gen)) return false;
-    source->render(&painter, QPoint(), QRegion(), QWidget::DrawChildren);
+    paint(painter);
     return painter.end();
   }
   const qreal dpr = 2.0;
-  QPixmap pm(source->size() * dpr);
-  pm.setDevicePixelRatio(dpr);
-  pm.fill(Qt::white);
-  source->render(&pm, QPoint(), QRegion(), QWidget::DrawChildren);
-  return pm.save(fileName);
+  QImage img(size * dpr, QImage::Format_ARGB32_Premultiplied);
+  img.setDevicePixelRatio(dpr);
+  {
+    QPainter painter(&img);
+    paint(painter);
+  }
+  img.setText(QStringLiteral("Description"), text);
+  return img.save(fileName);
 }
 
 void ProfilePlotWidget::resizeEvent(QResizeEvent* event) {

@@ -15,10 +15,10 @@ PlotView::PlotView(QChart* chart, QWidget* parent) : QChartView(chart, parent) {
   setRenderHint(QPainter::Antialiasing, true);
   setMouseTracking(true);
   setFrameShape(QFrame::NoFrame);
-  setMinimumHeight(110);
+  setMinimumHeight(64);  // four of them fit a 1280x720 screen with the docks open
 }
 
-QMargins PlotView::baseMargins() const { return {2, first ? kTopLabelRoom : 2, 14, 2}; }
+QMargins PlotView::baseMargins() const { return {leftRoom, first ? kTopLabelRoom : 2, 14, 2}; }
 
 void PlotView::resizeEvent(QResizeEvent* e) {
   QChartView::resizeEvent(e);
@@ -26,6 +26,13 @@ void PlotView::resizeEvent(QResizeEvent* e) {
 }
 
 void PlotView::mouseMoveEvent(QMouseEvent* e) {
+  if (m_cursorDrag) {
+    const QPointF chartPos = chart()->mapFromScene(mapToScene(e->position().toPoint()));
+    if (onCursorDrag) onCursorDrag(chart()->mapToValue(chartPos).x());
+    if (onHover) onHover(chart()->mapToValue(chartPos).x());
+    e->accept();
+    return;
+  }
   if (m_panning) {
     const double dx = e->position().x() - m_lastPan.x();
     m_lastPan = e->position();
@@ -61,10 +68,26 @@ void PlotView::mousePressEvent(QMouseEvent* e) {
     e->accept();
     return;
   }
+  if (e->button() == Qt::LeftButton && onCursorGrab) {
+    const QPointF chartPos = chart()->mapFromScene(mapToScene(e->position().toPoint()));
+    if (onCursorGrab(chartPos.x())) {  // a cursor line was hit: drag it, no rubber band
+      m_cursorDrag = true;
+      setCursor(Qt::SizeHorCursor);
+      e->accept();
+      return;
+    }
+  }
   QChartView::mousePressEvent(e);
 }
 
 void PlotView::mouseReleaseEvent(QMouseEvent* e) {
+  if (m_cursorDrag) {
+    m_cursorDrag = false;
+    unsetCursor();
+    if (onCursorRelease) onCursorRelease();
+    e->accept();
+    return;
+  }
   if (m_panning) {
     m_panning = false;
     unsetCursor();
@@ -76,6 +99,10 @@ void PlotView::mouseReleaseEvent(QMouseEvent* e) {
     return;
   }
   QChartView::mouseReleaseEvent(e);
+  // The rubber band is a child widget: the strip of viewport under its border is repainted only
+  // partly when it hides, which left 1-px marks. Repaint the whole viewport once.
+  viewport()->update();
+  scene()->update();
 }
 
 void PlotView::mouseDoubleClickEvent(QMouseEvent* e) {

@@ -18,6 +18,12 @@ class PlotView : public QChartView {
   std::function<void(QPoint)> onContextMenu;  // global position
   std::function<void()> onLayout;             // the view was resized
   bool first{false};                          // the top plot (room for the t1..t7 labels)
+  int leftRoom{60};                           // the y label column and the axis title [px]
+  //! Measurement cursors: grab a cursor line at a pixel x of the chart (true if one was hit),
+  //! then drag it to time t [s], then release.
+  std::function<bool(double)> onCursorGrab;
+  std::function<void(double)> onCursorDrag;
+  std::function<void()> onCursorRelease;
 
   //! Margins before alignment: room for the t1..t7 labels above the top plot.
   [[nodiscard]] QMargins baseMargins() const;
@@ -35,6 +41,7 @@ class PlotView : public QChartView {
 
  private:
   bool m_panning{false};
+  bool m_cursorDrag{false};
   QPointF m_lastPan;
 };
 

@@ -1,6 +1,8 @@
 #include "profile/ProfileChart.h"
 
 #include <QChart>
+#include <QFontMetricsF>
+#include <QObject>
 #include <QGraphicsLayout>
 #include <QLineSeries>
 #include <QValueAxis>
@@ -12,10 +14,27 @@
 
 namespace pickline::widgets::profile {
 
+namespace {
+
+// The samples within [t0, t1] plus one on each side, so that the line runs to the plot's edges.
+std::pair<std::size_t, std::size_t> visibleStretch(const std::vector<motion::ProfileState>& s, double t0,
+                                                   double t1) {
+  const auto byTime = [](const motion::ProfileState& p, double t) { return p.t < t; };
+  const auto first = std::lower_bound(s.begin(), s.end(), t0, byTime);
+  const auto last =
+      std::upper_bound(first, s.end(), t1, [](double t, const motion::ProfileState& p) { return t < p.t; });
+  return {static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (first - s.begin()) - 1)),
+          static_cast<std::size_t>(
+              std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(s.size()), (last - s.begin()) + 1))};
+}
+
+}  // namespace
+
 ProfileChart::ProfileChart(int index, QWidget* parent)
     : m_chart(new QChart()),
       m_series(new QLineSeries()),
       m_liveLine(new QLineSeries()),
+      m_pinnedLine(new QLineSeries()),
       m_limitUpper(new QLineSeries()),
       m_limitLower(new QLineSeries()),
       m_axisX(new QValueAxis()),
@@ -37,9 +56,11 @@ ProfileChart::ProfileChart(int index, QWidget* parent)
   m_limitUpper->setPen(dash);
   m_limitLower->setPen(dash);
   m_liveLine->setPen(QPen(kLiveColor, 1.5));
-  // Paint order: limits, the planned series, the live series on top.
+  m_pinnedLine->setPen(QPen(kPinnedColor, 2.0, Qt::DashLine));
+  // Paint order: limits, the pinned profile, the planned series, the live series on top.
   chart->addSeries(m_limitUpper);
   chart->addSeries(m_limitLower);
+  chart->addSeries(m_pinnedLine);
   chart->addSeries(m_series);
   chart->addSeries(m_liveLine);
 
@@ -51,28 +72,30 @@ ProfileChart::ProfileChart(int index, QWidget* parent)
   ax->setGridLinePen(QPen(QColor(0xdd, 0xdd, 0xdd), 1));
   ax->setMinorGridLinePen(QPen(QColor(0xee, 0xee, 0xee), 1));
   ay->setGridLinePen(QPen(QColor(0xdd, 0xdd, 0xdd), 1));
-  ay->setTitleText(QStringLiteral("%1 [%2]").arg(QString::fromLatin1(st.symbol), QString::fromUtf8(st.unit)));
+  // The y labels and the title are the overlay's, in a column of fixed width (QtCharts elides
+  // its own labels to "..." when its layout gives them too little room).
+  ay->setLabelsVisible(false);
+  ay->setTitleVisible(false);
+  ay->setLineVisible(false);
   QFont tf = ay->titleFont();
   tf.setPointSizeF(std::max(7.0, tf.pointSizeF() * 0.85));
   tf.setBold(false);
-  ay->setTitleFont(tf);
-  ay->setTitleBrush(st.color);
-  ay->setLabelFormat(QStringLiteral("%g"));
   const bool bottom = index == kPlots - 1;
   ax->setLabelsVisible(bottom);
-  if (bottom) {
-    ax->setTitleText(QObject::tr("time t [s]"));
-    ax->setTitleFont(tf);
-  }
+  ax->setTruncateLabels(false);
+  // The time axis is titled by the overlay ("t [s]" left of its labels): QtCharts elides its own
+  // title when the plot is short.
   chart->addAxis(ax, Qt::AlignBottom);
   chart->addAxis(ay, Qt::AlignLeft);
-  for (auto* s : {m_limitUpper, m_limitLower, m_series, m_liveLine}) {
+  for (auto* s : {m_limitUpper, m_limitLower, m_pinnedLine, m_series, m_liveLine}) {
     s->attachAxis(ax);
     s->attachAxis(ay);
   }
 
   m_view = new PlotView(chart, parent);
   m_view->first = index == 0;
+  m_column = labelColumnWidth(m_view->font());
+  m_view->leftRoom = static_cast<int>(std::ceil(m_column + QFontMetricsF(tf).height() + 10.0));
   m_overlay = std::make_unique<PlotOverlay>(chart, st.color);
 }
 
@@ -87,20 +110,54 @@ void ProfileChart::applyYRange() {
     ymin = std::min(ymin, m_live.lowest());
     ymax = std::max(ymax, m_live.highest());
   }
+  const auto [lmin, lmax] = m_limitExtent;
+  if (m_fitLimits) {
+    ymin = std::min(ymin, lmin);
+    ymax = std::max(ymax, lmax);
+  }
   // Round-off in the samples (v = -1e-13) must not add a negative half to the axis.
   const double scale = std::max(std::abs(ymin), std::abs(ymax));
   if (ymin > -1e-9 * scale) ymin = 0.0;
   if (ymax - ymin <= 0.0) ymax = ymin + 1.0;
   const double pad = 0.06 * (ymax - ymin);
   const double yLo = ymin < 0.0 ? ymin - pad : ymin, yHi = ymax + pad;
-  // Ticks at round values (1, 2 or 5 x 10^k), three to six of them.
-  const double step = niceStep(yHi - yLo, 4.0);
+  // Ticks at round values (1, 2 or 5 x 10^k), about one per 26 px of the plot's height (three to
+  // eight of them), so that a short plot still has labelled ticks between its edges.
+  const double divisions = std::clamp(m_view->height() / 26.0, 3.0, 8.0);
+  const double step = niceStep(yHi - yLo, divisions);
   auto* ay = m_axisY;
   if (ay->tickType() != QValueAxis::TicksDynamic) ay->setTickType(QValueAxis::TicksDynamic);
   if (ay->tickAnchor() != 0.0) ay->setTickAnchor(0.0);
   if (ay->tickInterval() != step) ay->setTickInterval(step);
-  const double y0 = std::floor(yLo / step + 1e-9) * step, y1 = std::ceil(yHi / step - 1e-9) * step;
+  // The range is the data's with the margin (not rounded out to ticks): the curve fills the plot
+  // and the tick labels stay clear of the plot's top and bottom edges.
+  const double y0 = yLo, y1 = yHi;
   if (ay->min() != y0 || ay->max() != y1) ay->setRange(y0, y1);
+  m_tickValues = tickValues(y0, y1, step);
+  m_tickLabels = tickLabels(m_tickValues, step);
+  // A limit the axis does not reach is named, so that "the curve is below F" stays visible.
+  m_note.clear();
+  const auto& st = styles()[m_index];
+  const bool twoSided = m_index <= 1;
+  const bool above = lmax > y1 * (1.0 + 1e-12) + 1e-12, below = twoSided && lmin < y0 * (1.0 + 1e-12) - 1e-12;
+  if (above || below) {
+    m_note = twoSided ? QObject::tr("limits ±%1 %2 off scale").arg(formatValue(lmax), QString::fromUtf8(st.unit))
+                      : QObject::tr("limit %1 %2 above").arg(formatValue(lmax), QString::fromUtf8(st.unit));
+  }
+}
+
+void ProfileChart::placeYAxis() {
+  const auto& st = styles()[m_index];
+  m_overlay->placeYAxis(m_tickValues, m_tickLabels, m_axisY->min(), m_axisY->max(),
+                        QStringLiteral("%1 [%2]").arg(QString::fromLatin1(st.symbol), QString::fromUtf8(st.unit)),
+                        m_column);
+  m_overlay->setNote(m_note);
+}
+
+double ProfileChart::labelColumnWidth(const QFont& font) {
+  QFont f = font;
+  f.setPointSizeF(std::max(6.5, f.pointSizeF() * 0.85));
+  return QFontMetricsF(f).horizontalAdvance(QString::fromLatin1(kWidestTickLabel));
 }
 
 void ProfileChart::setTimeRange(double t0, double t1, double step, const QString& format) {
@@ -128,17 +185,7 @@ void ProfileChart::rebuildSeries() {
   if (m_samples && !m_samples->empty()) {
     const auto& s = *m_samples;
     const bool laidOut = t1 > t0 && y1 > y0 && area.width() >= 2 && area.height() >= 2;
-    std::size_t b = 0, e = s.size();
-    if (laidOut) {
-      // The visible stretch plus one sample on each side, so the line runs to the plot's edges.
-      const auto byTime = [](const motion::ProfileState& p, double t) { return p.t < t; };
-      const auto first = std::lower_bound(s.begin(), s.end(), t0, byTime);
-      const auto last = std::upper_bound(first, s.end(), t1,
-                                         [](double t, const motion::ProfileState& p) { return t < p.t; });
-      b = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (first - s.begin()) - 1));
-      e = static_cast<std::size_t>(
-          std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(s.size()), (last - s.begin()) + 1));
-    }
+    const auto [b, e] = laidOut ? visibleStretch(s, t0, t1) : std::pair<std::size_t, std::size_t>{0, s.size()};
     m_visible.reserve((e - b) * (m_index == 0 ? 2 : 1));
     appendSamplePoints(s, m_index, b, e, m_visible);
     if (laidOut) {
@@ -149,7 +196,26 @@ void ProfileChart::rebuildSeries() {
   } else {
     m_series->clear();
   }
+  rebuildPinned();
   rebuildLive();
+}
+
+void ProfileChart::rebuildPinned() {
+  if (!m_pinned || m_pinned->empty()) {
+    if (m_pinnedLine->count() > 0) m_pinnedLine->clear();
+    return;
+  }
+  const QRectF area = m_chart->plotArea();
+  const bool laidOut = area.width() >= 2 && area.height() >= 2 && m_axisX->max() > m_axisX->min();
+  const auto [b, e] = laidOut ? visibleStretch(*m_pinned, m_axisX->min(), m_axisX->max())
+                              : std::pair<std::size_t, std::size_t>{0, m_pinned->size()};
+  std::vector<QPointF> pts;
+  pts.reserve((e - b) * (m_index == 0 ? 2 : 1));
+  appendSamplePoints(*m_pinned, m_index, b, e, pts);
+  if (laidOut)
+    m_pinnedLine->replace(thinPolyline(pts, pixelScale(), 0.25));
+  else
+    m_pinnedLine->replace(QList<QPointF>(pts.begin(), pts.end()));
 }
 
 // The live series is decimated per pixel column of the current view: a new view re-decimates

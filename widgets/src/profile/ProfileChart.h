@@ -5,6 +5,7 @@
 // one time axis.
 #include <QList>
 #include <QPointF>
+#include <QStringList>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "profile/PlotView.h"
 
 class QChart;
+class QFont;
 class QLineSeries;
 class QValueAxis;
 class QWidget;
@@ -37,11 +39,26 @@ class ProfileChart {
 
   //! The planned samples (owned by the caller, valid until the next call; t non-decreasing).
   void setSamples(const std::vector<motion::ProfileState>* samples) { m_samples = samples; }
+  //! The pinned samples drawn grey behind the planned ones (A/B comparison), or nullptr.
+  void setPinnedSamples(const std::vector<motion::ProfileState>* samples) { m_pinned = samples; }
   //! The dashed limit lines (upper, and lower for two-sided limits).
   void setLimits(const QList<QPointF>& upper, const QList<QPointF>& lower);
-  //! Data and limits extent of the plot; the y axis shows it (and the live series) with a margin.
+  //! Extent of the samples (planned and pinned) and of the limit lines [the plot's unit]. The y
+  //! axis fits the samples (and the live series) with a margin, and the limits too only when
+  //! fitToLimits(); a limit off the scale is named in a note in the plot's corner.
   void setExtent(double ymin, double ymax) { m_extent = {ymin, ymax}; }
+  void setLimitExtent(double ymin, double ymax) { m_limitExtent = {ymin, ymax}; }
+  void setFitToLimits(bool on) { m_fitLimits = on; }
+  [[nodiscard]] bool fitToLimits() const { return m_fitLimits; }
   void applyYRange();
+  //! The y ticks drawn (values and labels) and the text of the off-scale note (empty if none).
+  [[nodiscard]] const std::vector<double>& yTickValues() const { return m_tickValues; }
+  [[nodiscard]] const QStringList& yTickLabels() const { return m_tickLabels; }
+  [[nodiscard]] const QString& limitNote() const { return m_note; }
+  //! Places the y labels, the axis title and the note for the current plot area.
+  void placeYAxis();
+  //! Width of the fixed y label column for the widget font `font` [px] (kWidestTickLabel).
+  [[nodiscard]] static double labelColumnWidth(const QFont& font);
   //! Visible time range [s] with ticks every `step` [s] labelled with `format`.
   void setTimeRange(double t0, double t1, double step, const QString& format);
 
@@ -51,6 +68,7 @@ class ProfileChart {
   //! visible samples (and one on each side) are converted to points, into a reused buffer.
   void rebuildSeries();
   void rebuildLive();
+  void rebuildPinned();
   void applyLiveScale();
 
   [[nodiscard]] RollingSeries& live() { return m_live; }
@@ -59,12 +77,14 @@ class ProfileChart {
   bool appendLive(std::span<const QPointF> points);
   void clearLive();
   [[nodiscard]] QLineSeries* liveLine() const { return m_liveLine; }
+  [[nodiscard]] QLineSeries* pinnedLine() const { return m_pinnedLine; }
 
  private:
   QChart* m_chart;
   PlotView* m_view;
   QLineSeries* m_series;
   QLineSeries* m_liveLine;
+  QLineSeries* m_pinnedLine;
   QLineSeries* m_limitUpper;
   QLineSeries* m_limitLower;
   QValueAxis* m_axisX;
@@ -72,9 +92,16 @@ class ProfileChart {
   std::unique_ptr<PlotOverlay> m_overlay;
   int m_index;
   const std::vector<motion::ProfileState>* m_samples{nullptr};
+  const std::vector<motion::ProfileState>* m_pinned{nullptr};
   std::vector<QPointF> m_visible;
   RollingSeries m_live;
   std::pair<double, double> m_extent{0.0, 1.0};
+  std::pair<double, double> m_limitExtent{0.0, 0.0};
+  bool m_fitLimits{false};
+  std::vector<double> m_tickValues;
+  QStringList m_tickLabels;
+  QString m_note;
+  double m_column{0.0};
 };
 
 }  // namespace pickline::widgets::profile

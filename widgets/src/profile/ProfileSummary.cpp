@@ -17,20 +17,14 @@ QString summaryHtml(const ProfilePlotData& data) {
   if (data.moves.empty()) return QObject::tr("<i>No profile</i>");
   if (data.moves.size() == 1) {
     const auto& p = data.moves.front().profile;
-    QStringList ts;
-    for (int k = 0; k < 7; ++k) ts << QStringLiteral("%1").arg(p.durations[k] * 1000.0, 0, 'f', 1);
-    return QObject::
-        tr("<b>S-curve</b> &nbsp; L = %8 mm &nbsp; T = <b>%1 s</b> &nbsp; v<sub>peak</sub> = %2 mm/s &nbsp; "
-           "part <b>%3</b> &nbsp; R1 = %4, R2 = %5, R3 = %6 mm &nbsp; <span style='color:#555'>t1..t7 [ms]: "
-           "%7</span>")
-            .arg(p.duration, 0, 'f', 4)
-            .arg(p.v_peak, 0, 'f', 1)
-            .arg(latin1(motion::to_string(p.part)))
-            .arg(p.segmentation.R1, 0, 'f', 1)
-            .arg(p.segmentation.R2, 0, 'f', 1)
-            .arg(p.segmentation.R3, 0, 'f', 1)
-            .arg(ts.join(QStringLiteral(" / ")))
-            .arg(p.input.distance, 0, 'f', 1);
+    // R1..R3 are on the segmentation bar below, the segment durations in the segment table: the
+    // line stays short enough for the tool buttons beside it at 1280 px.
+    return QObject::tr("<b>S-curve</b> &nbsp; L = %4 mm &nbsp; T = <b>%1 s</b> &nbsp; v<sub>peak</sub> = %2 mm/s "
+                       "&nbsp; part <b>%3</b>")
+        .arg(p.duration, 0, 'f', 4)
+        .arg(p.v_peak, 0, 'f', 1)
+        .arg(latin1(motion::to_string(p.part)))
+        .arg(p.input.distance, 0, 'f', 1);
   }
   QStringList parts;
   double total = 0.0;
@@ -45,6 +39,34 @@ QString summaryHtml(const ProfilePlotData& data) {
   return QObject::tr("<b>Door path</b> &nbsp; T<sub>total</sub> = <b>%1 s</b> &nbsp; %2")
       .arg(total, 0, 'f', 4)
       .arg(parts.join(QStringLiteral(" &nbsp; ")));
+}
+
+QString captionText(const ProfilePlotData& data) {
+  QStringList lines;
+  double total = 0.0;
+  for (const auto& m : data.moves) {
+    const auto& in = m.profile.input;
+    lines << QObject::tr("%1: L = %2 mm, v_s = %3 mm/s, v_e = %4 mm/s, F = %5 mm/s, a_max = %6 mm/s², "
+                         "J_max = %7 mm/s³ -> T = %8 s, part %9")
+                 .arg(QString::fromStdString(m.label))
+                 .arg(in.distance, 0, 'g', 6)
+                 .arg(in.start_velocity, 0, 'g', 6)
+                 .arg(in.end_velocity, 0, 'g', 6)
+                 .arg(in.limits.max_velocity, 0, 'g', 6)
+                 .arg(in.limits.max_acceleration, 0, 'g', 6)
+                 .arg(in.limits.max_jerk, 0, 'g', 6)
+                 .arg(m.profile.duration, 0, 'f', 4)
+                 .arg(latin1(motion::to_string(m.profile.part)));
+    total += m.profile.duration;
+  }
+  if (data.moves.size() > 1) lines << QObject::tr("door path: T_total = %1 s").arg(total, 0, 'f', 4);
+  return lines.join(QLatin1Char('\n'));
+}
+
+double totalDuration(const ProfilePlotData& data) {
+  double end = 0.0;
+  for (const auto& m : data.moves) end = std::max(end, m.timeOffset + m.profile.duration);
+  return end;
 }
 
 Boundaries boundariesOf(const ProfilePlotData& data) {

@@ -12,9 +12,14 @@
 
 namespace pickline::widgets::profile {
 
-//! Rich-text summary above the plots (S-curve: L, T, v_peak, part, R1..R3, t1..t7; door path:
+//! Rich-text summary above the plots (S-curve: L, T, v_peak, part, R1..R3; door path:
 //! T_total and each move).
 [[nodiscard]] QString summaryHtml(const ProfilePlotData& data);
+
+//! The parameters of every move in plain text, one line per move (the caption of an export).
+[[nodiscard]] QString captionText(const ProfilePlotData& data);
+//! End of the last move [s].
+[[nodiscard]] double totalDuration(const ProfilePlotData& data);
 
 //! Dashed lines and labels: S-curve mode: the inner segment ends, labels t1..t7 over the
 //! non-empty segments; door-path mode: every segment end, labels up / level / down over the moves.

@@ -25,6 +25,20 @@ struct ProfilePlotData {
   std::vector<motion::ProfileState> samples;  //!< t [s] on the common axis, j, a, v, s (s cumulative)
 };
 
+//! One of the seven segments of a plotted move (the segment table).
+struct SegmentRow {
+  std::string move;               //!< the move's label ("level", "up", "down")
+  int segment{0};                 //!< 1..7 (t1..t7)
+  double t_start{0.0};            //!< start on the plots' time axis [s]
+  double duration{0.0};           //!< length of the segment [s] (0: the segment is absent)
+  motion::ProfileState start;     //!< j (the segment's jerk), a, v, s at its start [mm/s^3, mm/s^2, mm/s, mm]
+  motion::ProfileState end;       //!< the same at its end (s on the plots' cumulative axis)
+};
+
+//! The seven segments of every move, in order: durations and jerks of the profile, a, v, s at
+//! its boundaries (ScurveProfile::boundaries), t and s offset by the move's place on the axes.
+[[nodiscard]] std::vector<SegmentRow> segmentRows(const ProfilePlotData& data);
+
 //! The moves of a door path on one time axis: "up" at 0, "level" after T_up, "down" after
 //! T_up + T_level, each with the path length covered before it [s, mm].
 [[nodiscard]] std::vector<PlotMove> doorPathMoves(const path::DoorPath& path);

@@ -77,12 +77,59 @@ class ProfilePlotWidget : public QWidget {
   [[nodiscard]] const RollingSeries& liveSeries(Quantity quantity) const;
   [[nodiscard]] QList<QPointF> liveSeriesPoints(Quantity quantity) const;
 
-  //! Saves one plot (or, with quantity < 0, all four stacked) as PNG or SVG by the file's suffix.
+  //! y axes: fitted to the samples (default; a limit off the scale is named in the plot's corner)
+  //! or to the samples and the limit lines.
+  void setFitToLimits(bool on);
+  [[nodiscard]] bool fitToLimits() const;
+  //! The y tick labels drawn on one plot, and its note about limits off the scale.
+  [[nodiscard]] QStringList yTickLabels(Quantity quantity) const;
+  [[nodiscard]] QString limitNote(Quantity quantity) const;
+
+  //! Two measurement cursors A and B (vertical lines on all four plots, dragged with the mouse).
+  //! Enabling puts them at 1/3 and 2/3 of the visible range unless they are inside it already.
+  void setCursorsEnabled(bool on);
+  [[nodiscard]] bool cursorsEnabled() const;
+  void setCursorTimes(double tA, double tB);
+  [[nodiscard]] QPointF cursorTimes() const;
+  //! Value of a plot at time t [s] (linear between samples, jerk piecewise constant).
+  [[nodiscard]] double valueAt(Quantity quantity, double t) const;
+  //! "A 0.2000 s  B 0.6000 s  Δt = 0.4000 s  Δj = …  Δa = …  Δv = …  Δs = …", empty when off.
+  [[nodiscard]] QString cursorReadout() const;
+
+  //! A/B comparison: pins the current data (A), drawn grey dashed behind every later profile (B).
+  void pinCurrent();
+  void clearPinned();
+  [[nodiscard]] bool hasPinned() const;
+  //! The pinned data (empty when nothing is pinned).
+  [[nodiscard]] const ProfilePlotData& pinnedData() const;
+  //! Points drawn for the pinned profile on one plot.
+  [[nodiscard]] QList<QPointF> pinnedSeriesPoints(Quantity quantity) const;
+  //! "A (pinned): T = … s … | B (now): T = … s … | ΔT = … s", empty when nothing is pinned.
+  [[nodiscard]] QString pinnedReadout() const;
+
+  //! The shared time cursor (playback of a pick cycle, issue 13 section 3) at t [s] on the plots'
+  //! time axis; NaN hides it.
+  void setTimeCursor(double t);
+  [[nodiscard]] double timeCursor() const;
+
+  //! Marks the plots as stale: an input is invalid and they show the last valid plan; `reason`
+  //! (the invalid field) is shown in a banner over them. Empty clears it.
+  void setStale(const QString& reason);
+  [[nodiscard]] QString staleReason() const;
+
+  //! A line added under the plotted moves' parameters in exports (e.g. the cell, v_c, T_s).
+  void setExportCaption(const QString& text);
+  //! The caption of an export: the app's line and the parameters of every plotted move.
+  [[nodiscard]] QString exportCaption() const;
+  //! Saves one plot (or, with quantity < 0, all four stacked with the segmentation bar) as PNG or
+  //! SVG by the file's suffix, under the caption; without the header and its buttons.
   bool exportImage(const QString& fileName, int quantity = -1);
 
  signals:
   void crosshairMoved(double t);
   void timeRangeChanged(double t0, double t1);
+  void cursorsChanged();
+  void pinnedChanged(bool pinned);
 
  protected:
   void resizeEvent(QResizeEvent* event) override;
