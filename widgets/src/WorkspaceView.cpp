@@ -5,6 +5,7 @@
 //   workspace/WorkspaceToolTips  what the tooltip says at a pixel
 #include "pickline/widgets/WorkspaceView.h"
 
+#include <QFontMetricsF>
 #include <QHelpEvent>
 #include <QMouseEvent>
 #include <QPainter>
@@ -33,12 +34,27 @@ WorkspaceScene makeWorkspaceScene(const cell::Cell& cell, const pick::Prediction
   return s;
 }
 
+std::string trajectoryCaseText(pick::TrajectoryCase c) {
+  switch (c) {
+    case pick::TrajectoryCase::None:
+      return "D's path does not meet the pick area";
+    case pick::TrajectoryCase::Alpha:
+      return "case alpha: D's path in the area meets parts I, II and III";
+    case pick::TrajectoryCase::Beta:
+      return "case beta: D's path in the area meets parts II and III (not I)";
+    case pick::TrajectoryCase::Gamma:
+      return "case gamma: D's path in the area meets part III only";
+  }
+  return {};
+}
+
 struct WorkspaceView::Private {
   WorkspaceView* q{nullptr};
   WorkspaceScene scene;
   // The mapping follows the widget's current size (also while hidden, before any resize event).
   mutable WorkspaceViewport viewport;
   std::vector<std::unique_ptr<workspace::WorkspaceLayer>> layers = workspace::defaultWorkspaceLayers();
+  std::vector<workspace::PlacedLabel> placedLabels;  // of the last paint
   bool fitted{false};
   bool userAdjusted{false};  // zoomed or panned since the last fit: resizing keeps the view
   enum class Drag { None, Effector, Workpiece, Pan } drag{Drag::None};
@@ -110,8 +126,22 @@ void WorkspaceView::paintEvent(QPaintEvent*) {
   QFont bold = font();
   bold.setBold(true);
   std::vector<workspace::Label> labels;
-  const workspace::LayerContext ctx{d->scene, d->vp(), QRectF(rect()), font(), small, bold, labels};
+  std::vector<QRectF> obstacles;
+  const workspace::LayerContext ctx{d->scene, d->vp(), QRectF(rect()), font(), small, bold, labels, obstacles};
   for (const auto& layer : d->layers) layer->paint(p, ctx);
+  d->placedLabels.clear();
+  for (const auto& l : labels) {
+    const QFontMetricsF fm(l.font);
+    d->placedLabels.push_back(
+        {l.text, l.boxed ? fm.boundingRect(l.rect, l.flags, l.text)
+                         : QRectF(l.baseline.x(), l.baseline.y() - fm.ascent(), fm.horizontalAdvance(l.text), fm.height())});
+  }
+}
+
+QList<QPair<QString, QRectF>> WorkspaceView::labelRects() const {
+  QList<QPair<QString, QRectF>> out;
+  for (const auto& l : d->placedLabels) out.append({l.text, l.rect});
+  return out;
 }
 
 void WorkspaceView::resizeEvent(QResizeEvent* e) {

@@ -30,7 +30,8 @@ class BeltLayer final : public WorkspaceLayer {
         const QPointF px = ctx.px(pp.x, pp.y);
         p.setPen(QPen(text, 1.2));
         p.drawRect(QRectF(px - QPointF(6, 6), QSizeF(12, 12)));
-        ctx.label(QStringLiteral("P%1").arg(i + 1), ctx.small, text, px + QPointF(8, 12));
+        ctx.obstacle(QRectF(px - QPointF(7, 7), QSizeF(14, 14)));
+        ctx.label(QStringLiteral("P%1").arg(i + 1), ctx.small, text, px + QPointF(8, 12), 30, px);
       }
     }
     const auto span = cell::belt_span(c.conveyor);

@@ -14,19 +14,15 @@ class CriticalPointLayer final : public WorkspaceLayer {
     const auto& cp = ctx.scene.critical;
     QFont font = ctx.small;
     font.setItalic(true);
-    double lastLabelX = -1e9;
-    int row = 0;
     for (std::size_t i = 0; i < cp.point_count; ++i) {
       const auto& pt = cp.points[i];
       const QPointF px = ctx.px(pt.x, pt.y);
       p.setPen(QPen(QColor(0x20, 0x20, 0x20), 1.2));
       p.setBrush(Qt::white);
       p.drawEllipse(px, 4, 4);
-      // Points closer than 14 px alternate between two label rows.
-      row = (px.x() - lastLabelX < 14) ? (row + 1) % 2 : 0;
-      lastLabelX = px.x();
-      ctx.label(QString(QChar::fromLatin1(pt.label)), font, QColor(0x30, 0x30, 0x30),
-                px + QPointF(-3, -8 - row * 12));
+      ctx.obstacle(QRectF(px - QPointF(4.5, 4.5), QSizeF(9, 9)));
+      // Above the point; the label layer moves it where it would cover another label or marker.
+      ctx.label(criticalName(cp, pt.label), font, QColor(0x30, 0x30, 0x30), px + QPointF(-5, -8), 10, px);
     }
   }
 };

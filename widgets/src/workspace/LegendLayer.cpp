@@ -29,6 +29,7 @@ class LegendLayer final : public WorkspaceLayer {
         {Kind::Line, partColor(motion::Part::I), QObject::tr("part I  (within R2)"), Qt::SolidLine},
         {Kind::Line, partColor(motion::Part::II), QObject::tr("part II (R2 to R3)"), Qt::SolidLine},
         {Kind::Line, partColor(motion::Part::III), QObject::tr("part III (beyond R3)"), Qt::SolidLine},
+        {Kind::Dot, QColor(0xff, 0xff, 0xff), QObject::tr("c1, c2, …: critical points on D's path"), Qt::SolidLine},
     };
     for (auto m : {pick::Method::Proposed, pick::Method::Ni, pick::Method::Exhaustive}) {
       const bool sel = m == ctx.scene.selected;
@@ -59,10 +60,12 @@ class LegendLayer final : public WorkspaceLayer {
           p.setBrush(it.color);
           p.drawRect(QRectF(a.x() + 4, a.y() - 5, 11, 10));
           break;
-        case Kind::Dot:
-          p.setPen(Qt::NoPen);
+        case Kind::Dot: {
+          const bool hollow = it.color == QColor(0xff, 0xff, 0xff);  // a critical point
+          p.setPen(hollow ? QPen(QColor(0x20, 0x20, 0x20), 1.2) : QPen(Qt::NoPen));
           p.setBrush(it.color);
-          p.drawEllipse(QPointF((a.x() + b.x()) / 2, a.y()), 5, 5);
+          p.drawEllipse(QPointF((a.x() + b.x()) / 2, a.y()), hollow ? 4 : 5, hollow ? 4 : 5);
+        }
       }
       p.setPen(QColor(0x20, 0x20, 0x20));
       p.drawText(QPointF(box.left() + 36, y + lh - 6), it.text);

@@ -34,10 +34,10 @@ class PartCirclesLayer final : public WorkspaceLayer {
     p.setPen(QPen(partColor(motion::Part::II), 1.2, Qt::DashLine));
     p.drawEllipse(e, r3, r3);
     // Labels at the lower left of each circle (the belt is above E, the base usually below right).
-    ctx.label(QStringLiteral("R2"), ctx.small, partColor(motion::Part::I).darker(130),
-              e + QPointF(-r2 * 0.71 - 20, r2 * 0.71 + 12));
-    ctx.label(QStringLiteral("R3"), ctx.small, partColor(motion::Part::II).darker(130),
-              e + QPointF(-r3 * 0.71 - 22, r3 * 0.71 + 12));
+    // On each circle at its lower left; moved along by the label layer if something is there.
+    const QPointF on2 = e + QPointF(-r2 * 0.71, r2 * 0.71), on3 = e + QPointF(-r3 * 0.71, r3 * 0.71);
+    ctx.label(QStringLiteral("R2"), ctx.small, partColor(motion::Part::I).darker(130), on2 + QPointF(-20, 12), 5, on2);
+    ctx.label(QStringLiteral("R3"), ctx.small, partColor(motion::Part::II).darker(130), on3 + QPointF(-22, 12), 5, on3);
   }
 };
 

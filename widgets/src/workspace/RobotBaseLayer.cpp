@@ -18,7 +18,8 @@ class RobotBaseLayer final : public WorkspaceLayer {
     p.setPen(QPen(Qt::white, 1.5));
     p.drawLine(base + QPointF(-6, 0), base + QPointF(6, 0));
     p.drawLine(base + QPointF(0, -6), base + QPointF(0, 6));
-    ctx.label(QObject::tr("base"), ctx.small, QColor(0x30, 0x30, 0x30), base + QPointF(12, 16));
+    ctx.obstacle(QRectF(base - QPointF(10, 10), QSizeF(20, 20)));
+    ctx.label(QObject::tr("base"), ctx.small, QColor(0x30, 0x30, 0x30), base + QPointF(12, 16), 40, base);
   }
 };
 

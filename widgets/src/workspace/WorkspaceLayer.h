@@ -9,6 +9,7 @@
 #include <QRectF>
 #include <QString>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "pickline/widgets/WorkspaceScene.h"
@@ -27,7 +28,22 @@ struct Label {
   QRectF rect;       //!< box to align the text in [px] (when boxed)
   int flags{0};      //!< Qt::Alignment / Qt::TextFlag for rect
   bool boxed{false};
+  QPointF anchor;    //!< the point labelled [px]: a colliding label is moved around it (not boxed)
+  int priority{0};   //!< higher is placed first (keeps its preferred place)
 };
+
+//! Where the label layer put each label (its text's rectangle [px]); boxed labels keep theirs.
+struct PlacedLabel {
+  QString text;
+  QRectF rect;
+};
+
+//! Places labels without overlap: each in priority order at the first of its preferred place and
+//! the candidates around its anchor (right, left, above, below, at growing distances) whose
+//! rectangle meets no label placed before and no obstacle (markers: E, D, base, points). A
+//! label with no free place keeps its preferred one. Returns the placed rectangles, in the
+//! order of `labels`; `labels`' baselines are updated.
+std::vector<PlacedLabel> layoutLabels(std::vector<Label>& labels, const std::vector<QRectF>& obstacles);
 
 //! What every layer sees while painting one frame.
 struct LayerContext {
@@ -38,13 +54,18 @@ struct LayerContext {
   QFont small;    //!< 0.9 x font
   QFont bold;     //!< font, bold
   std::vector<Label>& labels;
+  std::vector<QRectF>& obstacles;  //!< markers labels must not cover [px]
 
-  void label(const QString& text, const QFont& f, const QColor& c, QPointF baseline) const {
-    labels.push_back({text, f, c, baseline, {}, 0, false});
+  //! A label with its baseline; `anchor` (default: the baseline) is the point it names.
+  void label(const QString& text, const QFont& f, const QColor& c, QPointF baseline, int priority = 0,
+             std::optional<QPointF> anchor = std::nullopt) const {
+    labels.push_back({text, f, c, baseline, {}, 0, false, anchor.value_or(baseline), priority});
   }
   void label(const QString& text, const QFont& f, const QColor& c, const QRectF& rect, int flags) const {
-    labels.push_back({text, f, c, {}, rect, flags, true});
+    labels.push_back({text, f, c, {}, rect, flags, true, rect.center(), 100});
   }
+  //! A marker [px] that labels keep clear of.
+  void obstacle(const QRectF& r) const { obstacles.push_back(r); }
   [[nodiscard]] QPointF px(double x, double y) const { return viewport.toPixel(x, y); }
   [[nodiscard]] QPointF px(pick::Point2 p) const { return viewport.toPixel(p); }
   //! The prediction of method m in the scene, or nullptr.
@@ -72,5 +93,10 @@ class WorkspaceLayer {
 //! Colour and name of an S-curve part (the intervals, R2 / R3 discs and the legend).
 [[nodiscard]] QColor partColor(motion::Part part);
 [[nodiscard]] QString partName(motion::Part part);
+
+//! The name drawn for a critical point: "c1", "c2", ... in path order (the paper's letters A..G
+//! would read as the effector E and the workpiece D next to them); the paper's letter is in the
+//! tooltip. `label` is CriticalPoint::label.
+[[nodiscard]] QString criticalName(const pick::CriticalPoints& points, char label);
 
 }  // namespace pickline::widgets::workspace

@@ -103,4 +103,10 @@ QString partName(motion::Part p) {
   return QString::fromLatin1(s.data(), static_cast<qsizetype>(s.size()));
 }
 
+QString criticalName(const pick::CriticalPoints& points, char label) {
+  for (std::size_t i = 0; i < points.point_count; ++i)
+    if (points.points[i].label == label) return QStringLiteral("c%1").arg(i + 1);
+  return QStringLiteral("c?");
+}
+
 }  // namespace pickline::widgets::workspace

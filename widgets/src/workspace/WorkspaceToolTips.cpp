@@ -44,8 +44,7 @@ QString pickText(const WorkspaceScene& sc, const pick::PredictionResult& r) {
     const auto& it = sc.critical.intervals[static_cast<std::size_t>(r.interval)];
     iv = QObject::tr("interval %1 (%2→%3)")
              .arg(r.interval)
-             .arg(QChar::fromLatin1(it.from))
-             .arg(QChar::fromLatin1(it.to));
+             .arg(criticalName(sc.critical, it.from), criticalName(sc.critical, it.to));
   } else {
     iv = QObject::tr("interval %1").arg(r.interval);
   }
@@ -91,12 +90,14 @@ QString toolTipText(const WorkspaceScene& sc, const WorkspaceViewport& vp, QPoin
     for (std::size_t i = 0; i < sc.critical.point_count; ++i) {
       const auto& pt = sc.critical.points[i];
       if (near(vp.toPixel(pt.x, pt.y), 7))
-        return QObject::tr("<b>%1</b>: the workpiece %2<br>x = %3 mm, reached in %4 s, %5 mm from E")
-            .arg(QChar::fromLatin1(pt.label))
+        return QObject::tr("<b>%1</b> (critical point, the paper's %6): the workpiece %2<br>x = %3 mm, reached in "
+                           "%4 s, %5 mm from E")
+            .arg(criticalName(sc.critical, pt.label))
             .arg(kindName(pt.kind))
             .arg(pt.x, 0, 'f', 1)
             .arg(pt.time, 0, 'f', 3)
-            .arg(pt.distance, 0, 'f', 1);
+            .arg(pt.distance, 0, 'f', 1)
+            .arg(QChar::fromLatin1(pt.label));
     }
     for (std::size_t i = 0; i < sc.critical.interval_count; ++i) {
       const auto& it = sc.critical.intervals[i];
@@ -104,8 +105,7 @@ QString toolTipText(const WorkspaceScene& sc, const WorkspaceViewport& vp, QPoin
                                vp.toPixel(it.x_end, sc.input.workpiece.y)) <= 5)
         return QObject::tr("Interval %1 (%2→%3): part %4, %5<br>x in [%6, %7] mm, t in [%8, %9] s")
             .arg(i)
-            .arg(QChar::fromLatin1(it.from))
-            .arg(QChar::fromLatin1(it.to))
+            .arg(criticalName(sc.critical, it.from), criticalName(sc.critical, it.to))
             .arg(partName(it.part))
             .arg(it.approaching ? QObject::tr("approaching E") : QObject::tr("moving away from E"))
             .arg(it.x_begin, 0, 'f', 1)

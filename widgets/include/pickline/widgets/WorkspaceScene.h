@@ -21,7 +21,13 @@ struct WorkspaceScene {
   std::vector<pick::PredictionResult> predictions;  //!< one per method (any order)
   pick::Method selected{pick::Method::Proposed};    //!< drawn solid; the others ghosted
   std::string message;                              //!< shown when not empty (e.g. an invalid input)
+  std::vector<std::string> problems;                //!< why the shown pick cannot be executed (red list)
+  std::string stale;  //!< not empty: an input is invalid and this is the last valid scene (the reason)
 };
+
+//! "the path of D meets parts II and III (not I)" for the trajectory case (what alpha, beta and
+//! gamma mean in the paper).
+[[nodiscard]] std::string trajectoryCaseText(pick::TrajectoryCase c);
 
 //! The scene of one pick problem: `critical` is used when `inputValidation` is ok, otherwise the
 //! validation message is shown instead of the critical points.

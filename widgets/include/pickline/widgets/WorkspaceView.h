@@ -10,6 +10,9 @@
 #include "pickline/widgets/WorkspaceScene.h"
 #include "pickline/widgets/WorkspaceViewport.h"
 
+#include <QList>
+#include <QPair>
+#include <QRectF>
 #include <QWidget>
 
 #include <memory>
@@ -39,6 +42,10 @@ class WorkspaceView : public QWidget {
 
   //! The prediction of the selected method, or nullptr if there is none.
   [[nodiscard]] const pick::PredictionResult* selectedPrediction() const;
+  //! The labels of the last paint with the rectangles they were drawn in [px] (after the
+  //! collision-free layout).
+  [[nodiscard]] QList<QPair<QString, QRectF>> labelRects() const;
+
   //! Text of the tooltip at a pixel (empty if nothing is there).
   [[nodiscard]] QString toolTipAt(QPointF pixel) const;
 
