@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <string>
+#include <utility>
 
 namespace pickline::widgets {
 
@@ -21,6 +22,10 @@ double fieldValue(const ParameterSet& s, ParameterField f) noexcept {
     case ParameterField::VerticalMaxVelocity: return s.verticalLimits.max_velocity;
     case ParameterField::VerticalMaxAcceleration: return s.verticalLimits.max_acceleration;
     case ParameterField::VerticalMaxJerk: return s.verticalLimits.max_jerk;
+    case ParameterField::EffectorX: return s.effector.x;
+    case ParameterField::EffectorY: return s.effector.y;
+    case ParameterField::WorkpieceX: return s.workpiece.x;
+    case ParameterField::WorkpieceY: return s.workpiece.y;
   }
   return 0.0;
 }
@@ -41,10 +46,26 @@ void setFieldValue(ParameterSet& s, ParameterField f, double v) noexcept {
     case ParameterField::VerticalMaxVelocity: s.verticalLimits.max_velocity = v; break;
     case ParameterField::VerticalMaxAcceleration: s.verticalLimits.max_acceleration = v; break;
     case ParameterField::VerticalMaxJerk: s.verticalLimits.max_jerk = v; break;
+    case ParameterField::EffectorX: s.effector.x = v; break;
+    case ParameterField::EffectorY: s.effector.y = v; break;
+    case ParameterField::WorkpieceX: s.workpiece.x = v; break;
+    case ParameterField::WorkpieceY: s.workpiece.y = v; break;
   }
 }
 
 bool fieldFromCoreName(std::string_view coreField, ParameterField* field) noexcept {
+  // E and D (the prediction problem's members and the document's pointers).
+  constexpr std::pair<std::string_view, ParameterField> kPositions[] = {
+      {"effector.x", ParameterField::EffectorX},           {"effector.y", ParameterField::EffectorY},
+      {"workpiece.x", ParameterField::WorkpieceX},         {"workpiece.y", ParameterField::WorkpieceY},
+      {"/workbench/effector/x", ParameterField::EffectorX}, {"/workbench/effector/y", ParameterField::EffectorY},
+      {"/workbench/workpiece/x", ParameterField::WorkpieceX}, {"/workbench/workpiece/y", ParameterField::WorkpieceY},
+  };
+  for (const auto& [name, f] : kPositions)
+    if (coreField == name) {
+      *field = f;
+      return true;
+    }
   // Core names look like "max_velocity (F)" or "door.vertical_limits.max_jerk (J_max)"; match the
   // snake_case words, ignoring the parenthesised symbol.
   std::string name;

@@ -13,7 +13,9 @@
 #include <QSlider>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <array>
+#include <utility>
 #include <cmath>
 
 namespace pickline::widgets {
@@ -32,7 +34,7 @@ struct RowSpec {
   int decimals;
   double step;
   bool logSlider;
-  int group;              // 0 level move, 1 door path, 2 vertical limits
+  int group;              // 0 level move, 1 door path, 2 vertical limits, 3 E and D
 };
 
 // Spin-box ranges are deliberately wider than the core accepts (F = 0, v_s > F, ...): the core's
@@ -52,26 +54,52 @@ constexpr std::array<RowSpec, kParameterFieldCount> kRows{{
     {ParameterField::VerticalMaxVelocity, "F<sub>z</sub>", "Velocity limit of the up/down moves", " mm/s", 0, 1e5, 10, 3000, 1, 10, true, 2},
     {ParameterField::VerticalMaxAcceleration, "a<sub>z,max</sub>", "Acceleration limit of the up/down moves", " mm/s²", 0, 1e8, 50, 50000, 0, 100, true, 2},
     {ParameterField::VerticalMaxJerk, "J<sub>z,max</sub>", "Jerk limit of the up/down moves", " mm/s³", 0, 1e10, 500, 2e6, 0, 1000, true, 2},
+    {ParameterField::EffectorX, "E<sub>x</sub>", "x of the effector E (cell frame; drag E in the workspace too)", " mm", -1e5, 1e5, -2000, 2000, 1, 5, false, 3},
+    {ParameterField::EffectorY, "E<sub>y</sub>", "y of the effector E (cell frame)", " mm", -1e5, 1e5, -2000, 2000, 1, 5, false, 3},
+    {ParameterField::WorkpieceX, "D<sub>x</sub>", "x of the workpiece D (cell frame; drag D in the workspace too)", " mm", -1e5, 1e5, -2000, 2000, 1, 5, false, 3},
+    {ParameterField::WorkpieceY, "D<sub>y</sub>", "y of the workpiece D (cell frame; on conveyor I)", " mm", -1e5, 1e5, -2000, 2000, 1, 5, false, 3},
 }};
+
+constexpr int kGroupCount = 4;
+
+// A logarithmic slider spans this factor below and above the value it was centred on (when the
+// value was set or the slider released): a drag over the whole slider changes the value by a
+// factor of 2.25 (about 1.4 for 40 px), instead of crossing three or four decades.
+constexpr double kLogSliderSpan = 1.5;
+
+[[nodiscard]] bool isPosition(ParameterField f) {
+  return f == ParameterField::EffectorX || f == ParameterField::EffectorY || f == ParameterField::WorkpieceX ||
+         f == ParameterField::WorkpieceY;
+}
 
 constexpr int kSliderSteps = 1000;
 
-int sliderPosition(const RowSpec& r, double v) {
+// Bounds of a row's slider: linear rows their fixed span, logarithmic rows [c / 2, 2 c] about the
+// centre c (kept inside [sliderMin, sliderMax]).
+std::pair<double, double> sliderSpan(const RowSpec& r, double centre) {
+  if (!r.logSlider) return {r.sliderMin, r.sliderMax};
+  const double c = std::isfinite(centre) && centre > 0.0 ? std::clamp(centre, r.sliderMin, r.sliderMax)
+                                                          : std::sqrt(r.sliderMin * r.sliderMax);
+  return {std::max(r.sliderMin, c / kLogSliderSpan), std::min(r.sliderMax, c * kLogSliderSpan)};
+}
+
+int sliderPosition(const RowSpec& r, double centre, double v) {
+  const auto [smin, smax] = sliderSpan(r, centre);
   double u = 0.0;
   if (r.logSlider) {
-    const double lo = std::log(r.sliderMin), hi = std::log(r.sliderMax);
+    const double lo = std::log(smin), hi = std::log(smax);
     u = v > 0.0 ? (std::log(v) - lo) / (hi - lo) : 0.0;
   } else {
-    u = (v - r.sliderMin) / (r.sliderMax - r.sliderMin);
+    u = (v - smin) / (smax - smin);
   }
   if (!std::isfinite(u)) u = 0.0;
   return static_cast<int>(std::lround(std::clamp(u, 0.0, 1.0) * kSliderSteps));
 }
 
-double sliderValue(const RowSpec& r, int pos) {
+double sliderValue(const RowSpec& r, double centre, int pos) {
+  const auto [smin, smax] = sliderSpan(r, centre);
   const double u = static_cast<double>(pos) / kSliderSteps;
-  double v = r.logSlider ? std::exp(std::log(r.sliderMin) + u * (std::log(r.sliderMax) - std::log(r.sliderMin)))
-                         : r.sliderMin + u * (r.sliderMax - r.sliderMin);
+  double v = r.logSlider ? std::exp(std::log(smin) + u * (std::log(smax) - std::log(smin))) : smin + u * (smax - smin);
   // Round to what the spin box shows, so that the value the user sees is the value planned.
   const double scale = std::pow(10.0, r.decimals);
   return std::round(v * scale) / scale;
@@ -86,6 +114,7 @@ struct ParametersPanel::Private {
   std::array<QDoubleSpinBox*, kParameterFieldCount> spins{};
   std::array<QSlider*, kParameterFieldCount> sliders{};
   std::array<QLabel*, kParameterFieldCount> labels{};
+  std::array<double, kParameterFieldCount> sliderCentre{};  // logarithmic rows: the span's centre
   QComboBox* presetCombo{nullptr};
   QCheckBox* separateVertical{nullptr};
   QLabel* message{nullptr};
@@ -147,8 +176,40 @@ struct ParametersPanel::Private {
       QSignalBlocker b1(spins[i]);
       QSignalBlocker b2(sliders[i]);
       spins[i]->setValue(v);
-      sliders[i]->setValue(sliderPosition(row, v));
+      if (!sliders[i]->isSliderDown()) sliderCentre[i] = v;  // a drag keeps its span
+      sliders[i]->setValue(sliderPosition(row, sliderCentre[i], v));
+      updateSliderTip(i);
     }
+    showActivePreset();
+  }
+
+  void updateSliderTip(int i) {
+    const auto& row = kRows[i];
+    const auto [lo, hi] = sliderSpan(row, sliderCentre[i]);
+    sliders[i]->setToolTip(row.logSlider ? QObject::tr("%1: drag between %2 and %3%4 (a third below to half above the "
+                                                       "value; type any value in the box)")
+                                               .arg(QObject::tr(row.tooltip))
+                                               .arg(lo, 0, 'g', 4)
+                                               .arg(hi, 0, 'g', 4)
+                                               .arg(QString::fromUtf8(row.unit))
+                                         : QObject::tr("%1 (%2 to %3%4)")
+                                               .arg(QObject::tr(row.tooltip))
+                                               .arg(lo)
+                                               .arg(hi)
+                                               .arg(QString::fromUtf8(row.unit)));
+  }
+
+  // The preset whose values are shown is selected in the combo box; "custom values" otherwise.
+  void showActivePreset() {
+    int active = 0;
+    for (std::size_t k = 0; k < presets.size(); ++k)
+      if (presets[k].values == current) {
+        active = static_cast<int>(k) + 1;
+        break;
+      }
+    QSignalBlocker b(presetCombo);
+    presetCombo->setItemText(0, presets.empty() ? QObject::tr("Presets…") : QObject::tr("Preset: custom values"));
+    presetCombo->setCurrentIndex(active);
   }
 };
 
@@ -160,19 +221,22 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent), d(std::make
 
   d->presetCombo = new QComboBox(this);
   d->presetCombo->setObjectName(QStringLiteral("presetCombo"));
-  d->presetCombo->setToolTip(tr("Parameter sets of the paper's Table 1 (a)-(e) and Table 2"));
+  d->presetCombo->setToolTip(tr("Parameter sets of the paper's Table 1 (a)-(e) and Table 2 (hover an entry for "
+                                "its values); the set shown is selected"));
+  d->presetCombo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  d->presetCombo->setMinimumContentsLength(24);
   d->presetCombo->addItem(tr("Presets…"));
   outer->addWidget(d->presetCombo);
   connect(d->presetCombo, qOverload<int>(&QComboBox::activated), this, [this](int index) {
     if (index > 0) applyPreset(index - 1);
-    QSignalBlocker b(d->presetCombo);
-    d->presetCombo->setCurrentIndex(0);
+    d->showActivePreset();
   });
 
-  const std::array<QString, 3> titles{tr("Level move (S-curve)"), tr("Door path and conveyor"),
-                                      tr("Vertical limits (up/down)")};
-  std::array<QGridLayout*, 3> grids{};
-  for (int g = 0; g < 3; ++g) {
+  const std::array<QString, kGroupCount> titles{tr("Level move (S-curve)"), tr("Door path and conveyor"),
+                                                tr("Vertical limits (up/down)"),
+                                                tr("Effector E and workpiece D (cell frame)")};
+  std::array<QGridLayout*, kGroupCount> grids{};
+  for (int g = 0; g < kGroupCount; ++g) {
     auto* box = new QGroupBox(titles[g], this);
     grids[g] = new QGridLayout(box);
     grids[g]->setContentsMargins(6, 6, 6, 6);
@@ -182,7 +246,7 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent), d(std::make
     outer->addWidget(box);
   }
 
-  std::array<int, 3> rowIndex{};
+  std::array<int, kGroupCount> rowIndex{};
   d->separateVertical = new QCheckBox(tr("Separate from the level limits"), this);
   d->separateVertical->setObjectName(QStringLiteral("separateVertical"));
   d->separateVertical->setToolTip(tr("Unchecked: the up and down moves use F, a_max and J_max of the level move"));
@@ -222,13 +286,8 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent), d(std::make
     auto* slider = new QSlider(Qt::Horizontal, this);
     slider->setObjectName(QStringLiteral("slider_%1").arg(i));
     slider->setRange(0, kSliderSteps);
-    slider->setToolTip(tr("%1 (%2 to %3%4%5)")
-                           .arg(tr(row.tooltip))
-                           .arg(row.sliderMin)
-                           .arg(row.sliderMax)
-                           .arg(QString::fromUtf8(row.unit))
-                           .arg(row.logSlider ? tr(", logarithmic") : QString()));
     slider->setMinimumWidth(90);
+    slider->setVisible(!isPosition(row.field));  // E and D: typed here, dragged in the workspace
 
     grid->addWidget(label, r, 0);
     grid->addWidget(spin, r, 1);
@@ -243,13 +302,22 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent), d(std::make
     connect(spin, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this, field, i](double v) {
       {
         QSignalBlocker b(d->sliders[i]);
-        d->sliders[i]->setValue(sliderPosition(kRows[i], v));
+        if (!d->sliders[i]->isSliderDown()) d->sliderCentre[i] = v;
+        d->sliders[i]->setValue(sliderPosition(kRows[i], d->sliderCentre[i], v));
+        d->updateSliderTip(i);
       }
       d->edit(field, v);
     });
     connect(slider, &QSlider::valueChanged, this, [this, i](int pos) {
       // Moving the slider sets the spin box, whose valueChanged does the edit.
-      d->spins[i]->setValue(sliderValue(kRows[i], pos));
+      d->spins[i]->setValue(sliderValue(kRows[i], d->sliderCentre[i], pos));
+    });
+    connect(slider, &QSlider::sliderReleased, this, [this, i] {
+      // The next drag is about the value reached.
+      d->sliderCentre[i] = d->spins[i]->value();
+      QSignalBlocker b(d->sliders[i]);
+      d->sliders[i]->setValue(sliderPosition(kRows[i], d->sliderCentre[i], d->spins[i]->value()));
+      d->updateSliderTip(i);
     });
   }
 
@@ -280,8 +348,39 @@ void ParametersPanel::setPresets(const std::vector<ParameterPreset>& presets) {
   QSignalBlocker b(d->presetCombo);
   d->presetCombo->clear();
   d->presetCombo->addItem(tr("Presets…"));
-  for (const auto& p : presets) d->presetCombo->addItem(QString::fromStdString(p.name));
+  for (const auto& p : presets) {
+    const auto& v = p.values;
+    const auto& z = v.effectiveVerticalLimits();
+    // The values in the list itself (short) and all of them in the tooltip.
+    d->presetCombo->addItem(tr("%1 — F %2, a %3, J %4, v_c %5")
+                                .arg(QString::fromStdString(p.name))
+                                .arg(v.level.limits.max_velocity, 0, 'g', 6)
+                                .arg(v.level.limits.max_acceleration, 0, 'g', 6)
+                                .arg(v.level.limits.max_jerk, 0, 'g', 6)
+                                .arg(v.conveyorSpeed, 0, 'g', 6));
+    d->presetCombo->setItemData(
+        d->presetCombo->count() - 1,
+        tr("<b>%1</b><br>F = %2 mm/s, a_max = %3 mm/s², J_max = %4 mm/s³<br>up/down: F_z = %5 mm/s, a_z,max = %6 "
+           "mm/s², J_z,max = %7 mm/s³<br>v_c = %8 mm/s, L_up = %9 mm, L_down = %10 mm, r = %11 mm")
+            .arg(QString::fromStdString(p.name).toHtmlEscaped())
+            .arg(v.level.limits.max_velocity, 0, 'g', 6)
+            .arg(v.level.limits.max_acceleration, 0, 'g', 6)
+            .arg(v.level.limits.max_jerk, 0, 'g', 6)
+            .arg(z.max_velocity, 0, 'g', 6)
+            .arg(z.max_acceleration, 0, 'g', 6)
+            .arg(z.max_jerk, 0, 'g', 6)
+            .arg(v.conveyorSpeed, 0, 'g', 6)
+            .arg(v.upHeight, 0, 'g', 6)
+            .arg(v.downHeight, 0, 'g', 6)
+            .arg(v.arcRadius, 0, 'g', 6),
+        Qt::ToolTipRole);
+  }
   d->presetCombo->setEnabled(!presets.empty());
+  d->showActivePreset();
+}
+
+int ParametersPanel::activePreset() const {
+  return d->presetCombo->currentIndex() - 1;
 }
 
 const std::vector<ParameterPreset>& ParametersPanel::presets() const { return d->presets; }
@@ -290,7 +389,7 @@ void ParametersPanel::applyPreset(int index) {
   if (index < 0 || index >= static_cast<int>(d->presets.size())) return;
   const ParameterSet before = d->current;
   d->current = d->presets[index].values;
-  d->showValues();
+  d->showValues();  // selects the preset in the combo box
   if (before != d->current)
     emit parametersEdited(before, d->current,
                           tr("Preset %1").arg(QString::fromStdString(d->presets[index].name)), -1);

@@ -1,6 +1,7 @@
 #include "pickline/widgets/PredictionTable.h"
 
 #include <QHeaderView>
+#include <algorithm>
 
 namespace pickline::widgets {
 
@@ -12,7 +13,18 @@ QString latin1(std::string_view s) { return QString::fromLatin1(s.data(), static
 
 PredictionTable::PredictionTable(QWidget* parent) : QTableWidget(3, 8, parent) {
   setHorizontalHeaderLabels({tr("Method"), tr("T [s]"), tr("T_total [s]"), tr("wait [s]"),
-                             tr("pick x, y [mm]"), tr("part"), tr("interval"), tr("iter.")});
+                             tr("pick x, y [mm]"), tr("part"), tr("interval"), tr("iterations")});
+  const QStringList tips{tr("proposed: the paper's interval method; ni: Newton-Raphson baseline; exhaustive: dense "
+                            "scan (the optimum)"),
+                         tr("T: time until the workpiece is picked = T_total + wait"),
+                         tr("T_total = T_up + T_level + T_down: the robot's motion time"),
+                         tr("wait: the robot is at the pick point early and waits for the workpiece (a pick at "
+                            "the area's upstream edge)"),
+                         tr("pick point F in the cell frame"),
+                         tr("S-curve part of the level move: I (short, no full acceleration), II, III (cruise at F)"),
+                         tr("index of the interval of D's path (between two critical points c1, c2, …)"),
+                         tr("solver iterations: root-finder steps (proposed, ni) or function evaluations (exhaustive)")};
+  for (int c = 0; c < tips.size(); ++c) horizontalHeaderItem(c)->setToolTip(tips[c]);
   verticalHeader()->hide();
   setEditTriggers(QAbstractItemView::NoEditTriggers);
   setSelectionMode(QAbstractItemView::NoSelection);
@@ -20,12 +32,14 @@ PredictionTable::PredictionTable(QWidget* parent) : QTableWidget(3, 8, parent) {
   const int row = fontMetrics().height() + 6;
   verticalHeader()->setDefaultSectionSize(row);
   setMinimumHeight(4 * row + 8);
-  setMaximumHeight(5 * row + 12);
+  setMaximumHeight(7 * row + 12);  // three methods and up to three problem rows
 }
 
-void PredictionTable::setPredictions(const std::vector<pick::PredictionResult>& preds,
-                                     pick::Method selected) {
-  setRowCount(static_cast<int>(preds.size()));
+void PredictionTable::setPredictions(const std::vector<pick::PredictionResult>& preds, pick::Method selected,
+                                     const std::vector<std::string>& problems) {
+  m_problems.clear();
+  for (const auto& p : problems) m_problems << QString::fromStdString(p);
+  setRowCount(static_cast<int>(preds.size() + problems.size()));
   for (int r = 0; r < static_cast<int>(preds.size()); ++r) {
     const auto& p = preds[static_cast<std::size_t>(r)];
     QStringList cells;
@@ -57,8 +71,36 @@ void PredictionTable::setPredictions(const std::vector<pick::PredictionResult>& 
       setSpan(r, 1, 1, 6);
     else if (columnSpan(r, 1) > 1)
       setSpan(r, 1, 1, 1);
+    if (p.method == selected && p.reachable && !problems.empty()) {
+      item(r, 1)->setText(item(r, 1)->text() + tr("  (not executable)"));
+      item(r, 1)->setForeground(QColor(0xa4, 0x00, 0x00));
+    } else if (auto* it = item(r, 1)) {
+      it->setForeground(palette().color(QPalette::Text));
+    }
+  }
+  const int first = static_cast<int>(preds.size());
+  for (int k = 0; k < m_problems.size(); ++k) {
+    const int r = first + k;
+    for (int c = 0; c < columnCount(); ++c) {
+      if (!item(r, c)) setItem(r, c, new QTableWidgetItem);
+      item(r, c)->setText(QString());
+    }
+    item(r, 0)->setText(tr("✗ infeasible"));
+    item(r, 1)->setText(m_problems[k]);
+    item(r, 1)->setToolTip(m_problems[k]);
+    for (int c = 0; c < 2; ++c) item(r, c)->setForeground(QColor(0xa4, 0x00, 0x00));
+    setSpan(r, 1, 1, columnCount() - 1);
   }
   resizeColumnsToContents();
+  // The problem rows span the table: their text must not widen the first columns.
+  if (!m_problems.isEmpty()) setColumnWidth(1, std::max(columnWidth(1), fontMetrics().horizontalAdvance(tr("T [s]")) + 60));
+}
+
+QStringList PredictionTable::problemTexts() const { return m_problems; }
+
+void PredictionTable::setStale(const QString& reason) {
+  setEnabled(reason.isEmpty());
+  setToolTip(reason.isEmpty() ? QString() : tr("Stale: the last valid plan is shown. %1").arg(reason));
 }
 
 }  // namespace pickline::widgets

@@ -5,6 +5,7 @@
 //! (mm, s, mm/s, mm/s^2, mm/s^3); the UI never converts.
 
 #include "pickline/motion/scurve.hpp"
+#include "pickline/pick/prediction_input.hpp"
 
 #include <array>
 #include <string>
@@ -22,6 +23,8 @@ struct ParameterSet {
   double downHeight{80.0};                  //!< L_down, height of the down move [mm]
   double arcRadius{0.0};                  //!< r, corner arc radius of the door path [mm]
   double samplePeriod{0.001};             //!< T_s, sampling period for plots and CSV [s]
+  pick::Point2 effector;                  //!< E, the effector's position, cell frame [mm]
+  pick::Point2 workpiece;                 //!< D, the workpiece's position, cell frame [mm]
 
   //! The limits in effect for the up/down moves.
   [[nodiscard]] const motion::MotionLimits& effectiveVerticalLimits() const noexcept {
@@ -46,9 +49,13 @@ enum class ParameterField {
   VerticalMaxVelocity,
   VerticalMaxAcceleration,
   VerticalMaxJerk,
+  EffectorX,
+  EffectorY,
+  WorkpieceX,
+  WorkpieceY,
 };
 
-inline constexpr int kParameterFieldCount = 14;
+inline constexpr int kParameterFieldCount = 18;
 
 //! Value of one field [its unit].
 [[nodiscard]] double fieldValue(const ParameterSet& set, ParameterField field) noexcept;

@@ -31,6 +31,8 @@ class ParametersPanel : public QWidget {
   [[nodiscard]] const std::vector<ParameterPreset>& presets() const;
   //! Applies preset `index` as if the user chose it (emits parametersEdited).
   void applyPreset(int index);
+  //! The preset whose values are shown (selected in the combo box), or -1 for custom values.
+  [[nodiscard]] int activePreset() const;
 
   //! Shows the core's message inline and marks the offending field; ok() clears it.
   void setValidation(const Validation& validation);
