@@ -10,6 +10,10 @@
 #include <QStyle>
 #include <QUndoStack>
 
+#include <QFile>
+#include <QSaveFile>
+
+#include "WorkbenchDocument.h"
 #include "WorkbenchModel.h"
 #include "pickline/cell/cell_json.hpp"
 
@@ -73,17 +77,35 @@ void CellFiles::newCell() {
 }
 
 bool CellFiles::open(const QString& fileName, bool quiet) {
-  const auto result = cell::load_cell_file(fileName.toStdString());
-  if (!result.ok()) {
-    m_error = result.error.field.empty() ? QString::fromStdString(result.error.message)
-                                         : tr("%1: %2").arg(QString::fromStdString(result.error.field),
-                                                            QString::fromStdString(result.error.message));
+  QFile file(fileName);
+  DocumentLoad doc;
+  if (!file.open(QIODevice::ReadOnly)) {
+    doc.cell.error = Validation::invalid("", tr("cannot read the file: %1").arg(file.errorString()).toStdString());
+  } else {
+    doc = parseDocument(file.readAll());
+  }
+  const Validation& failure = !doc.cell.ok() ? doc.cell.error : doc.error;
+  if (!failure.ok()) {
+    const std::string& msg = failure.message;
+    // Core messages start with their pointer already; others get it put in front.
+    const bool named = failure.field.empty() || msg.rfind(failure.field, 0) == 0;
+    m_error = named ? QString::fromStdString(msg)
+                    : tr("%1: %2").arg(QString::fromStdString(failure.field), QString::fromStdString(msg));
     if (!quiet)
       QMessageBox::warning(m_window, tr("Open cell"), tr("Cannot open %1:\n%2").arg(fileName, m_error));
     emit message(tr("Cannot open %1: %2").arg(fileName, m_error), 0);
     return false;
   }
-  m_model->setCell(result.cell);
+  m_model->setCell(doc.cell.cell);
+  if (doc.state) {
+    auto p = m_model->requestedParameters();
+    p.effector = doc.state->effector;
+    p.workpiece = doc.state->workpiece;
+    p.level.distance = doc.state->distance;
+    p.level.start_velocity = doc.state->start_velocity;
+    p.level.end_velocity = doc.state->end_velocity;
+    m_model->setParameters(p);  // an invalid combination is shown in the panel, as if typed
+  }
   m_file = QFileInfo(fileName).absoluteFilePath();
   m_undo->clear();
   addRecent(fileName);
@@ -94,9 +116,26 @@ bool CellFiles::open(const QString& fileName, bool quiet) {
 }
 
 bool CellFiles::save(const QString& fileName, bool quiet) {
-  const Validation v = cell::save_cell_file(m_model->cell(), fileName.toStdString());
-  if (!v.ok()) {
-    m_error = QString::fromStdString(v.message);
+  // The panel shows what the user typed: never write an older valid value in its place.
+  if (const Validation& invalid = m_model->validation(); !invalid.ok()) {
+    m_error = tr("Not saved: a field is invalid. %1. Correct it (or undo the edit) and save again.")
+                  .arg(QString::fromStdString(invalid.message));
+    if (!quiet) QMessageBox::warning(m_window, tr("Save cell"), m_error);
+    emit message(m_error, 0);
+    return false;
+  }
+  const Validation v = m_model->cell().validate();
+  QString failure = v.ok() ? QString() : QString::fromStdString(v.message);
+  if (failure.isEmpty()) {
+    const auto& p = m_model->parameters();
+    const WorkbenchState state{p.effector, p.workpiece, p.level.distance, p.level.start_velocity,
+                               p.level.end_velocity};
+    QSaveFile out(fileName);  // written completely or not at all
+    if (!out.open(QIODevice::WriteOnly) || out.write(documentText(m_model->cell(), state)) < 0 || !out.commit())
+      failure = tr("cannot write the file: %1").arg(out.errorString());
+  }
+  if (!failure.isEmpty()) {
+    m_error = failure;
     if (!quiet)
       QMessageBox::warning(m_window, tr("Save cell"), tr("Cannot save %1:\n%2").arg(fileName, m_error));
     return false;

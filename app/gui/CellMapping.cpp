@@ -63,7 +63,13 @@ pick::Point2 defaultEffector(const cell::Cell& c) {
 }
 
 pick::Point2 defaultWorkpiece(const cell::Cell& c) {
-  const double x = c.conveyor.direction == cell::BeltDirection::PositiveX ? c.camera.fov_x_max : c.camera.fov_x_min;
+  // Half a second of belt travel before the pick window: the robot (about a second from E) meets
+  // the workpiece inside the window, so the pick time follows F, a_max and J_max. (At the camera's
+  // view, 3.5 s away in the default cell, the robot always arrived first and waited at the
+  // window's edge: tuning seemed to do nothing.)
+  const double lead = 0.5 * c.conveyor.speed;
+  const double x = c.conveyor.direction == cell::BeltDirection::PositiveX ? c.pick_window.x_min - lead
+                                                                          : c.pick_window.x_max + lead;
   return {x, c.conveyor.center_y};
 }
 

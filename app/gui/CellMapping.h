@@ -26,8 +26,9 @@ void applyParameters(const widgets::ParameterSet& parameters, cell::Cell& cell);
 [[nodiscard]] std::vector<widgets::ParameterPreset> presetsFromLayout(const pick::ComparisonLayout& layout,
                                                                       const widgets::ParameterSet& current);
 
-//! Default positions: E at the first place point, D at the downstream end of the camera's view
-//! on the belt's centre line [mm].
+//! Default positions: E at the first place point, D on the belt's centre line half a second of
+//! belt travel (0.5 s x v_c) upstream of the pick window, so that the robot meets it inside the
+//! window without waiting and the limits decide the pick time [mm].
 [[nodiscard]] pick::Point2 defaultEffector(const cell::Cell& cell);
 [[nodiscard]] pick::Point2 defaultWorkpiece(const cell::Cell& cell);
 

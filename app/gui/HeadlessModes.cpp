@@ -18,7 +18,9 @@
 #include <QHash>
 #include <QPainter>
 #include <QOpenGLWidget>
+#include <QTabWidget>
 #include <QTimer>
+#include <QUndoStack>
 
 #include <algorithm>
 #include <limits>
@@ -79,22 +81,27 @@ bool waitForComparison(MainWindow& w, int timeoutMs) {
 
 }  // namespace
 
-int runScreenshots(MainWindow& window, const QString& dir) {
+int runScreenshots(MainWindow& window, const QString& dir, QSize size) {
   if (!QDir().mkpath(dir)) {
     std::fprintf(stderr, "error: cannot create %s\n", qPrintable(dir));
     return 1;
   }
-  window.resize(1500, 950);
+  window.resize(size);
   window.show();
+  window.fitToScreen();
   window.model()->waitForPlan();
   settle(200);
   struct Shot {
     MainWindow::View view;
     bool door;
     QString name;
+    int detail{0};       // tab under the profile plots: 0 segments, 1 joints
+    bool tools{false};   // cursors A/B on, a pinned profile A under a changed B
   };
+  auto* details = window.findChild<QTabWidget*>(QStringLiteral("profileDetails"));
   const std::vector<Shot> shots{{MainWindow::View::Profiles, false, QStringLiteral("profiles")},
-                                {MainWindow::View::Profiles, true, QStringLiteral("profiles-door-path")},
+                                {MainWindow::View::Profiles, false, QStringLiteral("profiles-tools"), 0, true},
+                                {MainWindow::View::Profiles, true, QStringLiteral("profiles-door-path"), 1},
                                 {MainWindow::View::Workspace, false, QStringLiteral("workspace")},
                                 {MainWindow::View::Comparison, false, QStringLiteral("comparison")},
                                 {MainWindow::View::Door3D, false, QStringLiteral("door-path-3d")}};
@@ -107,6 +114,20 @@ int runScreenshots(MainWindow& window, const QString& dir) {
     }
     window.setDoorPathMode(shot.door);
     window.showView(shot.view);
+    if (details) details->setCurrentIndex(shot.detail);
+    const int undoIndex = window.undoStack()->index();
+    if (shot.tools) {
+      // A/B: pin the profile, raise a_max by half (one undo step, undone after the shot).
+      auto* plots = window.profilePlot();
+      plots->pinCurrent();
+      auto* spin = window.parametersPanel()->spinBox(widgets::ParameterField::MaxAcceleration);
+      spin->setValue(spin->value() * 1.5);
+      window.model()->waitForPlan();
+      settle(100);
+      const auto r = plots->timeRange();
+      plots->setCursorsEnabled(true);
+      plots->setCursorTimes(r.x() + 0.15 * (r.y() - r.x()), r.x() + 0.55 * (r.y() - r.x()));
+    }
     if (shot.view == MainWindow::View::Comparison) {
       window.runComparison();
       if (!waitForComparison(window, 120000)) {
@@ -115,7 +136,7 @@ int runScreenshots(MainWindow& window, const QString& dir) {
       }
     }
     settle(150);
-    if (shot.view == MainWindow::View::Profiles) {
+    if (shot.view == MainWindow::View::Profiles && !shot.tools) {
       // Show the crosshair readout, as when hovering, at 40 % of the profile.
       const auto r = window.profilePlot()->timeRange();
       window.profilePlot()->setCrosshairTime(r.x() + 0.4 * (r.y() - r.x()));
@@ -142,7 +163,13 @@ int runScreenshots(MainWindow& window, const QString& dir) {
       continue;
     }
     std::printf("%s\n", qPrintable(file));
+    if (shot.tools) {
+      window.profilePlot()->setCursorsEnabled(false);
+      window.profilePlot()->clearPinned();
+      while (window.undoStack()->index() > undoIndex) window.undoStack()->undo();
+    }
   }
+  if (details) details->setCurrentIndex(0);
   window.setDoorPathMode(false);
   window.profilePlot()->setCrosshairTime(std::numeric_limits<double>::quiet_NaN());
   return failures == 0 ? 0 : 1;

@@ -3,6 +3,7 @@
 //! views are an error) and `--bench-redraw` (parameter change -> redrawn plots, timed).
 
 #include <QImage>
+#include <QSize>
 #include <QString>
 
 #include <vector>
@@ -17,7 +18,7 @@ class MainWindow;
 
 //! Saves DIR/<view>.png for every main view (and the door-path mode of the profiles). Returns 0,
 //! or 1 with a message on stderr when a view renders blank or a file cannot be written.
-int runScreenshots(MainWindow& window, const QString& dir);
+int runScreenshots(MainWindow& window, const QString& dir, QSize size = QSize(1280, 720));
 
 //! Statistics of one benchmark run [ms] (iterations = parameter changes or live packets).
 struct RedrawStats {

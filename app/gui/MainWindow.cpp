@@ -21,7 +21,9 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScreen>
 #include <QScrollArea>
+#include <QSplitter>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -35,15 +37,18 @@
 #include "CellFiles.h"
 #include "CellMapping.h"
 #include "ComparisonRunner.h"
+#include "HelpDialogs.h"
 #include "ParameterCommand.h"
 #include "ViewExport.h"
 #include "WorkbenchModel.h"
 #include "pickline/widgets/ComparisonView.h"
 #include "pickline/widgets/DoorPathView3D.h"
+#include "pickline/widgets/JointPlotWidget.h"
 #include "pickline/widgets/ParametersPanel.h"
 #include "pickline/widgets/PredictionTable.h"
 #include "pickline/widgets/ProfilePlotData.h"
 #include "pickline/widgets/ProfilePlotWidget.h"
+#include "pickline/widgets/SegmentTable.h"
 #include "pickline/widgets/WorkspaceView.h"
 
 // pickline_gui_lib is static: reference its resources so that the linker keeps them.
@@ -73,6 +78,9 @@ struct MainWindow::Private {
   widgets::ComparisonView* comparison{nullptr};
   widgets::DoorPathView3D* view3d{nullptr};
   widgets::PredictionTable* pickTable{nullptr};
+  widgets::SegmentTable* segmentTable{nullptr};
+  widgets::JointPlotWidget* jointPlot{nullptr};
+  QTabWidget* profileDetails{nullptr};
   QTabWidget* tabs{nullptr};
   QComboBox* plotMode{nullptr};
   QComboBox* methodBox{nullptr};
@@ -82,6 +90,7 @@ struct MainWindow::Private {
   QAction* doorAction{nullptr};
   widgets::WorkspaceScene scene;  // of the shown plan
   bool updatingPanel{false};
+  bool shownOnce{false};
   QList<double> presetKey;
 
   void buildViews();
@@ -89,6 +98,8 @@ struct MainWindow::Private {
   void buildActions();
   void connectModel();
   void updatePlots();
+  void updateStale();
+  void moveObject(widgets::ParameterField xField, pick::Point2 p, const QString& what);
   void updateScene();
   void update3d();
   void updateTitle();
@@ -116,9 +127,29 @@ void MainWindow::Private::buildViews() {
   pbar->addWidget(plotMode);
   pbar->addStretch(1);
   pl->addLayout(pbar);
-  plots = new widgets::ProfilePlotWidget(profilePage);
+  // The plots over the segment table and the joint-space plots (a splitter: drag to resize).
+  auto* split = new QSplitter(Qt::Vertical, profilePage);
+  split->setObjectName(QStringLiteral("profileSplitter"));
+  split->setChildrenCollapsible(true);
+  plots = new widgets::ProfilePlotWidget(split);
   plots->setObjectName(QStringLiteral("profilePlots"));
-  pl->addWidget(plots, 1);
+  profileDetails = new QTabWidget(split);
+  profileDetails->setObjectName(QStringLiteral("profileDetails"));
+  profileDetails->setDocumentMode(true);
+  segmentTable = new widgets::SegmentTable(profileDetails);
+  segmentTable->setObjectName(QStringLiteral("segmentTable"));
+  profileDetails->addTab(segmentTable, tr("Segments t1..t7"));
+  jointPlot = new widgets::JointPlotWidget(profileDetails);
+  jointPlot->setObjectName(QStringLiteral("jointPlot"));
+  profileDetails->addTab(jointPlot, tr("Joints q1..q4 (door path, 1 ms check)"));
+  split->addWidget(plots);
+  split->addWidget(profileDetails);
+  // The tables and joint plots may be squeezed (or collapsed) so that the window fits 1280x720.
+  profileDetails->setMinimumHeight(40);
+  split->setStretchFactor(0, 3);
+  split->setStretchFactor(1, 1);
+  split->setSizes({600, 170});
+  pl->addWidget(split, 1);
   tabs->addTab(profilePage, tr("Profiles"));
 
   // Workspace: the 2D view with the method choice.
@@ -169,14 +200,16 @@ void MainWindow::Private::buildViews() {
   QObject::connect(methodBox, qOverload<int>(&QComboBox::currentIndexChanged), q, [this](int i) {
     model->setMethod(static_cast<pick::Method>(methodBox->itemData(i).toInt()));
   });
+  // Dragging E or D edits the document: one undo step per drag (the moves merge).
   QObject::connect(workspace, &widgets::WorkspaceView::effectorMoved, q,
-                   [this](pick::Point2 p) { model->setEffector(p); });
+                   [this](pick::Point2 p) { moveObject(widgets::ParameterField::EffectorX, p, tr("Move E")); });
   QObject::connect(workspace, &widgets::WorkspaceView::workpieceMoved, q,
-                   [this](pick::Point2 p) { model->setWorkpiece(p); });
+                   [this](pick::Point2 p) { moveObject(widgets::ParameterField::WorkpieceX, p, tr("Move D")); });
   QObject::connect(workspace, &widgets::WorkspaceView::cursorMoved, q, [this](pick::Point2 p) {
     q->statusBar()->showMessage(tr("x = %1 mm, y = %2 mm").arg(p.x, 0, 'f', 1).arg(p.y, 0, 'f', 1), 3000);
   });
   QObject::connect(comparison, &widgets::ComparisonView::runRequested, q, [this] { q->runComparison(); });
+  QObject::connect(comparison, &widgets::ComparisonView::cancelRequested, q, [this] { study->cancel(); });
   QObject::connect(tabs, &QTabWidget::currentChanged, q, [this](int i) {
     if (i == static_cast<int>(View::Comparison) && !comparison->hasReport() && !study->isRunning())
       q->runComparison();
@@ -213,7 +246,7 @@ void MainWindow::Private::buildDocks() {
   q->addDockWidget(Qt::BottomDockWidgetArea, udock);
   q->tabifyDockWidget(rdock, udock);
   rdock->raise();
-  q->resizeDocks({rdock}, {pickTable->maximumHeight() + 30}, Qt::Vertical);
+  q->resizeDocks({rdock}, {pickTable->minimumHeight() + 30}, Qt::Vertical);
 
   QObject::connect(panel, &widgets::ParametersPanel::parametersEdited, q,
                    [this](const widgets::ParameterSet& before, const widgets::ParameterSet& after,
@@ -259,6 +292,8 @@ void MainWindow::Private::buildActions() {
   quit->setShortcut(QKeySequence::Quit);
 
   auto* editMenu = q->menuBar()->addMenu(tr("&Edit"));
+  // The menu's actions name the step ("Undo Set F = 600 mm/s"); the toolbar's keep a fixed text
+  // (the step in the tooltip), so that the buttons after them do not move.
   auto* undoAct = undo->createUndoAction(q, tr("&Undo"));
   undoAct->setShortcut(QKeySequence::Undo);
   undoAct->setIcon(icon("edit-undo", QStyle::SP_ArrowBack));
@@ -267,6 +302,21 @@ void MainWindow::Private::buildActions() {
   redoAct->setIcon(icon("edit-redo", QStyle::SP_ArrowForward));
   editMenu->addAction(undoAct);
   editMenu->addAction(redoAct);
+  auto* undoTool = new QAction(undoAct->icon(), tr("Undo"), q);
+  undoTool->setObjectName(QStringLiteral("toolbarUndo"));
+  auto* redoTool = new QAction(redoAct->icon(), tr("Redo"), q);
+  redoTool->setObjectName(QStringLiteral("toolbarRedo"));
+  QObject::connect(undoTool, &QAction::triggered, undo, &QUndoStack::undo);
+  QObject::connect(redoTool, &QAction::triggered, undo, &QUndoStack::redo);
+  const auto syncTools = [this, undoTool, redoTool] {
+    undoTool->setEnabled(undo->canUndo());
+    redoTool->setEnabled(undo->canRedo());
+    undoTool->setToolTip(undo->canUndo() ? tr("Undo %1 (Ctrl+Z)").arg(undo->undoText()) : tr("Nothing to undo"));
+    redoTool->setToolTip(undo->canRedo() ? tr("Redo %1 (Ctrl+Shift+Z)").arg(undo->redoText()) : tr("Nothing to redo"));
+  };
+  QObject::connect(undo, &QUndoStack::indexChanged, q, syncTools);
+  QObject::connect(undo, &QUndoStack::cleanChanged, q, syncTools);
+  syncTools();
 
   auto* viewMenu = q->menuBar()->addMenu(tr("&View"));
   for (int i = 0; i < tabs->count(); ++i) {
@@ -293,6 +343,14 @@ void MainWindow::Private::buildActions() {
   });
 
   auto* helpMenu = q->menuBar()->addMenu(tr("&Help"));
+  auto* guide = helpMenu->addAction(tr("&User guide"), q, [this] {
+    showHelpWindow(q, tr("Pickline user guide"), userGuideHtml(), "userGuide");
+  });
+  guide->setShortcut(QKeySequence::HelpContents);
+  helpMenu->addAction(tr("&Keyboard shortcuts"), q, [this] {
+    showHelpWindow(q, tr("Pickline keyboard shortcuts"), shortcutsHtml(), "shortcutsHelp");
+  });
+  helpMenu->addSeparator();
   helpMenu->addAction(tr("&About Pickline"), q, [this] { about(); });
   helpMenu->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
 
@@ -300,8 +358,8 @@ void MainWindow::Private::buildActions() {
   tb->addAction(files->openAction());
   tb->addAction(files->saveAction());
   tb->addSeparator();
-  tb->addAction(undoAct);
-  tb->addAction(redoAct);
+  tb->addAction(undoTool);
+  tb->addAction(redoTool);
   tb->addSeparator();
   tb->addAction(exportPng);
   tb->addAction(doorAction);
@@ -323,10 +381,10 @@ void MainWindow::Private::connectModel() {
   QObject::connect(model, &WorkbenchModel::validationChanged, q, [this](const Validation& v) {
     panel->setValidation(v);
     if (!v.ok())
-      q->statusBar()->showMessage(
-          tr("Invalid: %1 (the last valid plan stays)").arg(QString::fromStdString(v.message)));
+      q->statusBar()->showMessage(tr("Invalid: %1 (the last valid plan stays)").arg(panel->validationMessage()));
     else
       q->statusBar()->clearMessage();
+    updateStale();
   });
   QObject::connect(undo, &QUndoStack::cleanChanged, q, [this](bool) { updateTitle(); });
   QObject::connect(files, &CellFiles::fileChanged, q, [this] { updateTitle(); });
@@ -334,9 +392,15 @@ void MainWindow::Private::connectModel() {
   QObject::connect(files, &CellFiles::message, q, [this](const QString& text, int timeoutMs) {
     q->statusBar()->showMessage(text, timeoutMs);
   });
+  QObject::connect(study, &ComparisonRunner::progress, q,
+                   [this](int done, int total) { comparison->setProgress(done, total); });
   QObject::connect(study, &ComparisonRunner::finished, q, [this](const pick::ComparisonReport& report) {
+    comparison->setBusy(false);
     comparison->setReport(study->layout(), report);
-    comparison->setBusy(false, tr("%1 case solutions (cases × 3 methods)").arg(report.cases.size()));
+    comparison->setBusy(false, study->wasCancelled()
+                                   ? tr("Cancelled: %1 case solutions of the sets solved so far").arg(report.cases.size())
+                                   : tr("%1 case solutions (cases × 3 methods; the last set is the panel's values)")
+                                         .arg(report.cases.size()));
     emit q->comparisonFinished();
   });
 }
@@ -348,19 +412,56 @@ void MainWindow::Private::updatePlots() {
     plots->setData(widgets::doorPlotData(plan.doorPath, *plan.doorSamples));
   else
     plots->setData(widgets::scurvePlotData(plan.levelPlan.profile, *plan.levelSamples));
+  segmentTable->setData(plots->data());
+  plots->setExportCaption(tr("Pickline %1 — %2; v_c = %3 mm/s, T_s = %4 s")
+                              .arg(QStringLiteral(PICKLINE_VERSION), files->displayName())
+                              .arg(plan.parameters.conveyorSpeed, 0, 'g', 6)
+                              .arg(plan.parameters.samplePeriod, 0, 'g', 6));
+  if (plan.joints)
+    jointPlot->setTrajectory(*plan.joints, plan.cell.robot,
+                             plan.doorIsPickCycle ? tr("Door path of the pick cycle") : tr("Door path E → E + L"));
+  else
+    jointPlot->clear(tr("No door path: nothing to check."));
+}
+
+// While an input is invalid every view shows the last valid plan: say so on each.
+void MainWindow::Private::updateStale() {
+  const QString reason = model->validation().ok() ? QString() : panel->validationMessage();
+  plots->setStale(reason);
+  pickTable->setStale(reason);
+  if (scene.stale != reason.toStdString()) {
+    scene.stale = reason.toStdString();
+    workspace->setScene(scene);
+  }
+}
+
+void MainWindow::Private::moveObject(widgets::ParameterField xField, pick::Point2 p, const QString& what) {
+  const widgets::ParameterSet before = model->requestedParameters();
+  widgets::ParameterSet after = before;
+  (xField == widgets::ParameterField::EffectorX ? after.effector : after.workpiece) = p;
+  if (after == before) return;
+  undo->push(new ParameterCommand(model, before, after,
+                                  tr("%1 to (%2, %3) mm").arg(what).arg(p.x, 0, 'f', 1).arg(p.y, 0, 'f', 1),
+                                  static_cast<int>(xField)));
 }
 
 void MainWindow::Private::updateScene() {
   const auto& plan = model->plan();
   scene = widgets::makeWorkspaceScene(plan.cell, plan.input, plan.inputValidation, plan.critical,
                                       plan.predictions, plan.method);
+  scene.problems = plan.problems;
+  scene.stale = model->validation().ok() ? std::string() : panel->validationMessage().toStdString();
   workspace->setScene(scene);
   update3d();
-  pickTable->setPredictions(plan.predictions, plan.method);
+  pickTable->setPredictions(plan.predictions, plan.method, plan.problems);
   const auto& sel = plan.selectedPrediction();
   statusPick->setText(
       sel.reachable
-          ? tr("%1: T = %2 s").arg(methodText(sel.method)).arg(sel.pick_time, 0, 'f', 3)
+          ? tr("%1: T = %2 s%3%4")
+                .arg(methodText(sel.method))
+                .arg(sel.pick_time, 0, 'f', 3)
+                .arg(sel.wait_time > 5e-4 ? tr(" (waits %1 s)").arg(sel.wait_time, 0, 'f', 3) : QString())
+                .arg(plan.problems.empty() ? QString() : tr(" — not executable"))
           : tr("%1: %2").arg(methodText(plan.method), QString::fromStdString(std::string(sel.reason()))));
   const int idx = methodBox->findData(static_cast<int>(model->method()));
   if (idx >= 0 && idx != methodBox->currentIndex()) {
@@ -391,10 +492,11 @@ void MainWindow::Private::refreshPresets() {
   // when those change, not on every slider step.
   if (!study->hasLayout()) return;
   const auto& p = model->requestedParameters();
-  const QList<double> key{p.level.distance, p.level.start_velocity, p.level.end_velocity, p.samplePeriod};
+  const QList<double> key{p.level.distance, p.level.start_velocity, p.level.end_velocity, p.samplePeriod,
+                          p.effector.x,       p.effector.y,             p.workpiece.x,          p.workpiece.y};
   if (key == presetKey && !panel->presets().empty()) return;
   presetKey = key;
-  panel->setPresets(presetsFromLayout(study->layout(), p));
+  panel->setPresets(presetsFromLayout(study->baseLayout(), p));
 }
 
 void MainWindow::Private::about() {
@@ -438,12 +540,14 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
   d->updatePlanStatus();
   d->refreshPresets();
   d->updateTitle();
-  resize(1500, 950);
+  resize(kPreferredSize);
+  fitToScreen();
 
   if (options.useSettings) {
     QSettings s;
     restoreGeometry(s.value(QStringLiteral("window/geometry")).toByteArray());
     restoreState(s.value(QStringLiteral("window/state")).toByteArray());
+    fitToScreen();  // the layout may come from a larger screen
     d->tabs->setCurrentIndex(
         std::clamp(s.value(QStringLiteral("view/tab"), 0).toInt(), 0, d->tabs->count() - 1));
     d->plotMode->setCurrentIndex(s.value(QStringLiteral("view/doorMode"), false).toBool() ? 1 : 0);
@@ -526,9 +630,22 @@ void MainWindow::runComparison() {
     emit comparisonFinished();
     return;
   }
-  d->comparison->setBusy(true,
-                         tr("Solving %1 cases × 3 methods in the background…").arg(d->study->caseCount()));
-  d->study->start();
+  // The study includes the panel's values as one more set, so that it answers for what is tuned.
+  const auto& p = d->model->parameters();
+  pick::ComparisonSet panelSet;
+  panelSet.name = "panel";
+  panelSet.group = "current values";
+  panelSet.limits.level = p.level.limits;
+  if (p.separateVerticalLimits) panelSet.limits.vertical = p.verticalLimits;
+  panelSet.conveyor_velocity = p.conveyorSpeed;
+  panelSet.up_height = p.upHeight;
+  panelSet.down_height = p.downHeight;
+  const int sets = static_cast<int>(d->study->baseLayout().sets.size()) + 1;
+  d->comparison->setBusy(true, tr("Solving %1 parameter sets × %2 cases × 3 methods in the background…")
+                                   .arg(sets)
+                                   .arg(d->study->caseCount() / std::max<std::size_t>(d->study->baseLayout().sets.size(), 1)));
+  d->comparison->setProgress(0, sets);
+  d->study->start(panelSet);
 }
 
 bool MainWindow::comparisonRunning() const { return d->study->isRunning(); }
@@ -539,6 +656,9 @@ WorkbenchModel* MainWindow::model() const { return d->model; }
 QUndoStack* MainWindow::undoStack() const { return d->undo; }
 widgets::ParametersPanel* MainWindow::parametersPanel() const { return d->panel; }
 widgets::ProfilePlotWidget* MainWindow::profilePlot() const { return d->plots; }
+widgets::SegmentTable* MainWindow::segmentTable() const { return d->segmentTable; }
+widgets::JointPlotWidget* MainWindow::jointPlot() const { return d->jointPlot; }
+widgets::PredictionTable* MainWindow::predictionTable() const { return d->pickTable; }
 widgets::WorkspaceView* MainWindow::workspaceView() const { return d->workspace; }
 widgets::ComparisonView* MainWindow::comparisonView() const { return d->comparison; }
 widgets::DoorPathView3D* MainWindow::doorPathView3D() const { return d->view3d; }
@@ -550,6 +670,40 @@ QString MainWindow::libraryVersions() {
       .arg(EIGEN_WORLD_VERSION)
       .arg(EIGEN_MAJOR_VERSION)
       .arg(EIGEN_MINOR_VERSION);
+}
+
+QSize MainWindow::fittedSize(QSize wanted, const QRect& available, QSize frame) {
+  const QSize room(std::max(available.width() - frame.width(), 1), std::max(available.height() - frame.height(), 1));
+  return wanted.boundedTo(room);
+}
+
+void MainWindow::fitToScreen() {
+  const QScreen* s = screen();
+  if (!s || isMaximized() || isFullScreen()) return;
+  const QRect available = s->availableGeometry();
+  // Before the first show the frame is not known: assume a title bar of 32 px and 2 px borders.
+  const QRect frame = frameGeometry(), inner = geometry();
+  const QSize frameExtra = testAttribute(Qt::WA_WState_Created)
+                               ? QSize(frame.width() - inner.width(), frame.height() - inner.height())
+                               : QSize(4, 34);
+  const QSize fitted = fittedSize(size(), available, frameExtra);
+  if (fitted != size()) resize(fitted);
+  // Keep the whole frame on the screen (title buttons included).
+  QRect f = frameGeometry();
+  if (f.width() <= available.width() && f.height() <= available.height() && !available.contains(f)) {
+    f.moveLeft(std::clamp(f.left(), available.left(), available.right() - f.width() + 1));
+    f.moveTop(std::clamp(f.top(), available.top(), available.bottom() - f.height() + 1));
+    move(f.topLeft());
+  }
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (!d->shownOnce) {
+    d->shownOnce = true;
+    // The real frame is known now; a window manager may also have placed it partly off-screen.
+    QMetaObject::invokeMethod(this, [this] { fitToScreen(); }, Qt::QueuedConnection);
+  }
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

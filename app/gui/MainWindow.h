@@ -6,6 +6,8 @@
 #include "pickline/pick/comparison_study.hpp"
 
 #include <QMainWindow>
+#include <QRect>
+#include <QSize>
 #include <QString>
 
 #include <memory>
@@ -20,6 +22,9 @@ class ProfilePlotWidget;
 class WorkspaceView;
 class ComparisonView;
 class DoorPathView3D;
+class SegmentTable;
+class JointPlotWidget;
+class PredictionTable;
 }  // namespace pickline::widgets
 
 namespace pickline::gui {
@@ -71,11 +76,23 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QUndoStack* undoStack() const;
   [[nodiscard]] widgets::ParametersPanel* parametersPanel() const;
   [[nodiscard]] widgets::ProfilePlotWidget* profilePlot() const;
+  [[nodiscard]] widgets::SegmentTable* segmentTable() const;
+  [[nodiscard]] widgets::JointPlotWidget* jointPlot() const;
+  [[nodiscard]] widgets::PredictionTable* predictionTable() const;
   [[nodiscard]] widgets::WorkspaceView* workspaceView() const;
   [[nodiscard]] widgets::ComparisonView* comparisonView() const;
   //! The 3D view, or nullptr on a platform without OpenGL widgets.
   [[nodiscard]] widgets::DoorPathView3D* doorPathView3D() const;
   [[nodiscard]] QStringList recentFiles() const;
+
+  //! The size the window asks for on a large screen; on a smaller one it fits the screen.
+  static constexpr QSize kPreferredSize{1500, 950};
+  //! `wanted` bounded so that it plus the window frame fits `available` (a screen's available
+  //! geometry, without task bars) [px].
+  [[nodiscard]] static QSize fittedSize(QSize wanted, const QRect& available, QSize frame);
+  //! Shrinks and moves the window so that it, frame included, lies on its screen's available
+  //! geometry (done at start, after restoring a layout and when first shown).
+  void fitToScreen();
 
   //! "Qt 6.4.2, VTK 9.1.0, OpenCV 4.6.0, Eigen 3.4.0" (the versions in the About box).
   [[nodiscard]] static QString libraryVersions();
@@ -85,6 +102,7 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
 
  private:
   struct Private;

@@ -45,9 +45,7 @@ WorkbenchModel::WorkbenchModel(const Options& options, QObject* parent)
   m_thread.setObjectName(QStringLiteral("pickline-planning"));
   m_thread.start();
 
-  motion::ScurveInput level;
-  level.distance = 300.0;
-  m_requested = parametersFromCell(m_cell, level);
+  m_requested = parametersFromCell(m_cell, defaultLevelMove(m_cell));
   setCell(cell::default_cell());
 }
 
@@ -64,13 +62,20 @@ bool WorkbenchModel::setCell(const cell::Cell& c) {
     return false;
   }
   m_cell = c;
-  m_effector = defaultEffector(c);
-  m_workpiece = defaultWorkpiece(c);
   m_method = c.strategy.method;
-  auto params = parametersFromCell(c, m_requested.level);
-  params.level.start_velocity = std::min(params.level.start_velocity, c.motion.max_velocity);
-  params.level.end_velocity = std::min(params.level.end_velocity, c.motion.max_velocity);
+  auto params = parametersFromCell(c, defaultLevelMove(c));
+  params.effector = defaultEffector(c);
+  params.workpiece = defaultWorkpiece(c);
   return setParameters(params);
+}
+
+motion::ScurveInput WorkbenchModel::defaultLevelMove(const cell::Cell& c) {
+  motion::ScurveInput level;
+  level.distance = 300.0;
+  level.start_velocity = 0.0;
+  level.end_velocity = 0.0;
+  level.limits = c.motion;
+  return level;
 }
 
 bool WorkbenchModel::setParameters(const widgets::ParameterSet& p) {
@@ -82,8 +87,8 @@ bool WorkbenchModel::setParameters(const widgets::ParameterSet& p) {
   r.cell = m_cell;
   applyParameters(p, r.cell);
   r.parameters = p;
-  r.effector = m_effector;
-  r.workpiece = m_workpiece;
+  r.effector = p.effector;
+  r.workpiece = p.workpiece;
   r.method = m_method;
   const Validation v = validateRequest(r);
   if (!v.ok()) {
@@ -95,19 +100,6 @@ bool WorkbenchModel::setParameters(const widgets::ParameterSet& p) {
   setValidation(Validation::valid());
   submit(std::move(r));
   return true;
-}
-
-// E, D or the method changed: the last valid numbers with the new positions. An invalid pick
-// problem (E outside any sense) is not refused: the scene shows why there is no pick.
-void WorkbenchModel::replanPicks() {
-  PlanRequest r;
-  r.cell = m_cell;
-  r.parameters = m_parameters;
-  r.effector = m_effector;
-  r.workpiece = m_workpiece;
-  r.method = m_method;
-  if (!validateRequest(r, false).ok()) return;  // only before the first valid parameters
-  submit(std::move(r));
 }
 
 void WorkbenchModel::submit(PlanRequest r) {
@@ -191,15 +183,15 @@ void WorkbenchModel::setValidation(const Validation& v) {
 }
 
 void WorkbenchModel::setEffector(pick::Point2 p) {
-  if (p == m_effector) return;
-  m_effector = p;
-  replanPicks();
+  auto next = m_requested;
+  next.effector = p;
+  setParameters(next);
 }
 
 void WorkbenchModel::setWorkpiece(pick::Point2 p) {
-  if (p == m_workpiece) return;
-  m_workpiece = p;
-  replanPicks();
+  auto next = m_requested;
+  next.workpiece = p;
+  setParameters(next);
 }
 
 void WorkbenchModel::setMethod(pick::Method m) {
@@ -207,7 +199,7 @@ void WorkbenchModel::setMethod(pick::Method m) {
   m_method = m;
   // The method is a cell setting (pick strategy): File > Save keeps it.
   m_cell.strategy.method = m;
-  replanPicks();
+  setParameters(m_requested);
 }
 
 }  // namespace pickline::gui

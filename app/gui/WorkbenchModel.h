@@ -47,16 +47,21 @@ class WorkbenchModel : public QObject {
   [[nodiscard]] const widgets::ParameterSet& parameters() const { return m_parameters; }
   [[nodiscard]] const Validation& validation() const { return m_validation; }
 
-  //! Replaces the cell (File New / Open). E and D go to the cell's default positions.
+  //! Replaces the cell (File New / Open). E and D go to the cell's default positions and the
+  //! level move (L, v_s, v_e) to defaultLevelMove(): a new document starts from the defaults.
   bool setCell(const cell::Cell& cell);
+  //! L = 300 mm, v_s = v_e = 0 (clamped to F), with the cell's limits.
+  [[nodiscard]] static motion::ScurveInput defaultLevelMove(const cell::Cell& cell);
   //! The last valid cell (what File Save writes).
   [[nodiscard]] const cell::Cell& cell() const { return m_cell; }
 
+  //! E and D are document state (ParameterSet::effector / workpiece): these set them without an
+  //! undo step (the window pushes a ParameterCommand instead).
   void setEffector(pick::Point2 position);
   void setWorkpiece(pick::Point2 position);
   void setMethod(pick::Method method);
-  [[nodiscard]] pick::Point2 effector() const { return m_effector; }
-  [[nodiscard]] pick::Point2 workpiece() const { return m_workpiece; }
+  [[nodiscard]] pick::Point2 effector() const { return m_parameters.effector; }
+  [[nodiscard]] pick::Point2 workpiece() const { return m_parameters.workpiece; }
   [[nodiscard]] pick::Method method() const { return m_method; }
 
   //! The plan shown: the newest valid request's once it is planned.
@@ -94,7 +99,6 @@ class WorkbenchModel : public QObject {
   void computeRequested(const pickline::gui::PlanRequest& request);
 
  private:
-  void replanPicks();
   void submit(PlanRequest request);
   void startAsync(const PlanRequest& request);
   void accept(std::shared_ptr<const WorkbenchPlan> plan);
@@ -106,8 +110,6 @@ class WorkbenchModel : public QObject {
   widgets::ParameterSet m_requested;
   widgets::ParameterSet m_parameters;
   Validation m_validation;
-  pick::Point2 m_effector;
-  pick::Point2 m_workpiece;
   pick::Method m_method{pick::Method::Proposed};
   std::shared_ptr<const WorkbenchPlan> m_plan;
   std::uint64_t m_generation{0};

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "CellMapping.h"
 #include "pickline/widgets/ProfilePlotData.h"
@@ -67,6 +68,73 @@ std::size_t estimatedSamples(const PlanRequest& r) {
   return static_cast<std::size_t>(std::min(samples, 1e15));
 }
 
+kinematics::SampledTrajectory doorTrajectory(const path::DoorPath& path, double period) {
+  kinematics::SampledTrajectory out;
+  const auto samples = path.sample(period);
+  out.reserve(samples.size());
+  for (const auto& s : samples)
+    if (out.empty() || s.t > out.back().t) out.push_back({s.t, s.x, s.y, s.z, 0.0});
+  return out;
+}
+
+std::string describeViolation(const kinematics::JointViolation& v) {
+  static constexpr const char* kNames[] = {"q1 (shoulder)", "q2 (elbow)", "q3 (quill)", "q4 (tool)"};
+  if (v.kind == kinematics::ViolationKind::Unreachable)
+    return QStringLiteral("the door path leaves the arm's reach at t = %1 s (sample %2)")
+        .arg(v.time, 0, 'f', 3)
+        .arg(static_cast<qulonglong>(v.sample))
+        .toStdString();
+  const bool linear = v.joint == kinematics::kZJoint;
+  const double k = linear ? 1.0 : 180.0 / std::numbers::pi;
+  const char* unit = v.kind == kinematics::ViolationKind::Position       ? (linear ? "mm" : "deg")
+                     : v.kind == kinematics::ViolationKind::Velocity ? (linear ? "mm/s" : "deg/s")
+                                                                     : (linear ? "mm/s^2" : "deg/s^2");
+  const int j = std::clamp(v.joint, 0, 3);
+  const auto kind = kinematics::to_string(v.kind);
+  return QStringLiteral("joint limit: %1 %2 %3 %4 exceeds its limit %5 %4 at t = %6 s")
+      .arg(QString::fromLatin1(kNames[j]), QString::fromLatin1(kind.data(), static_cast<qsizetype>(kind.size())))
+      .arg(v.value * k, 0, 'g', 4)
+      .arg(QString::fromLatin1(unit))
+      .arg(v.limit * k, 0, 'g', 4)
+      .arg(v.time, 0, 'f', 3)
+      .toStdString();
+}
+
+namespace {
+
+// Feasibility of what is shown, in words (WorkbenchPlan::problems).
+void findProblems(WorkbenchPlan& plan) {
+  const auto& c = plan.cell;
+  const auto span = cell::belt_span(c.conveyor);
+  const auto d = plan.workpiece;
+  if (d.y < span.y_min || d.y > span.y_max)
+    plan.problems.push_back(QStringLiteral("D is off conveyor I: y = %1 mm, the belt spans y = %2 to %3 mm")
+                                .arg(d.y, 0, 'f', 1)
+                                .arg(span.y_min, 0, 'f', 1)
+                                .arg(span.y_max, 0, 'f', 1)
+                                .toStdString());
+  const auto& sel = plan.selectedPrediction();
+  if (sel.reachable && plan.inputValidation.ok()) {
+    // The level move E -> F as a straight line over the base: closest distance to the base axis.
+    const auto& a = plan.input.area;
+    const double ex = plan.input.effector.x - a.base.x, ey = plan.input.effector.y - a.base.y;
+    const double fx = sel.pick_point.x - a.base.x, fy = sel.pick_point.y - a.base.y;
+    const double dx = fx - ex, dy = fy - ey, len2 = dx * dx + dy * dy;
+    const double u = len2 > 0.0 ? std::clamp(-(ex * dx + ey * dy) / len2, 0.0, 1.0) : 0.0;
+    const double dist = std::hypot(ex + u * dx, ey + u * dy);
+    if (dist < a.r_min)
+      plan.problems.push_back(QStringLiteral("the level move E -> pick passes %1 mm from the base axis, inside the "
+                                             "inner circle r_min = %2 mm (the robot's base column)")
+                                  .arg(dist, 0, 'f', 1)
+                                  .arg(a.r_min, 0, 'f', 1)
+                                  .toStdString());
+  }
+  if (plan.joints && plan.joints->report.violation)
+    plan.problems.push_back(describeViolation(*plan.joints->report.violation));
+}
+
+}  // namespace
+
 WorkbenchPlan computePlan(const PlanRequest& r) {
   const auto start = std::chrono::steady_clock::now();
   WorkbenchPlan plan;
@@ -115,9 +183,13 @@ WorkbenchPlan computePlan(const PlanRequest& r) {
     plan.doorIsPickCycle = sel.reachable;
     plan.doorSamples = std::make_shared<const std::vector<motion::ProfileState>>(
         widgets::doorPathSamples(result.path, period));
+    // The 1 ms joint check of the path (at T_s), with the joints for the joint-space plot.
+    plan.joints = std::make_shared<const kinematics::JointTrajectory>(
+        kinematics::joint_trajectory(r.cell.robot, doorTrajectory(result.path, period)));
   } else {
     plan.doorSamples = std::make_shared<const std::vector<motion::ProfileState>>();
   }
+  findProblems(plan);
   plan.computeMicroseconds =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   return plan;

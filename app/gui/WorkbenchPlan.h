@@ -12,6 +12,7 @@
 
 #include "pickline/cell/cell.hpp"
 #include "pickline/common/validation.hpp"
+#include "pickline/kinematics/joint_feasibility.hpp"
 #include "pickline/motion/scurve.hpp"
 #include "pickline/path/door_path.hpp"
 #include "pickline/pick/critical_points.hpp"
@@ -56,6 +57,12 @@ struct WorkbenchPlan {
   bool doorPathValid{false};                        //!< doorPath was planned
   bool doorIsPickCycle{false};                      //!< doorPath executes a pick
   SampleSeries doorSamples;                         //!< doorPath's three S-curves on one time axis at T_s
+  //! The joints of the door path at T_s (inverse kinematics of every sample, q', q'' by finite
+  //! differences) and the 1 ms check's report against the robot's joint limits.
+  std::shared_ptr<const kinematics::JointTrajectory> joints;
+  //! Why what is shown cannot be executed, one sentence each (empty: feasible): D off the belt, a
+  //! level move through the base column, the first joint-limit violation of the door path.
+  std::vector<std::string> problems;
   double computeMicroseconds{0.0};                  //!< wall time of computePlan() [us]
 
   //! The prediction of `method` (an InvalidInput result when there is none).
@@ -70,6 +77,14 @@ struct WorkbenchPlan {
 //! Upper bound of the samples computePlan() will compute: the level move (unless reused) and the
 //! longest door path the pick area allows (closed-form rest-to-rest times).
 [[nodiscard]] std::size_t estimatedSamples(const PlanRequest& request);
+
+//! The door path as a timed tool trajectory for the joint check: every sample at T_s, tool
+//! rotation 0 (RotationMode::Tool).
+[[nodiscard]] kinematics::SampledTrajectory doorTrajectory(const path::DoorPath& path, double period);
+
+//! "q2 (elbow) velocity 5.8 rad/s exceeds its limit 5 rad/s at t = 0.412 s" (degrees in the text
+//! for angles: the UI's unit), or the unreachable sample.
+[[nodiscard]] std::string describeViolation(const kinematics::JointViolation& violation);
 
 //! Plans everything for a request that passed validateRequest(). Thread-safe (core calls only).
 [[nodiscard]] WorkbenchPlan computePlan(const PlanRequest& request);

@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   QCommandLineOption screenshot(QStringLiteral("screenshot"),
                                 QStringLiteral("Save one PNG per main view into DIR and exit (non-zero if a view is blank)."),
                                 QStringLiteral("DIR"));
+  QCommandLineOption shotSize(QStringLiteral("size"),
+                              QStringLiteral("Window size of --screenshot, WxH (default 1280x720)."),
+                              QStringLiteral("WxH"), QStringLiteral("1280x720"));
   QCommandLineOption cellFile(QStringLiteral("cell"), QStringLiteral("Open the cell FILE (JSON)."), QStringLiteral("FILE"));
   QCommandLineOption bench(QStringLiteral("bench-redraw"),
                            QStringLiteral("Time N parameter changes -> redrawn plots (3 s profile at 1 ms) and exit."),
@@ -36,6 +39,7 @@ int main(int argc, char** argv) {
   parser.addOption(screenshot);
   parser.addOption(benchLive);
   parser.addOption(cellFile);
+  parser.addOption(shotSize);
   parser.addOption(bench);
   parser.addPositionalArgument(QStringLiteral("file"), QStringLiteral("Cell file to open."), QStringLiteral("[file]"));
   parser.process(app);
@@ -52,7 +56,17 @@ int main(int argc, char** argv) {
     if (headless) return 2;
   }
 
-  if (parser.isSet(screenshot)) return pickline::gui::runScreenshots(window, parser.value(screenshot));
+  if (parser.isSet(screenshot)) {
+    const QStringList wh = parser.value(shotSize).split(QLatin1Char('x'));
+    bool okW = false, okH = false;
+    const int w = wh.size() == 2 ? wh[0].toInt(&okW) : 0, h = wh.size() == 2 ? wh[1].toInt(&okH) : 0;
+    if (!okW || !okH || w < 320 || h < 240 || w > 8000 || h > 8000) {
+      std::fprintf(stderr, "error: --size must be WxH with W in [320, 8000] and H in [240, 8000] px, got '%s'\n",
+                   qPrintable(parser.value(shotSize)));
+      return 2;
+    }
+    return pickline::gui::runScreenshots(window, parser.value(screenshot), QSize(w, h));
+  }
   if (parser.isSet(bench)) {
     bool ok = false;
     int n = parser.value(bench).toInt(&ok);
