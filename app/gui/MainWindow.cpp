@@ -447,8 +447,9 @@ void MainWindow::Private::moveObject(widgets::ParameterField xField, pick::Point
 
 void MainWindow::Private::updateScene() {
   const auto& plan = model->plan();
-  scene = widgets::makeWorkspaceScene(plan.cell, plan.input, plan.inputValidation, plan.critical,
-                                      plan.predictions, plan.method);
+  // Everything the views draw is in the cell frame (the plan maps critical points and picks).
+  scene = widgets::makeWorkspaceScene(plan.cell, cell::in_cell_frame(plan.cell, plan.input), plan.inputValidation,
+                                      plan.critical, plan.predictions, plan.method);
   scene.problems = plan.problems;
   scene.stale = model->validation().ok() ? std::string() : panel->validationMessage().toStdString();
   workspace->setScene(scene);

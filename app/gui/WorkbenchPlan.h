@@ -32,8 +32,8 @@ struct PlanRequest {
   std::uint64_t generation{0};                  //!< increases with every request: a newer one supersedes
   cell::Cell cell;                              //!< the cell with the panel's numbers applied
   widgets::ParameterSet parameters;             //!< the panel's numbers (the level move is not in the cell)
-  pick::Point2 effector;                        //!< E [mm], cell frame
-  pick::Point2 workpiece;                       //!< D [mm], cell frame
+  pick::Point2 effector;                        //!< E [mm], cell frame (at the first place point's height)
+  pick::Point2 workpiece;                       //!< D [mm], cell frame (on conveyor I)
   pick::Method method{pick::Method::Proposed};  //!< the method whose pick the door path executes
   motion::PlanResult levelPlan;                 //!< the level S-curve (planned by validateRequest)
   SampleSeries reuseLevelSamples;               //!< samples of an identical level move and T_s, or null
@@ -49,11 +49,15 @@ struct WorkbenchPlan {
   pick::Method method{pick::Method::Proposed};
   motion::PlanResult levelPlan;                     //!< level S-curve v_s -> v_e over L
   SampleSeries levelSamples;                        //!< levelPlan.profile sampled at T_s
-  pick::PredictionInput input;                      //!< the prediction problem of the cell for E and D
-  Validation inputValidation;                       //!< input.validate()
-  pick::CriticalPoints critical;                    //!< of `input` (meaningful when inputValidation.ok())
-  std::vector<pick::PredictionResult> predictions;  //!< proposed, ni, exhaustive
-  path::DoorPath doorPath;                          //!< E -> pick of `method`, or E -> E + (L, 0) without one
+  //! The prediction problem of the cell for E and D: cell::prediction_input, in the belt frame.
+  pick::PredictionInput input;
+  Validation inputValidation;  //!< input.validate()
+  //! Of `input`, mapped to the cell frame (meaningful when inputValidation.ok()).
+  pick::CriticalPoints critical;
+  //! Proposed, ni, exhaustive for `input`; pick points in the cell frame (cell::in_cell_frame).
+  std::vector<pick::PredictionResult> predictions;
+  //! Cell frame (cell::pick_move_input): E -> pick of `method`, or E -> E + (L, 0) without one.
+  path::DoorPath doorPath;
   bool doorPathValid{false};                        //!< doorPath was planned
   bool doorIsPickCycle{false};                      //!< doorPath executes a pick
   SampleSeries doorSamples;                         //!< doorPath's three S-curves on one time axis at T_s

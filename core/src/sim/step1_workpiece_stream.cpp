@@ -72,8 +72,8 @@ std::string_view to_string(MissCause cause) noexcept {
 Validation StreamConfig::validate() const {
   if (auto v = check_range_open_low("stream.rate", rate, 0.0, 60000.0, "workpieces/min"); !v.ok()) return v;
   if (burst_size < 1 || burst_size > 1000)
-    return Validation::invalid("stream.burst_size",
-                               fmt::format("stream.burst_size must be in [1, 1000], got {}", burst_size));
+    return Validation::invalid(FieldName{"stream.burst_size", "burst size", ""}, std::to_string(burst_size),
+                               "an integer in [1, 1000]", "[1, 1000]");
   if (auto v = check_range("stream.burst_spacing", burst_spacing, 0.0, 60.0, "s"); !v.ok()) return v;
   if (kinds.empty())
     return Validation::invalid("stream.kinds", "stream.kinds must name at least one workpiece kind");
@@ -84,8 +84,8 @@ Validation StreamConfig::validate() const {
 }
 
 Validation SimulationConfig::validate() const {
-  if (count < 1 || count > 10'000'000)
-    return Validation::invalid("count", fmt::format("count must be in [1, 10000000], got {}", count));
+  if (count < 1 || count > kMaxWorkpieces)
+    return Validation::invalid("count", fmt::format("count must be in [1, {}], got {}", kMaxWorkpieces, count));
   return stream.validate();
 }
 
@@ -106,9 +106,10 @@ double random_unit(std::uint64_t seed, std::uint64_t stream, std::uint64_t k) no
 
 BeltFrame belt_frame(const cell::Cell& cell) noexcept {
   BeltFrame f;
-  f.dir = cell.conveyor.direction == cell::BeltDirection::PositiveX ? 1.0 : -1.0;
-  f.entry_u = f.dir * cell.conveyor.entry_x;
+  f.frame = cell::belt_frame(cell.conveyor);
+  f.entry_x = f.frame.x_to_belt(cell.conveyor.entry_x);
   f.speed = cell.conveyor.speed;
+  f.surface_z = cell.conveyor.surface_z;
   return f;
 }
 
@@ -120,20 +121,19 @@ enum Stream : std::uint64_t { kGap = 1, kBurst, kKind, kY, kOrientation, kMiss }
 double exponential(std::uint64_t seed, std::uint64_t stream, std::uint64_t k, double mean) noexcept {
   return -mean * std::log1p(-random_unit(seed, stream, k));
 }
-}  // namespace
 
-std::vector<Workpiece> generate_workpieces(const cell::Cell& cell, const SimulationConfig& config) {
-  const std::uint64_t seed = config.seed;
-  const StreamConfig& st = config.stream;
+// Step 1: the arrival times, kinds, y, orientation; step 2: the camera. Inputs are valid.
+std::vector<Workpiece> generate_valid(const cell::Cell& cell, const StreamConfig& st, std::size_t count,
+                                      std::uint64_t seed) {
   const BeltFrame frame = belt_frame(cell);
   const cell::BeltSpan span = cell::belt_span(cell.conveyor);
   const double mean_gap = 60.0 / st.rate;
-  std::vector<Workpiece> out(config.count);
+  std::vector<Workpiece> out(count);
 
   // Arrival times (sorted at the end: bursts may overlap).
   double t = 0.0;
   double burst_start = 0.0;
-  for (std::size_t i = 0; i < config.count; ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
     switch (st.kind) {
       case StreamKind::Regular:
         t = static_cast<double>(i) * mean_gap;
@@ -159,11 +159,12 @@ std::vector<Workpiece> generate_workpieces(const cell::Cell& cell, const Simulat
   // Camera: the piece is reported at the first frame at which it lies wholly in the field of
   // view (centre in [fov_lo + R, fov_hi - R]); if the view is narrower than the piece, at the
   // first frame with its centre in the view. A fast belt can carry it through between frames.
-  double fov_lo = std::min(frame.dir * cell.camera.fov_x_min, frame.dir * cell.camera.fov_x_max);
-  double fov_hi = std::max(frame.dir * cell.camera.fov_x_min, frame.dir * cell.camera.fov_x_max);
+  const cell::AxisInterval fov = frame.frame.x_range_to_belt(cell.camera.fov_x_min, cell.camera.fov_x_max);
+  const double fov_lo = fov.lo;
+  const double fov_hi = fov.hi;
   const double frame_period = 1.0 / cell.camera.frame_rate;
 
-  for (std::size_t i = 0; i < config.count; ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
     Workpiece& w = out[i];
     const auto kinds = static_cast<double>(st.kinds.size());
     const auto k = std::min(st.kinds.size() - 1,
@@ -182,14 +183,44 @@ std::vector<Workpiece> generate_workpieces(const cell::Cell& cell, const Simulat
       lo = fov_lo;
       hi = fov_hi;
     }
-    const double t_enter = w.arrival_time + (lo - frame.entry_u) / frame.speed;
+    const double t_enter = w.arrival_time + (lo - frame.entry_x) / frame.speed;
     const double frame_time = std::ceil(t_enter / frame_period - 1e-12) * frame_period;
     const bool in_view = frame.u_at(w, frame_time) <= hi + 1e-9;
     w.detected = !camera_miss && in_view;
     w.detection_time = frame_time + cell.camera.detection_latency;
   }
+  for (std::size_t i = 0; i < count; ++i) out[i].id = i;
   return out;
 }
+}  // namespace
 
 }  // namespace detail
+
+WorkpieceStream generate_workpieces(const cell::Cell& cell, const StreamConfig& stream, std::size_t count,
+                                    std::uint64_t seed) {
+  WorkpieceStream result;
+  if (auto v = cell.validate(); !v.ok()) {
+    result.error = v;  // the cell file's pointer, as every cell error
+    return result;
+  }
+  if (count < 1 || count > kMaxWorkpieces) {
+    result.error = Validation::invalid(FieldName{"count", "workpiece count", ""}, std::to_string(count),
+                                       fmt::format("an integer in [1, {}]", kMaxWorkpieces),
+                                       fmt::format("[1, {}]", kMaxWorkpieces));
+    return result;
+  }
+  if (auto v = stream.validate(); !v.ok()) {
+    result.error = v;
+    return result;
+  }
+  result.workpieces = detail::generate_valid(cell, stream, count, seed);
+  return result;
+}
+
+path::Point3 belt_position(const cell::ConveyorIn& conveyor, const Workpiece& workpiece, double t) noexcept {
+  // Along the belt frame's +x (cell/frames.hpp), back to the cell frame.
+  const cell::BeltFrame frame = cell::belt_frame(conveyor);
+  const double x = frame.x_to_cell(frame.x_to_belt(conveyor.entry_x) + conveyor.speed * (t - workpiece.arrival_time));
+  return {x, workpiece.y, conveyor.surface_z};
+}
 }  // namespace pickline::sim

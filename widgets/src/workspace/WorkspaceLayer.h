@@ -83,9 +83,12 @@ class WorkspaceLayer {
 //! labels, then the legend, scale bar and status overlays.
 [[nodiscard]] std::vector<std::unique_ptr<WorkspaceLayer>> defaultWorkspaceLayers();
 
-// Extents of the drawn cell [mm], shared by the belt layer and the view's fit.
+// Extents of the drawn cell [mm, cell frame], shared by the belt layer and the view's fit:
+// conveyor I's low-x and high-x ends (for a -x belt the entry is the high-x end) and its
+// downstream end.
 [[nodiscard]] double inputBeltStartX(const WorkspaceScene& scene);
 [[nodiscard]] double inputBeltEndX(const WorkspaceScene& scene);
+[[nodiscard]] double inputBeltDownstreamX(const WorkspaceScene& scene);
 [[nodiscard]] std::pair<double, double> outputBeltX(const WorkspaceScene& scene);
 //! Everything worth seeing: the workspace disc, the belt, E and D.
 [[nodiscard]] WorkspaceViewport::WorldRect sceneBounds(const WorkspaceScene& scene);
