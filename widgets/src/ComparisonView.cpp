@@ -203,6 +203,8 @@ ComparisonView::ComparisonView(QWidget* parent) : QWidget(parent), d(std::make_u
   bar->addWidget(d->exportCsv);
   d->status = new QLabel(this);
   d->status->setObjectName(QStringLiteral("comparisonStatus"));
+  // A long status must not widen the window past a 1280 px screen.
+  d->status->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   bar->addWidget(d->status, 1);
   layout->addLayout(bar);
 
