@@ -20,6 +20,10 @@ double fieldValue(const ParameterSet& s, ParameterField f) noexcept {
     case ParameterField::VerticalMaxVelocity: return s.verticalLimits.max_velocity;
     case ParameterField::VerticalMaxAcceleration: return s.verticalLimits.max_acceleration;
     case ParameterField::VerticalMaxJerk: return s.verticalLimits.max_jerk;
+    case ParameterField::EffectorX: return s.effector.x;
+    case ParameterField::EffectorY: return s.effector.y;
+    case ParameterField::WorkpieceX: return s.workpiece.x;
+    case ParameterField::WorkpieceY: return s.workpiece.y;
   }
   return 0.0;
 }
@@ -40,6 +44,10 @@ void setFieldValue(ParameterSet& s, ParameterField f, double v) noexcept {
     case ParameterField::VerticalMaxVelocity: s.verticalLimits.max_velocity = v; break;
     case ParameterField::VerticalMaxAcceleration: s.verticalLimits.max_acceleration = v; break;
     case ParameterField::VerticalMaxJerk: s.verticalLimits.max_jerk = v; break;
+    case ParameterField::EffectorX: s.effector.x = v; break;
+    case ParameterField::EffectorY: s.effector.y = v; break;
+    case ParameterField::WorkpieceX: s.workpiece.x = v; break;
+    case ParameterField::WorkpieceY: s.workpiece.y = v; break;
   }
 }
 
@@ -70,6 +78,18 @@ constexpr CoreField kCoreFields[] = {
     {"end_velocity", ParameterField::EndVelocity},
     {"distance", ParameterField::Distance},
     {"sample_period", ParameterField::SamplePeriod},
+    // E and D: the pick problem's state (cell::validate_pick_problem) and the document's pointers.
+    {"effector.x", ParameterField::EffectorX},
+    {"effector.y", ParameterField::EffectorY},
+    {"workpiece.x", ParameterField::WorkpieceX},
+    {"workpiece.y", ParameterField::WorkpieceY},
+    {"/workbench/effector/x", ParameterField::EffectorX},
+    {"/workbench/effector/y", ParameterField::EffectorY},
+    {"/workbench/workpiece/x", ParameterField::WorkpieceX},
+    {"/workbench/workpiece/y", ParameterField::WorkpieceY},
+    {"/workbench/level_move/distance", ParameterField::Distance},
+    {"/workbench/level_move/start_velocity", ParameterField::StartVelocity},
+    {"/workbench/level_move/end_velocity", ParameterField::EndVelocity},
 };
 }  // namespace
 
