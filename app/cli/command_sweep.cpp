@@ -17,6 +17,7 @@
 #include "command_registry.hpp"
 #include "csv_table.hpp"
 #include "pickline/sim/line_simulation.hpp"
+#include "pickline/sim/parameter_sweep.hpp"
 #include "sim_common.hpp"
 
 namespace pickline::cli {
@@ -68,10 +69,8 @@ void run_sweep(SweepOptions o) {
   auto worker = [&] {
     for (std::size_t i = next.fetch_add(1); i < grid.size(); i = next.fetch_add(1)) {
       const Point& p = grid[i];
-      cell::Cell c = probe;
-      c.motion = {p.F, p.a, p.J};
-      c.conveyor.speed = p.vc;
-      const auto r = sim::simulate(c, config);
+      // The same point evaluation as the GUI's sweep view (core/sim/parameter_sweep.hpp).
+      const auto r = sim::simulate_sweep_point(probe, config, {p.F, p.a, p.J, p.vc});
       std::string line = fmt::format("{},{},{},{},", p.F, p.a, p.J, p.vc);
       if (!r.ok()) {
         std::string msg = r.error.message;
