@@ -4,7 +4,8 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts Svg OpenGLWidge
 # VTK renders the optional 3D door-path view through vtkGenericOpenGLRenderWindow into a Qt 6
 # QOpenGLWidget (Debian's VTK::GUISupportQt is Qt 5: never link it). Components listed on purpose.
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonTransforms FiltersCore
-  FiltersGeneral FiltersSources RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle RenderingUI)
+  FiltersGeneral FiltersSources RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle RenderingUI
+  RenderingAnnotation)
 set(CMAKE_AUTOMOC ON)
 
 # src/ holds the public widgets' .cpp files; src/profile and src/workspace their internal parts

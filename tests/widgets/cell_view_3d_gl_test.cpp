@@ -1,0 +1,209 @@
+// CellView3D (VTK in a Qt 6 QOpenGLWidget, a real window on xcb / Xvfb): the arm posed by its
+// joints is where the SCARA's closed-form forward kinematics puts it (hand-written here, and
+// kinematics::forward()), the drawn links are where the pixels say they are, workpieces of every
+// kind are drawn, the door move is a tube, camera presets look where they say.
+#include <QApplication>
+#include <QSet>
+#include <QtTest>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "pickline/cell/cell.hpp"
+#include "pickline/kinematics/scara.hpp"
+#include "pickline/path/door_path.hpp"
+#include "pickline/widgets/CellView3D.h"
+#include "pickline/widgets/DoorPathView3D.h"
+#include "property_env.hpp"
+
+using pickline::widgets::CellView3D;
+namespace kin = pickline::kinematics;
+
+namespace {
+
+// Closed form of the SCARA (docs/simulation.md): x_b = a1 cos q1 + a2 cos(q1 + q2), y_b likewise
+// with sin, rotated by the base yaw and shifted by the base; z = base.z + q3.
+pickline::path::Point3 handForward(const kin::ScaraParameters& r, const kin::JointVector& q) {
+  const double a1 = r.link_lengths[0], a2 = r.link_lengths[1];
+  const double xb = a1 * std::cos(q[0]) + a2 * std::cos(q[0] + q[1]);
+  const double yb = a1 * std::sin(q[0]) + a2 * std::sin(q[0] + q[1]);
+  const double c = std::cos(r.base.yaw), s = std::sin(r.base.yaw);
+  return {r.base.x + c * xb - s * yb, r.base.y + s * xb + c * yb, r.base.z + q[2]};
+}
+
+pickline::path::Point3 handElbow(const kin::ScaraParameters& r, const kin::JointVector& q) {
+  const double a1 = r.link_lengths[0];
+  const double c = std::cos(r.base.yaw), s = std::sin(r.base.yaw);
+  const double xb = a1 * std::cos(q[0]), yb = a1 * std::sin(q[0]);
+  return {r.base.x + c * xb - s * yb, r.base.y + s * xb + c * yb, 0.0};
+}
+
+// The arm's links are light grey (0.90, 0.91, 0.93 shaded): bright, nearly neutral.
+bool isLinkColour(QColor c) {
+  return c.red() > 150 && std::abs(c.red() - c.blue()) < 40 && std::abs(c.red() - c.green()) < 30;
+}
+
+bool waitFrame(CellView3D& view) {
+  const int before = view.frameCount();
+  view.update();
+  return QTest::qWaitFor([&] { return view.frameCount() > before; }, 5000);
+}
+
+// Majority of link-coloured pixels in a 5x5 patch around a widget point.
+bool linkAt(const QImage& img, QPointF p, double dpr) {
+  int n = 0, total = 0;
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      const int x = static_cast<int>(p.x() * dpr) + dx, y = static_cast<int>(p.y() * dpr) + dy;
+      if (x < 0 || y < 0 || x >= img.width() || y >= img.height()) continue;
+      ++total;
+      if (isLinkColour(img.pixelColor(x, y))) ++n;
+    }
+  return total > 0 && n * 2 > total;
+}
+
+}  // namespace
+
+class CellView3DTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void toolTipFollowsTheClosedFormKinematics() {
+    CellView3D view;
+    const auto cell = pickline::cell::default_cell();
+    view.setCell(cell);
+    const auto& robot = cell.robot;
+    std::mt19937_64 rng(pickline::testing::property_seed());
+    const int cases = static_cast<int>(pickline::testing::property_cases(200));
+    for (int i = 0; i < cases; ++i) {
+      kin::JointVector q;
+      for (int j = 0; j < 4; ++j) {
+        const auto& lim = robot.joint_limits[static_cast<std::size_t>(j)];
+        q[j] = std::uniform_real_distribution<double>(lim.min, lim.max)(rng);
+      }
+      pickline::widgets::CellFrame f;
+      f.joints = q;
+      view.setFrame(f);
+      const auto tip = view.drawnToolTip();
+      const auto hand = handForward(robot, q);
+      const auto fk = kin::forward(robot, q);
+      QVERIFY2(std::abs(tip.x - hand.x) < 1e-6 && std::abs(tip.y - hand.y) < 1e-6 && std::abs(tip.z - hand.z) < 1e-6,
+               qPrintable(QStringLiteral("case %1: drawn (%2, %3, %4) vs closed form (%5, %6, %7)")
+                              .arg(i).arg(tip.x).arg(tip.y).arg(tip.z).arg(hand.x).arg(hand.y).arg(hand.z)));
+      QVERIFY(std::abs(fk.x - hand.x) < 1e-6 && std::abs(fk.y - hand.y) < 1e-6);
+      const auto axes = view.drawnJointAxes();
+      const auto elbow = handElbow(robot, q);
+      QVERIFY(std::abs(axes[0].x - robot.base.x) < 1e-6 && std::abs(axes[0].y - robot.base.y) < 1e-6);
+      QVERIFY(std::abs(axes[1].x - elbow.x) < 1e-6 && std::abs(axes[1].y - elbow.y) < 1e-6);
+      QVERIFY(std::abs(axes[2].x - hand.x) < 1e-6 && std::abs(axes[2].y - hand.y) < 1e-6);
+    }
+    // The live arm is a second chain with its own joints.
+    const kin::JointVector live{0.3, -0.8, -40.0, 0.2};
+    view.setLiveJoints(live);
+    const auto lt = view.drawnLiveToolTip(), lh = handForward(robot, live);
+    QVERIFY(std::abs(lt.x - lh.x) < 1e-6 && std::abs(lt.y - lh.y) < 1e-6 && std::abs(lt.z - lh.z) < 1e-6);
+  }
+
+  // Seen from the top, the pixels at the projected mid-points of link 1 and link 2 are the links'
+  // colour; after turning q1 by 90 degrees the old mid-point of link 2 is not, the new one is.
+  void drawnLinksAreWhereThePixelsAre() {
+    QVERIFY(CellView3D::platformSupported());
+    CellView3D view;
+    view.resize(900, 700);
+    const auto cell = pickline::cell::default_cell();
+    view.setCell(cell);
+    view.setAxesVisible(false);
+    view.setCameraPreset(CellView3D::CameraPreset::Top);
+    const kin::JointVector q0{0.2, 1.2, -30.0, 0.0};
+    pickline::widgets::CellFrame f;
+    f.joints = q0;
+    view.setFrame(f);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    QVERIFY(waitFrame(view));
+    const double dpr = view.devicePixelRatioF();
+    const auto axes0 = view.drawnJointAxes();
+    const auto top = [&](const pickline::path::Point3& a, const pickline::path::Point3& b, double z) {
+      return view.projectToWidget({0.5 * (a.x + b.x), 0.5 * (a.y + b.y), z});
+    };
+    // Link 2 is the upper one: its top face is at the arm's highest z; link 1 below it.
+    const double zTop = axes0[1].z + 45.0;
+    const QPointF link2Mid0 = top(axes0[1], axes0[2], zTop);
+    const QPointF link1Mid0 = top(axes0[0], axes0[1], axes0[1].z);
+    QImage img = view.grabFramebuffer();
+    QVERIFY2(linkAt(img, link2Mid0, dpr), qPrintable(QStringLiteral("link 2 at (%1, %2) is %3")
+                                                         .arg(link2Mid0.x()).arg(link2Mid0.y())
+                                                         .arg(img.pixelColor(link2Mid0.toPoint() * dpr).name())));
+    QVERIFY(linkAt(img, link1Mid0, dpr));
+
+    f.joints = kin::JointVector{0.2 + std::numbers::pi / 2.0, 1.2, -30.0, 0.0};
+    view.setFrame(f);
+    QVERIFY(waitFrame(view));
+    img = view.grabFramebuffer();
+    const auto axes1 = view.drawnJointAxes();
+    const QPointF link2Mid1 = top(axes1[1], axes1[2], zTop);
+    QVERIFY(linkAt(img, link2Mid1, dpr));
+    QVERIFY2(!linkAt(img, link2Mid0, dpr), "the old pose of link 2 is still drawn");
+  }
+
+  void workpiecesOfEveryKindAndTheDoorMove() {
+    CellView3D view;
+    view.resize(800, 600);
+    const auto cell = pickline::cell::default_cell();
+    view.setCell(cell);
+    pickline::widgets::CellFrame f;
+    std::array<int, pickline::sim::kWorkpieceKindCount> expected{};
+    // 200 pieces spread along the visible belt, kinds round robin; 10 more far upstream (hidden).
+    for (std::size_t i = 0; i < 210; ++i) {
+      pickline::widgets::FrameWorkpiece w;
+      w.id = i;
+      w.kind = static_cast<pickline::sim::WorkpieceKind>(i % pickline::sim::kWorkpieceKindCount);
+      const bool hidden = i >= 200;
+      w.position = {hidden ? -1e5 : -600.0 + 4.0 * static_cast<double>(i), cell.conveyor.center_y,
+                    cell.conveyor.surface_z};
+      w.status = pickline::sim::WorkpieceStatus::Queued;
+      if (!hidden) ++expected[i % pickline::sim::kWorkpieceKindCount];
+      f.workpieces.push_back(w);
+    }
+    // A door move: up 100, level 500 along -x, down 100.
+    pickline::path::DoorPathInput req;
+    req.start = {-100.0, 300.0, 0.0};
+    req.target_x = -600.0;
+    req.target_y = 300.0;
+    req.up_height = req.down_height = 100.0;
+    const auto planned = pickline::path::plan_door_path(req);
+    QVERIFY2(planned.ok(), planned.error.message.c_str());
+    f.move = pickline::widgets::FrameMove{std::make_shared<const pickline::path::DoorPath>(planned.path), 0.0};
+    view.setFrame(f);
+    QCOMPARE(view.drawnWorkpieces(), expected);
+    QVERIFY(view.pathPointCount() > 100);
+    f.move.reset();
+    view.setFrame(f);
+    QCOMPARE(view.pathPointCount(), 0);
+  }
+
+  void cameraPresets() {
+    CellView3D view;
+    view.setCell(pickline::cell::default_cell());
+    view.setCameraPreset(CellView3D::CameraPreset::Top);
+    auto c = view.cameraPose();
+    // Top: looking straight down (position above the focal point, same x and y).
+    QVERIFY(c[2] > c[5] + 100.0);
+    QVERIFY(std::abs(c[0] - c[3]) < 1e-6 && std::abs(c[1] - c[4]) < 1e-6);
+    view.setCameraPreset(CellView3D::CameraPreset::Front);
+    c = view.cameraPose();
+    QVERIFY(c[1] < c[4] - 100.0);           // in front (-y) of the cell
+    QVERIFY(std::abs(c[0] - c[3]) < 1e-6);  // straight on
+    view.setCameraPreset(CellView3D::CameraPreset::Iso);
+    c = view.cameraPose();
+    QVERIFY(c[0] > c[3] && c[1] < c[4] && c[2] > c[5]);
+    QCOMPARE(view.cameraPreset(), CellView3D::CameraPreset::Iso);
+  }
+};
+
+int main(int argc, char** argv) {
+  pickline::widgets::DoorPathView3D::setDefaultSurfaceFormat();  // before the QApplication
+  QApplication app(argc, argv);
+  CellView3DTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+#include "cell_view_3d_gl_test.moc"
