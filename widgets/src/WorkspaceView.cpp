@@ -12,6 +12,7 @@
 #include <QWheelEvent>
 #include <cmath>
 
+#include "workspace/PlaybackOverlay.h"
 #include "workspace/WorkspaceLayer.h"
 #include "workspace/WorkspaceToolTips.h"
 
@@ -44,6 +45,7 @@ struct WorkspaceView::Private {
   enum class Drag { None, Effector, Workpiece, Pan } drag{Drag::None};
   QPointF lastPos;
   QPointF grabOffset;  // world offset between the grabbed object and the cursor
+  std::optional<CellFrame> playback;  // drawn over the layers (workspace/PlaybackOverlay)
 
   void fit() {
     viewport.setViewSize(q->size());
@@ -112,7 +114,15 @@ void WorkspaceView::paintEvent(QPaintEvent*) {
   std::vector<workspace::Label> labels;
   const workspace::LayerContext ctx{d->scene, d->vp(), QRectF(rect()), font(), small, bold, labels};
   for (const auto& layer : d->layers) layer->paint(p, ctx);
+  if (d->playback) workspace::paintPlaybackFrame(p, ctx, *d->playback);
 }
+
+void WorkspaceView::setPlaybackFrame(const std::optional<CellFrame>& frame) {
+  d->playback = frame;
+  update();
+}
+
+const std::optional<CellFrame>& WorkspaceView::playbackFrame() const { return d->playback; }
 
 void WorkspaceView::resizeEvent(QResizeEvent* e) {
   QWidget::resizeEvent(e);

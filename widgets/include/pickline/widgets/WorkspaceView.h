@@ -7,12 +7,14 @@
 //! fit (double-click), legend, scale bar in mm, tooltips. Painted as a stack of layers
 //! (widgets/src/workspace/) through a WorkspaceViewport.
 
+#include "pickline/widgets/CellFrame.h"
 #include "pickline/widgets/WorkspaceScene.h"
 #include "pickline/widgets/WorkspaceViewport.h"
 
 #include <QWidget>
 
 #include <memory>
+#include <optional>
 
 namespace pickline::widgets {
 
@@ -41,6 +43,11 @@ class WorkspaceView : public QWidget {
   [[nodiscard]] const pick::PredictionResult* selectedPrediction() const;
   //! Text of the tooltip at a pixel (empty if nothing is there).
   [[nodiscard]] QString toolTipAt(QPointF pixel) const;
+
+  //! A playback instant drawn over the scene (the arm from its joints and the scene's robot, the
+  //! workpieces, the caption); nullopt hides it. Kept across setScene().
+  void setPlaybackFrame(const std::optional<CellFrame>& frame);
+  [[nodiscard]] const std::optional<CellFrame>& playbackFrame() const;
 
   QSize sizeHint() const override { return {900, 640}; }
   QSize minimumSizeHint() const override { return {320, 240}; }
