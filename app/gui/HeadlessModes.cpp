@@ -1,6 +1,7 @@
 #include "HeadlessModes.h"
 
 #include "MainWindow.h"
+#include "PlaybackModes.h"
 #include "WorkbenchModel.h"
 #include "pickline/widgets/ParametersPanel.h"
 #include "pickline/widgets/ProfilePlotWidget.h"
@@ -143,6 +144,7 @@ int runScreenshots(MainWindow& window, const QString& dir) {
     }
     std::printf("%s\n", qPrintable(file));
   }
+  failures += saveSimulationScreenshots(window, dir);  // gui3d: simulation, sweep, 3D cell, playback
   window.setDoorPathMode(false);
   window.profilePlot()->setCrosshairTime(std::numeric_limits<double>::quiet_NaN());
   return failures == 0 ? 0 : 1;

@@ -30,15 +30,21 @@
 #include <QUndoView>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <array>
+#include <optional>
 #include <opencv2/core/version.hpp>
 
 #include "CellFiles.h"
+#include "CellPage.h"
 #include "CellMapping.h"
 #include "ComparisonRunner.h"
 #include "ParameterCommand.h"
+#include "SimulationPage.h"
 #include "ViewExport.h"
 #include "WorkbenchModel.h"
+#include "pickline/widgets/CellView3D.h"
 #include "pickline/widgets/ComparisonView.h"
+#include "pickline/widgets/PlaybackClock.h"
 #include "pickline/widgets/DoorPathView3D.h"
 #include "pickline/widgets/ParametersPanel.h"
 #include "pickline/widgets/PredictionTable.h"
@@ -74,6 +80,12 @@ struct MainWindow::Private {
   widgets::DoorPathView3D* view3d{nullptr};
   widgets::PredictionTable* pickTable{nullptr};
   QTabWidget* tabs{nullptr};
+  // gui3d: the line simulation and the 3D cell with the playback (their own files), and the
+  // page of each View in the tab widget (nullptr: absent on this platform).
+  SimulationPage* simPage{nullptr};
+  CellPage* cellPage{nullptr};
+  std::array<QWidget*, kViewCount> pages{};
+  void buildSimulationViews();
   QComboBox* plotMode{nullptr};
   QComboBox* methodBox{nullptr};
   QLabel* statusPlan{nullptr};
@@ -120,6 +132,7 @@ void MainWindow::Private::buildViews() {
   plots->setObjectName(QStringLiteral("profilePlots"));
   pl->addWidget(plots, 1);
   tabs->addTab(profilePage, tr("Profiles"));
+  pages[static_cast<int>(View::Profiles)] = profilePage;
 
   // Workspace: the 2D view with the method choice.
   auto* wsPage = new QWidget(tabs);
@@ -146,11 +159,13 @@ void MainWindow::Private::buildViews() {
   workspace->setObjectName(QStringLiteral("workspaceView"));
   wl->addWidget(workspace, 1);
   tabs->addTab(wsPage, tr("Workspace"));
+  pages[static_cast<int>(View::Workspace)] = wsPage;
   QObject::connect(fit, &QPushButton::clicked, workspace, &widgets::WorkspaceView::fitToCell);
 
   comparison = new widgets::ComparisonView(tabs);
   comparison->setObjectName(QStringLiteral("comparisonView"));
   tabs->addTab(comparison, tr("Comparison"));
+  pages[static_cast<int>(View::Comparison)] = comparison;
 
   if (widgets::DoorPathView3D::platformSupported()) {
     view3d = new widgets::DoorPathView3D(tabs);
@@ -158,7 +173,9 @@ void MainWindow::Private::buildViews() {
     view3d->setToolTip(
         tr("The pick cycle's door path in the cell: drag to rotate, wheel to zoom, double-click to reset"));
     tabs->addTab(view3d, tr("3D door path"));
+    pages[static_cast<int>(View::Door3D)] = view3d;
   }
+  buildSimulationViews();
 
   q->setCentralWidget(tabs);
 
@@ -180,8 +197,33 @@ void MainWindow::Private::buildViews() {
   QObject::connect(tabs, &QTabWidget::currentChanged, q, [this](int i) {
     if (i == static_cast<int>(View::Comparison) && !comparison->hasReport() && !study->isRunning())
       q->runComparison();
-    if (i == static_cast<int>(View::Door3D)) update3d();
+    if (tabs->widget(i) == view3d) update3d();
   });
+}
+
+// gui3d: the line simulation tab and the 3D cell tab. The playback clock of the 3D cell is the
+// one time of the views: its frame is drawn over the 2D workspace (while the playback is away
+// from its start or playing) and its door-path time is the profile plots' cursor (door-path mode).
+void MainWindow::Private::buildSimulationViews() {
+  simPage = new SimulationPage([this] { return model->plan().cell; }, tabs);
+  simPage->setObjectName(QStringLiteral("simulationPage"));
+  tabs->addTab(simPage, tr("Line simulation"));
+  pages[static_cast<int>(View::Simulation)] = simPage;
+  cellPage = new CellPage(tabs);
+  cellPage->setObjectName(QStringLiteral("cellPage"));
+  tabs->addTab(cellPage, tr("3D cell"));
+  pages[static_cast<int>(View::Cell3D)] = cellPage;
+  QObject::connect(simPage, &SimulationPage::playRequested, q, [this](std::shared_ptr<const sim::RunReplay> r) {
+    cellPage->setRun(std::move(r));
+    q->showView(View::Cell3D);
+  });
+  QObject::connect(cellPage, &CellPage::frameChanged, q,
+                   [this](const widgets::CellFrame& frame, std::optional<double> plotTime) {
+                     const auto* clock = cellPage->clock();
+                     const bool active = clock->isPlaying() || clock->time() > clock->start();
+                     workspace->setPlaybackFrame(active ? std::optional<widgets::CellFrame>(frame) : std::nullopt);
+                     if (active && plotTime && plotMode->currentIndex() == 1) plots->setCrosshairTime(*plotTime);
+                   });
 }
 
 void MainWindow::Private::buildDocks() {
@@ -269,10 +311,11 @@ void MainWindow::Private::buildActions() {
   editMenu->addAction(redoAct);
 
   auto* viewMenu = q->menuBar()->addMenu(tr("&View"));
-  for (int i = 0; i < tabs->count(); ++i) {
+  for (int i = 0, n = 0; i < kViewCount; ++i) {
+    if (!pages[static_cast<std::size_t>(i)]) continue;
     auto* a = viewMenu->addAction(viewName(static_cast<View>(i)), q,
                                   [this, i] { q->showView(static_cast<View>(i)); });
-    a->setShortcut(QKeySequence(Qt::CTRL | static_cast<Qt::Key>(Qt::Key_1 + i)));
+    a->setShortcut(QKeySequence(Qt::CTRL | static_cast<Qt::Key>(Qt::Key_1 + n++)));
   }
   viewMenu->addSeparator();
   doorAction = viewMenu->addAction(tr("&Door-path mode"));
@@ -315,6 +358,7 @@ void MainWindow::Private::connectModel() {
     refreshPresets();
   });
   QObject::connect(model, &WorkbenchModel::planChanged, q, [this] {
+    cellPage->setPlan(model->sharedPlan());  // gui3d: the pick cycle played in the 3D cell
     updatePlots();
     updateScene();
     updatePlanStatus();
@@ -435,6 +479,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
   d->panel->setParameters(d->model->requestedParameters());
   d->updatePlots();
   d->updateScene();
+  d->cellPage->setPlan(d->model->sharedPlan());
   d->updatePlanStatus();
   d->refreshPresets();
   d->updateTitle();
@@ -465,8 +510,16 @@ QString MainWindow::currentFile() const { return d->files->currentFile(); }
 QString MainWindow::lastError() const { return d->files->lastError(); }
 QStringList MainWindow::recentFiles() const { return d->files->recentFiles(); }
 
-void MainWindow::showView(View view) { d->tabs->setCurrentIndex(static_cast<int>(view)); }
-MainWindow::View MainWindow::currentView() const { return static_cast<View>(d->tabs->currentIndex()); }
+void MainWindow::showView(View view) {
+  if (auto* page = d->pages[static_cast<std::size_t>(view)]) d->tabs->setCurrentWidget(page);
+}
+
+MainWindow::View MainWindow::currentView() const {
+  for (int i = 0; i < kViewCount; ++i)
+    if (d->pages[static_cast<std::size_t>(i)] && d->pages[static_cast<std::size_t>(i)] == d->tabs->currentWidget())
+      return static_cast<View>(i);
+  return View::Profiles;
+}
 
 QWidget* MainWindow::viewWidget(View view) const {
   switch (view) {
@@ -478,6 +531,10 @@ QWidget* MainWindow::viewWidget(View view) const {
       return d->comparison;
     case View::Door3D:
       return d->view3d;
+    case View::Simulation:
+      return d->simPage;
+    case View::Cell3D:
+      return d->cellPage->view();
   }
   return nullptr;
 }
@@ -494,6 +551,10 @@ QString MainWindow::viewName(View view) {
       return QStringLiteral("Comparison");
     case View::Door3D:
       return QStringLiteral("3D door path");
+    case View::Simulation:
+      return QStringLiteral("Line simulation");
+    case View::Cell3D:
+      return QStringLiteral("3D cell");
   }
   return {};
 }
@@ -511,6 +572,10 @@ bool MainWindow::exportCurrentView(const QString& fileName) {
       return renderWidgetToFile(d->comparison, fileName);
     case View::Door3D:
       return d->view3d && d->view3d->grabFramebuffer().save(fileName);
+    case View::Simulation:
+      return renderWidgetToFile(d->simPage, fileName);
+    case View::Cell3D:
+      return d->cellPage->view() && d->cellPage->view()->grabFramebuffer().save(fileName);
   }
   return false;
 }
@@ -542,6 +607,8 @@ widgets::ProfilePlotWidget* MainWindow::profilePlot() const { return d->plots; }
 widgets::WorkspaceView* MainWindow::workspaceView() const { return d->workspace; }
 widgets::ComparisonView* MainWindow::comparisonView() const { return d->comparison; }
 widgets::DoorPathView3D* MainWindow::doorPathView3D() const { return d->view3d; }
+CellPage* MainWindow::cellPage() const { return d->cellPage; }
+SimulationPage* MainWindow::simulationPage() const { return d->simPage; }
 
 QString MainWindow::libraryVersions() {
   return QStringLiteral("Qt %1 (built with %2), VTK %3, OpenCV %4, Eigen %5.%6.%7")

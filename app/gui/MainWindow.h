@@ -25,6 +25,8 @@ class DoorPathView3D;
 namespace pickline::gui {
 
 class WorkbenchModel;
+class CellPage;
+class SimulationPage;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -32,9 +34,11 @@ class MainWindow : public QMainWindow {
   struct Options {
     bool useSettings{true};  //!< restore/save window layout, recent files and the last file
   };
-  //! The views of the central tab widget, in order. Door3D exists only on an OpenGL platform
-  //! (not with QT_QPA_PLATFORM=offscreen): see hasView().
-  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Door3D = 3 };
+  //! The views of the central tab widget, in order. Door3D and the 3D view of Cell3D exist only on
+  //! an OpenGL platform (not with QT_QPA_PLATFORM=offscreen): see hasView(). Simulation is the
+  //! line simulation tab, Cell3D the 3D cell with the playback (CellPage).
+  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Door3D = 3, Simulation = 4, Cell3D = 5 };
+  static constexpr int kViewCount = 6;
 
   explicit MainWindow(const Options& options, QWidget* parent = nullptr);
   MainWindow() : MainWindow(Options{}) {}
@@ -76,6 +80,9 @@ class MainWindow : public QMainWindow {
   //! The 3D view, or nullptr on a platform without OpenGL widgets.
   [[nodiscard]] widgets::DoorPathView3D* doorPathView3D() const;
   [[nodiscard]] QStringList recentFiles() const;
+  //! The 3D cell tab with the playback, and the line simulation tab.
+  [[nodiscard]] CellPage* cellPage() const;
+  [[nodiscard]] SimulationPage* simulationPage() const;
 
   //! "Qt 6.4.2, VTK 9.1.0, OpenCV 4.6.0, Eigen 3.4.0" (the versions in the About box).
   [[nodiscard]] static QString libraryVersions();

@@ -3,6 +3,7 @@
 
 #include "HeadlessModes.h"
 #include "MainWindow.h"
+#include "PlaybackModes.h"
 #include "pickline/widgets/DoorPathView3D.h"
 
 #include <QApplication>
@@ -33,6 +34,10 @@ int main(int argc, char** argv) {
   QCommandLineOption benchLive(QStringLiteral("bench-live"),
                                QStringLiteral("Time N live samples (8 ms feedback) -> redrawn plots and exit."),
                                QStringLiteral("N"));
+  QCommandLineOption bench3d(QStringLiteral("bench-3d"),
+                             QStringLiteral("Time N frames of the 3D cell playing a run (~200 workpieces) and exit."),
+                             QStringLiteral("N"));
+  parser.addOption(bench3d);
   parser.addOption(screenshot);
   parser.addOption(benchLive);
   parser.addOption(cellFile);
@@ -40,7 +45,8 @@ int main(int argc, char** argv) {
   parser.addPositionalArgument(QStringLiteral("file"), QStringLiteral("Cell file to open."), QStringLiteral("[file]"));
   parser.process(app);
 
-  const bool headless = parser.isSet(screenshot) || parser.isSet(bench) || parser.isSet(benchLive);
+  const bool headless = parser.isSet(screenshot) || parser.isSet(bench) || parser.isSet(benchLive) ||
+                        parser.isSet(bench3d);
   pickline::gui::MainWindow::Options options;
   options.useSettings = !headless;  // headless runs are reproducible: no restored layout or last file
   pickline::gui::MainWindow window(options);
@@ -59,6 +65,12 @@ int main(int argc, char** argv) {
     if (!ok || n <= 0) n = 200;
     pickline::gui::runRedrawBenchmark(window, n);
     return 0;
+  }
+  if (parser.isSet(bench3d)) {
+    bool ok = false;
+    int n = parser.value(bench3d).toInt(&ok);
+    if (!ok || n <= 0) n = 600;
+    return pickline::gui::runCellBenchmark(window, n).frames > 0 ? 0 : 1;
   }
   if (parser.isSet(benchLive)) {
     bool ok = false;

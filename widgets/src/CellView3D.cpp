@@ -67,7 +67,7 @@ struct CellView3D::Private {
 
   void buildTube() {
     tube->SetInputData(tubeLine);
-    tube->SetRadius(3.5);
+    tube->SetRadius(5.0);
     tube->SetNumberOfSides(10);
     vtkNew<vtkPolyDataMapper> mapper;
     mapper->SetInputConnection(tube->GetOutputPort());
@@ -168,7 +168,7 @@ struct CellView3D::Private {
     }
     std::array<double, 6> bb = b;
     renderer()->ResetCamera(bb.data());
-    cam->Zoom(preset == CameraPreset::Top ? 1.25 : 1.35);
+    cam->Zoom(preset == CameraPreset::Top ? 1.3 : 1.6);
     renderer()->ResetCameraClippingRange();
     cameraSet = true;
   }
@@ -179,6 +179,11 @@ CellView3D::CellView3D(QWidget* parent) : QOpenGLWidget(parent), d(std::make_uni
   r->SetBackground(0.97, 0.97, 0.96);
   r->SetBackground2(0.84, 0.88, 0.93);
   r->GradientBackgroundOn();
+  // Translucent parts (camera field of view, pick area, live arm) are blended in one pass, sorted
+  // by VTK's actor order: order-independent transparency costs extra full-window passes, which
+  // Mesa's software rasterizer (Xvfb) pays per frame.
+  r->UseOITOff();
+  r->UseDepthPeelingOff();
   d->scenery = std::make_unique<view3d::CellScenery>(r);
   d->arm = std::make_unique<view3d::ArmAssembly>(r, false);
   d->liveArm = std::make_unique<view3d::ArmAssembly>(r, true);

@@ -237,6 +237,7 @@ void CellScenery::setCell(const cell::Cell& c, double armTopZ) {
   d->axes->SetYLabelFormat("%.0f");
   d->axes->SetZLabelFormat("%.0f");
   d->axes->SetFlyModeToOuterEdges();
+  d->axes->SetLabelScaling(false, 0, 0, 0);  // labels in mm, not "x10^3"
   d->axes->SetScreenSize(9.0);
   d->axes->SetLabelOffset(12.0);
   d->axes->SetTitleOffset(18.0);
@@ -253,8 +254,11 @@ void CellScenery::setCell(const cell::Cell& c, double armTopZ) {
   d->triad->SetShaftTypeToCylinder();
   d->triad->SetCylinderRadius(0.02);
   d->triad->SetConeRadius(0.25);
+  // At the grid's front-left corner (x min, y min), without labels (red x, green y,
+  // blue z; the cube axes carry the titles): at the cell origin it would stand in the column.
+  d->triad->SetAxisLabels(0);
   vtkNew<vtkTransform> tt;
-  tt->Translate(0.0, 0.0, d->floor + 1.0);
+  tt->Translate(std::floor(b[0] / 100.0) * 100.0, std::floor(b[2] / 100.0) * 100.0, d->floor + 1.0);
   d->triad->SetUserTransform(tt);
   for (auto* cap : {d->triad->GetXAxisCaptionActor2D(), d->triad->GetYAxisCaptionActor2D(),
                     d->triad->GetZAxisCaptionActor2D()}) {

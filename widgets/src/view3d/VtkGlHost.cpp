@@ -101,6 +101,9 @@ void VtkGlHost::initializeGL() {
     d->initialized = false;
   });
   d->window->SetOwnContext(0);
+  // No multisampled render buffer (VTK 9.1 defaults to 8 samples: 8x the fill work, which Mesa's
+  // software rasterizer under Xvfb pays in full).
+  d->window->SetMultiSamples(0);
   d->window->SetForceMaximumHardwareLineWidth(1);
   d->window->SetReadyForRendering(true);
   d->window->SetFrameBlitModeToNoBlit();
