@@ -396,8 +396,9 @@ void MainWindow::Private::updatePlots() {
 
 void MainWindow::Private::updateScene() {
   const auto& plan = model->plan();
-  scene = widgets::makeWorkspaceScene(plan.cell, plan.input, plan.inputValidation, plan.critical,
-                                      plan.predictions, plan.method);
+  // Everything the views draw is in the cell frame (the plan maps critical points and picks).
+  scene = widgets::makeWorkspaceScene(plan.cell, cell::in_cell_frame(plan.cell, plan.input), plan.inputValidation,
+                                      plan.critical, plan.predictions, plan.method);
   workspace->setScene(scene);
   update3d();
   pickTable->setPredictions(plan.predictions, plan.method);

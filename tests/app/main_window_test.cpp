@@ -4,6 +4,7 @@
 #include "ParameterCommand.h"
 #include "MainWindow.h"
 #include "WorkbenchModel.h"
+#include "cell_pick_scan.hpp"
 #include "pickline/cell/cell_json.hpp"
 #include "pickline/motion/scurve.hpp"
 #include "pickline/pick/prediction.hpp"
@@ -83,7 +84,10 @@ class MainWindowTest : public QObject {
     bad.start_velocity = 900.0;
     const auto expected = pickline::motion::plan_scurve(bad).error;
     QVERIFY(!expected.ok());
-    QCOMPARE(panel->validationMessage(), QString::fromStdString(expected.message));
+    // The panel names v_s as it labels it, with the core's range and the value given.
+    QCOMPARE(panel->validationMessage(),
+             QStringLiteral("v_s (start velocity) must be %1, got 900").arg(QString::fromStdString(expected.rule)));
+    QVERIFY(panel->validationMessage().contains(QStringLiteral("[0, 450] mm/s")));
     QCOMPARE(panel->invalidField(), static_cast<int>(ParameterField::StartVelocity));
     QCOMPARE(w->profilePlot()->seriesPoints(Q::Velocity), before);
     QCOMPARE(w->model()->parameters().level, validInput);
@@ -112,7 +116,7 @@ class MainWindowTest : public QObject {
     const auto plan = pickline::motion::plan_scurve(level);
     QVERIFY(plan.ok());
     QVERIFY(pickline::motion::validate_sampling(plan.profile.duration, 0.0001).ok());
-    QVERIFY(panel->validationMessage().contains(QStringLiteral("sample_period (T_s)")));
+    QVERIFY(panel->validationMessage().contains(QStringLiteral("T_s (sample period) must be at least")));
     QCOMPARE(panel->invalidField(), static_cast<int>(ParameterField::SamplePeriod));
     QVERIFY(w->profilePlot()->samplePoints(Q::Velocity).size() < 3000000);
     QVERIFY(w->model()->parameters().level.distance < 10000.0);
@@ -162,12 +166,19 @@ class MainWindowTest : public QObject {
     const auto& pick1 = w->model()->selectedPrediction();
     QVERIFY(pick1.reachable);
     QVERIFY(pick1.pick_point.x != pick0.pick_point.x || pick1.pick_time != pick0.pick_time);
-    // It is the core's answer for the new D, and the view shows it.
-    const auto expected = pickline::pick::predict(w->model()->plan().input, w->model()->method());
-    QCOMPARE(pick1.pick_point.x, expected.pick_point.x);
-    QCOMPARE(pick1.t_total, expected.t_total);
+    // It is the pick an independent scan in the cell frame finds for the new D (E at the first
+    // place point, at its height), and the view shows it.
+    const auto& cell = w->model()->cell();
+    const auto& e = w->model()->effector();
+    const auto expected = pickline::testing::scan_pick_in_cell(cell, e.x, e.y, cell.output.place_points.front().z,
+                                                              d1.x, d1.y);
+    QVERIFY(expected.has_value());
+    QVERIFY2(std::abs(pick1.pick_point.x - expected->x) < 1e-6,
+             qPrintable(QStringLiteral("%1 vs %2").arg(pick1.pick_point.x, 0, 'g', 17).arg(expected->x, 0, 'g', 17)));
+    QCOMPARE(pick1.pick_point.y, expected->y);
+    QVERIFY(std::abs(pick1.pick_time - expected->t) < 1e-8);
     QVERIFY(view->selectedPrediction());
-    QCOMPARE(view->selectedPrediction()->pick_point.x, expected.pick_point.x);
+    QCOMPARE(view->selectedPrediction()->pick_point.x, pick1.pick_point.x);
   }
 
   void undoRedoRoundTrips() {
