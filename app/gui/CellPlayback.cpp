@@ -28,7 +28,7 @@ PickCyclePlayback::PickCyclePlayback(std::shared_ptr<const WorkbenchPlan> plan) 
     if (pick.reachable && pick.wait_time > 0.0) m_wait = pick.wait_time;
   }
   const auto& p1 = m_plan->doorPath.p1;
-  const kinematics::Pose start{p1.x, p1.y, p1.z + m_plan->cell.conveyor.surface_z, 0.0};
+  const kinematics::Pose start{p1.x, p1.y, p1.z, 0.0};
   const auto ik = kinematics::inverse(m_plan->cell.robot, start, kinematics::ElbowRule::Nearest,
                                       kinematics::JointVector::Zero());
   if (ik.status == kinematics::IkStatus::Ok) {
@@ -71,8 +71,8 @@ widgets::CellFrame PickCyclePlayback::frameAt(double t) const {
   path::Point3 tool{m_plan->effector.x, m_plan->effector.y, zBelt};
   if (m_path) {
     const auto s = m_path->at(pathTime(t));
-    tool = {s.x, s.y, s.z + zBelt};
-    f.move = widgets::FrameMove{m_path, zBelt};
+    tool = {s.x, s.y, s.z};
+    f.move = widgets::FrameMove{m_path, 0.0};
   }
   std::string arm;
   if (m_elbow) {

@@ -8,9 +8,8 @@
 //! (the prediction's pick time). When the robot is early (a pick at an area entry, wait > 0) it
 //! holds above the pick point, at P8 (the start of the straight descent), for `wait` seconds, as
 //! the line simulation does: the door path's time is tau(t) = t before T_up + T_level, then
-//! T_up + T_level for `wait`, then t - wait. The tool point is the door path at tau(t), lifted to
-//! cell z by the belt surface (the workbench plans E at z = 0 = belt surface); the joints are its
-//! inverse kinematics with the elbow the nearest rule gives at E (kept along the move, so the arm
+//! T_up + T_level for `wait`, then t - wait. The tool point is the door path at tau(t) (planned in
+//! the cell frame by cell::pick_move_input, z included); the joints are its inverse kinematics with the elbow the nearest rule gives at E (kept along the move, so the arm
 //! never flips), the tool rotation 0. Workpiece D rides the belt: D + (+-v_c t, 0); when the path
 //! is a pick cycle it is in the gripper from T on.
 //!

@@ -59,7 +59,7 @@ class CellPageGlTest : public QObject {
     QVERIFY(std::abs(clock->end() - plan.selectedPrediction().pick_time) < 1e-9);  // T_total + wait
 
     // Seek: the arm's drawn tool tip is the closed-form FK of the frame's joints and the door
-    // path's point at t (lifted by the belt surface).
+    // path's point at t (cell frame).
     w.setDoorPathMode(true);
     const double t = 0.4 * plan.doorPath.times.t_total;  // before the hold: path time = t
     clock->seek(t);
@@ -68,7 +68,7 @@ class CellPageGlTest : public QObject {
     const auto drawn = view->drawnToolTip();
     const auto s = plan.doorPath.at(t);
     QVERIFY(dist(drawn, handForward(plan.cell.robot, *f.joints)) < 1e-6);
-    QVERIFY(dist(drawn, {s.x, s.y, s.z + plan.cell.conveyor.surface_z}) < 1e-6);
+    QVERIFY(dist(drawn, {s.x, s.y, s.z}) < 1e-6);
     // The same instant in the 2D workspace and on the plots' time axis.
     QVERIFY(w.workspaceView()->playbackFrame().has_value());
     QCOMPARE(w.workspaceView()->playbackFrame()->time, t);

@@ -48,7 +48,12 @@ class CellPlaybackTest : public QObject {
  private slots:
   void pickCycleFollowsTheDoorPathThroughTheKinematics() {
     pickline::gui::WorkbenchModel model;
+    // A belt 40 mm above the place points: the door path's z is the cell's, not the belt's.
+    auto cell = pickline::cell::default_cell();
+    cell.conveyor.surface_z = 40.0;
+    QVERIFY(model.setCell(cell));
     QVERIFY(model.waitForPlan());
+    QCOMPARE(model.plan().cell.conveyor.surface_z, 40.0);
     const auto plan = model.sharedPlan();
     QVERIFY(plan->doorPathValid);
     QVERIFY(plan->doorIsPickCycle);
@@ -66,7 +71,6 @@ class CellPlaybackTest : public QObject {
       return t < holdAt ? t : (t < holdAt + pick.wait_time ? holdAt : t - pick.wait_time);
     };
     QVERIFY(pb.elbow().has_value());
-    const double zBelt = plan->cell.conveyor.surface_z;
     const double sign = plan->cell.conveyor.direction == pickline::cell::BeltDirection::PositiveX ? 1.0 : -1.0;
     std::optional<kin::JointVector> previous;
     for (int k = 0; k <= 200; ++k) {
@@ -76,9 +80,9 @@ class CellPlaybackTest : public QObject {
       QVERIFY2(f.joints.has_value(), f.caption.c_str());
       const auto tool = handForward(plan->cell.robot, *f.joints);
       const auto s = path.at(tau(t));
-      QVERIFY2(std::hypot(tool.x - s.x, tool.y - s.y) < 1e-6 && std::abs(tool.z - (s.z + zBelt)) < 1e-6,
+      QVERIFY2(std::hypot(tool.x - s.x, tool.y - s.y) < 1e-6 && std::abs(tool.z - s.z) < 1e-6,
                qPrintable(QStringLiteral("t = %1: arm at (%2, %3, %4), path at (%5, %6, %7)")
-                              .arg(t).arg(tool.x).arg(tool.y).arg(tool.z).arg(s.x).arg(s.y).arg(s.z + zBelt)));
+                              .arg(t).arg(tool.x).arg(tool.y).arg(tool.z).arg(s.x).arg(s.y).arg(s.z)));
       // The elbow never flips and the joints move continuously (no 2 pi jumps).
       if (previous) {
         QVERIFY((*f.joints)[1] * (*previous)[1] >= 0.0);
@@ -93,7 +97,7 @@ class CellPlaybackTest : public QObject {
         QVERIFY(std::abs(d.position.y - plan->workpiece.y) < 1e-9);
       }
       QVERIFY(f.move.has_value());
-      QCOMPARE(f.move->zOffset, zBelt);
+      QCOMPARE(f.move->zOffset, 0.0);  // the door path is in cell z
       QVERIFY(std::abs(*pb.plotTime(t) - tau(t)) < 1e-9);
     }
     // At T_total the tool is at the pick point and the workpiece has ridden there: the prediction
@@ -110,7 +114,8 @@ class CellPlaybackTest : public QObject {
     const auto hold = pb.frameAt(holdAt + 0.5 * pick.wait_time);
     const auto held = handForward(plan->cell.robot, *hold.joints);
     QVERIFY(std::hypot(held.x - path.p4.x, held.y - path.p4.y) < 1e-6);
-    QVERIFY(std::abs(held.z - (path.p4.z + plan->cell.conveyor.surface_z + path.times.down_length)) < 1e-6);
+    QVERIFY(std::abs(held.z - (path.p4.z + path.times.down_length)) < 1e-6);
+    QVERIFY(std::abs(path.p4.z - 40.0) < 1e-9);  // the pick is on the belt surface
   }
 
   // A run's frame at t equals what a LineSimulation stepped to t reports: the robot's joints, the

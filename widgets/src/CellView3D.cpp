@@ -179,10 +179,8 @@ CellView3D::CellView3D(QWidget* parent) : QOpenGLWidget(parent), d(std::make_uni
   r->SetBackground(0.97, 0.97, 0.96);
   r->SetBackground2(0.84, 0.88, 0.93);
   r->GradientBackgroundOn();
-  // Translucent parts (camera field of view, pick area, live arm) are blended in one pass, sorted
-  // by VTK's actor order: order-independent transparency costs extra full-window passes, which
-  // Mesa's software rasterizer (Xvfb) pays per frame.
-  r->UseOITOff();
+  // Translucent parts (camera field of view, pick area, live arm) without depth peeling: peeling
+  // costs extra full-window passes, which Mesa's software rasterizer (Xvfb) pays per frame.
   r->UseDepthPeelingOff();
   d->scenery = std::make_unique<view3d::CellScenery>(r);
   d->arm = std::make_unique<view3d::ArmAssembly>(r, false);
