@@ -26,6 +26,7 @@
 #include "pickline/motion/scurve.hpp"
 #include "pickline/pick/prediction_input.hpp"
 #include "pickline/sim/line_simulation.hpp"
+#include "pickline/sim/parameter_sweep.hpp"
 #include "sim_common.hpp"
 
 namespace pickline::cli {
@@ -139,10 +140,8 @@ void run_sweep(const SweepOptions& o, const CLI::App& cmd) {
     try {
       for (i = next.fetch_add(1); i < grid.size() && !stop.load(); i = next.fetch_add(1)) {
         const Point& p = grid[i];
-        cell::Cell c = probe;
-        c.motion = {p.F, p.a, p.J};
-        c.conveyor.speed = p.vc;
-        const auto r = sim::simulate(c, config);
+        // The same point evaluation as the GUI's sweep view (core/sim/parameter_sweep.hpp).
+        const auto r = sim::simulate_sweep_point(probe, config, {p.F, p.a, p.J, p.vc});
         std::string line = fmt::format("{},{},{},{},", p.F, p.a, p.J, p.vc);
         if (!r.ok()) {
           std::string msg = r.error.message;

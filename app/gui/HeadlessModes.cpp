@@ -2,6 +2,7 @@
 
 #include "CameraPanel.h"
 #include "MainWindow.h"
+#include "PlaybackModes.h"
 #include "WorkbenchModel.h"
 #include "pickline/widgets/CameraView.h"
 #include "pickline/widgets/ParametersPanel.h"
@@ -186,6 +187,7 @@ int runScreenshots(MainWindow& window, const QString& dir, QSize size) {
     }
   }
   if (details) details->setCurrentIndex(0);
+  failures += saveSimulationScreenshots(window, dir);  // gui3d: simulation, sweep, 3D cell, playback
   window.setDoorPathMode(false);
   window.profilePlot()->setCrosshairTime(std::numeric_limits<double>::quiet_NaN());
   return failures == 0 ? 0 : 1;

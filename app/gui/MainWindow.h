@@ -31,6 +31,8 @@ namespace pickline::gui {
 
 class WorkbenchModel;
 class CameraPanel;
+class CellPage;
+class SimulationPage;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -38,9 +40,11 @@ class MainWindow : public QMainWindow {
   struct Options {
     bool useSettings{true};  //!< restore/save window layout, recent files and the last file
   };
-  //! The views of the central tab widget, in order (the value is the tab index). Door3D exists only
-  //! on an OpenGL platform (not with QT_QPA_PLATFORM=offscreen), so it is last: see hasView().
-  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Camera = 3, Door3D = 4 };
+  //! The views of the central tab widget, in order. Door3D and the 3D view of Cell3D exist only on
+  //! an OpenGL platform (not with QT_QPA_PLATFORM=offscreen): see hasView(). Simulation is the
+  //! line simulation tab, Cell3D the 3D cell with the playback (CellPage), Camera the camera tab.
+  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Camera = 3, Door3D = 4, Simulation = 5, Cell3D = 6 };
+  static constexpr int kViewCount = 7;
 
   explicit MainWindow(const Options& options, QWidget* parent = nullptr);
   MainWindow() : MainWindow(Options{}) {}
@@ -87,6 +91,9 @@ class MainWindow : public QMainWindow {
   //! The 3D view, or nullptr on a platform without OpenGL widgets.
   [[nodiscard]] widgets::DoorPathView3D* doorPathView3D() const;
   [[nodiscard]] QStringList recentFiles() const;
+  //! The 3D cell tab with the playback, and the line simulation tab.
+  [[nodiscard]] CellPage* cellPage() const;
+  [[nodiscard]] SimulationPage* simulationPage() const;
 
   //! The size the window asks for on a large screen; on a smaller one it fits the screen.
   static constexpr QSize kPreferredSize{1500, 950};

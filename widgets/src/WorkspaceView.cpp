@@ -13,6 +13,7 @@
 #include <QWheelEvent>
 #include <cmath>
 
+#include "workspace/PlaybackOverlay.h"
 #include "workspace/WorkspaceLayer.h"
 #include "workspace/WorkspaceToolTips.h"
 
@@ -60,6 +61,7 @@ struct WorkspaceView::Private {
   enum class Drag { None, Effector, Workpiece, Pan } drag{Drag::None};
   QPointF lastPos;
   QPointF grabOffset;  // world offset between the grabbed object and the cursor
+  std::optional<CellFrame> playback;  // drawn over the layers (workspace/PlaybackOverlay)
 
   void fit() {
     viewport.setViewSize(q->size());
@@ -129,6 +131,7 @@ void WorkspaceView::paintEvent(QPaintEvent*) {
   std::vector<QRectF> obstacles;
   const workspace::LayerContext ctx{d->scene, d->vp(), QRectF(rect()), font(), small, bold, labels, obstacles};
   for (const auto& layer : d->layers) layer->paint(p, ctx);
+  if (d->playback) workspace::paintPlaybackFrame(p, ctx, *d->playback);
   d->placedLabels.clear();
   for (const auto& l : labels) {
     const QFontMetricsF fm(l.font);
@@ -143,6 +146,13 @@ QList<QPair<QString, QRectF>> WorkspaceView::labelRects() const {
   for (const auto& l : d->placedLabels) out.append({l.text, l.rect});
   return out;
 }
+
+void WorkspaceView::setPlaybackFrame(const std::optional<CellFrame>& frame) {
+  d->playback = frame;
+  update();
+}
+
+const std::optional<CellFrame>& WorkspaceView::playbackFrame() const { return d->playback; }
 
 void WorkspaceView::resizeEvent(QResizeEvent* e) {
   QWidget::resizeEvent(e);
