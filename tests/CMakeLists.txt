@@ -130,6 +130,13 @@ if(PICKLINE_BUILD_GUI)
       # App tests may run the real CLI next to the GUI model.
       target_compile_definitions(${target} PRIVATE PICKLINE_CLI="$<TARGET_FILE:pickline_cli>")
       add_dependencies(${target} pickline_cli)
+      # ... and the controller simulator (the connection panel's tests: tests/app/robot_sim harness).
+      if(TARGET pickline_robot_sim)
+        target_compile_definitions(${target} PRIVATE PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>")
+        target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_sim)
+        target_link_libraries(${target} PRIVATE nlohmann_json::nlohmann_json)
+        add_dependencies(${target} pickline_robot_sim)
+      endif()
     endif()
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_compile_definitions(${target} PRIVATE PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

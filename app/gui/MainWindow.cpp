@@ -35,6 +35,7 @@
 #include "CellFiles.h"
 #include "CellMapping.h"
 #include "ComparisonRunner.h"
+#include "LiveDock.h"
 #include "ParameterCommand.h"
 #include "ViewExport.h"
 #include "WorkbenchModel.h"
@@ -214,6 +215,8 @@ void MainWindow::Private::buildDocks() {
   q->tabifyDockWidget(rdock, udock);
   rdock->raise();
   q->resizeDocks({rdock}, {pickTable->maximumHeight() + 30}, Qt::Vertical);
+  // Live: the connection panel (robot, encoder, detections) and the live pose / speed overlay.
+  installLiveDock(q, model, workspace, plots, options.useSettings);
 
   QObject::connect(panel, &widgets::ParametersPanel::parametersEdited, q,
                    [this](const widgets::ParameterSet& before, const widgets::ParameterSet& after,

@@ -2,6 +2,7 @@
 // `--bench-redraw N` / `--bench-live N` used for documentation, checks and the redraw benchmarks.
 
 #include "HeadlessModes.h"
+#include "LiveCpuBench.h"
 #include "MainWindow.h"
 #include "pickline/widgets/DoorPathView3D.h"
 
@@ -33,6 +34,19 @@ int main(int argc, char** argv) {
   QCommandLineOption benchLive(QStringLiteral("bench-live"),
                                QStringLiteral("Time N live samples (8 ms feedback) -> redrawn plots and exit."),
                                QStringLiteral("N"));
+  QCommandLineOption connectSpec(QStringLiteral("connect"),
+                                 QStringLiteral("Live settings for --live-cpu: key=value,... (host, dashboard, motion, "
+                                                "feedback, encoder, detections, heartbeat_ms, ...)."),
+                                 QStringLiteral("SPEC"));
+  QCommandLineOption liveCpu(QStringLiteral("live-cpu"),
+                             QStringLiteral("Connect (see --connect), run moves, print the CPU % of S seconds per view, exit."),
+                             QStringLiteral("S"));
+  QCommandLineOption liveShots(QStringLiteral("live-shots"),
+                               QStringLiteral("With --live-cpu: save the connected window per view into DIR."),
+                               QStringLiteral("DIR"));
+  parser.addOption(liveShots);
+  parser.addOption(connectSpec);
+  parser.addOption(liveCpu);
   parser.addOption(screenshot);
   parser.addOption(benchLive);
   parser.addOption(cellFile);
@@ -40,7 +54,8 @@ int main(int argc, char** argv) {
   parser.addPositionalArgument(QStringLiteral("file"), QStringLiteral("Cell file to open."), QStringLiteral("[file]"));
   parser.process(app);
 
-  const bool headless = parser.isSet(screenshot) || parser.isSet(bench) || parser.isSet(benchLive);
+  const bool headless =
+      parser.isSet(screenshot) || parser.isSet(bench) || parser.isSet(benchLive) || parser.isSet(liveCpu);
   pickline::gui::MainWindow::Options options;
   options.useSettings = !headless;  // headless runs are reproducible: no restored layout or last file
   pickline::gui::MainWindow window(options);
@@ -52,6 +67,12 @@ int main(int argc, char** argv) {
     if (headless) return 2;
   }
 
+  if (parser.isSet(liveCpu)) {
+    bool ok = false;
+    const double seconds = parser.value(liveCpu).toDouble(&ok);
+    return pickline::gui::runLiveCpuBench(window, parser.value(connectSpec), ok && seconds > 0 ? seconds : 30.0,
+                                           parser.value(liveShots));
+  }
   if (parser.isSet(screenshot)) return pickline::gui::runScreenshots(window, parser.value(screenshot));
   if (parser.isSet(bench)) {
     bool ok = false;

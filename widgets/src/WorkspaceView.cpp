@@ -71,12 +71,22 @@ WorkspaceView::WorkspaceView(QWidget* parent) : QWidget(parent), d(std::make_uni
 WorkspaceView::~WorkspaceView() = default;
 
 void WorkspaceView::setScene(const WorkspaceScene& scene) {
+  LiveRobotPose live = std::move(d->scene.live);
   d->scene = scene;
+  d->scene.live = std::move(live);
   if (!d->fitted && width() > 50) d->fit();
   update();
 }
 
 const WorkspaceScene& WorkspaceView::scene() const { return d->scene; }
+
+void WorkspaceView::setLivePose(const LiveRobotPose& pose) {
+  if (pose == d->scene.live) return;
+  d->scene.live = pose;
+  update();
+}
+
+const LiveRobotPose& WorkspaceView::livePose() const { return d->scene.live; }
 QPointF WorkspaceView::mapFromWorld(pick::Point2 p) const { return d->vp().toPixel(p); }
 pick::Point2 WorkspaceView::mapToWorld(QPointF pixel) const { return d->vp().toWorld(pixel); }
 double WorkspaceView::scale() const { return d->vp().scale(); }

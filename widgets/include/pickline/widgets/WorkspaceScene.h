@@ -9,6 +9,7 @@
 #include "pickline/common/validation.hpp"
 #include "pickline/pick/critical_points.hpp"
 #include "pickline/pick/prediction.hpp"
+#include "pickline/widgets/LiveRobotPose.h"
 
 namespace pickline::widgets {
 
@@ -23,6 +24,7 @@ struct WorkspaceScene {
   std::vector<pick::PredictionResult> predictions;  //!< one per method (any order), pick points in the cell frame
   pick::Method selected{pick::Method::Proposed};    //!< drawn solid; the others ghosted
   std::string message;                              //!< shown when not empty (e.g. an invalid input)
+  LiveRobotPose live;                               //!< the live arm (WorkspaceView::setLivePose; setScene keeps it)
 };
 
 //! The scene of one pick problem: `critical` is used when `inputValidation` is ok, otherwise the

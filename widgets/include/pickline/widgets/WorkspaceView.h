@@ -24,6 +24,9 @@ class WorkspaceView : public QWidget {
 
   void setScene(const WorkspaceScene& scene);
   [[nodiscard]] const WorkspaceScene& scene() const;
+  //! The live arm drawn over the scene (cell frame); kept by setScene(). Repaints only when it changed.
+  void setLivePose(const LiveRobotPose& pose);
+  [[nodiscard]] const LiveRobotPose& livePose() const;
 
   //! World [mm] <-> widget pixel mapping of the current zoom and pan.
   [[nodiscard]] QPointF mapFromWorld(pick::Point2 p) const;

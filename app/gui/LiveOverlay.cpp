@@ -1,0 +1,97 @@
+// Live feedback -> views, at display rate. The pose is mapped base -> cell frame with the cell's
+// base pose (cell/frames.hpp); the elbow is the end of link 1 at q1 (the feedback's QActual).
+#include "LiveOverlay.h"
+
+#include <QTimer>
+#include <cmath>
+
+#include "LiveConnections.h"
+#include "pickline/cell/frames.hpp"
+#include "pickline/widgets/ProfilePlotWidget.h"
+#include "pickline/widgets/WorkspaceView.h"
+
+namespace pickline::gui {
+
+widgets::LiveRobotPose livePoseInCell(const cell::Cell& cell, const link::RobotState& state) {
+  const cell::BaseFrame frame = cell::base_frame(cell.robot);
+  widgets::LiveRobotPose p;
+  p.valid = true;
+  const cell::CellPoint tool = frame.to_cell(cell::BasePoint{state.tool.x, state.tool.y, state.tool.z});
+  const double a1 = cell.robot.link_lengths[0];
+  const cell::CellPoint elbow = frame.to_cell(
+      cell::BasePoint{a1 * std::cos(state.joints.q[0]), a1 * std::sin(state.joints.q[0]), state.tool.z});
+  p.tool = {tool.x, tool.y};
+  p.elbow = {elbow.x, elbow.y};
+  p.z = tool.z;
+  p.r = state.tool.r + cell.robot.base.yaw;
+  p.tcpSpeed = state.tcp_speed;
+  p.condition = link::to_string(state.condition);
+  return p;
+}
+
+LiveOverlay::LiveOverlay(LiveConnections* live, widgets::WorkspaceView* workspace,
+                         widgets::ProfilePlotWidget* plots, QObject* parent)
+    : QObject(parent), m_live(live), m_workspace(workspace), m_plots(plots), m_timer(new QTimer(this)) {
+  connect(m_live, &LiveConnections::robotFeedback, this, &LiveOverlay::onFeedback);
+  connect(m_live, &LiveConnections::stateChanged, this, [this](LiveSource s) {
+    if (s != LiveSource::Robot) return;
+    const bool up = m_live->status(LiveSource::Robot).state == comms::LinkState::Connected;
+    if (!m_live->isActive(LiveSource::Robot)) {
+      m_pose = {};
+      m_workspace->setLivePose(m_pose);
+    } else if (!up && m_pose.valid) {
+      m_pose.stale = true;  // the last pose of a lost link, greyed until the feedback is back
+      m_workspace->setLivePose(m_pose);
+    }
+  });
+  connect(m_timer, &QTimer::timeout, this, &LiveOverlay::flush);
+  m_timer->start(33);
+}
+
+void LiveOverlay::setFramePeriodMs(int ms) { m_timer->start(std::max(1, ms)); }
+
+void LiveOverlay::onFeedback(const comms::DobotFeedbackSample& sample) {
+  ++m_samples;
+  const auto& st = sample.state;
+  const std::uint64_t stamp = sample.packet.time_stamp;
+  const bool moving = st.tcp_speed > m_threshold;
+  if (moving && !m_moving) {
+    // Rest -> motion: the move began after the last packet at rest.
+    m_moveStartMs = m_haveRest ? m_restStampMs : stamp;
+    m_speed.clear();
+    m_speed.emplace_back(0.0, 0.0);
+    m_clearPending = true;
+    ++m_moves;
+    emit moveStarted();
+  }
+  if (!moving) {
+    m_haveRest = true;
+    m_restStampMs = stamp;
+  }
+  if (moving || m_moving) {
+    // The samples of the move, and the first one at rest after it (the end of the move).
+    const double t = stamp >= m_moveStartMs ? static_cast<double>(stamp - m_moveStartMs) * 1e-3 : 0.0;
+    m_speed.emplace_back(t, st.tcp_speed);
+  }
+  m_moving = moving;
+  m_latest = sample;
+  m_havePending = true;
+}
+
+void LiveOverlay::flush() {
+  if (!m_havePending) return;
+  m_havePending = false;
+  m_pose = livePoseInCell(m_cell, m_latest.state);
+  m_workspace->setLivePose(m_pose);
+  if (m_clearPending) {
+    m_plots->clearLiveSeries(widgets::ProfilePlotWidget::Quantity::Velocity);
+    m_clearPending = false;
+  }
+  if (!m_speed.empty()) {
+    m_plots->appendLiveSamples(widgets::ProfilePlotWidget::Quantity::Velocity, m_speed);
+    m_speed.clear();
+  }
+  ++m_frames;
+}
+
+}  // namespace pickline::gui

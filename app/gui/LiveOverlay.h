@@ -1,0 +1,83 @@
+#pragma once
+//! \file The robot's live feedback drawn over the workbench's views: the arm's pose in the 2D
+//! workspace view (cell frame), and the executed TCP speed over the planned profile in the
+//! velocity plot. The 8 ms feedback is collected as it arrives and handed to the views at most
+//! every `framePeriodMs` (default 33 ms: 30 frames/s), so the GUI paints at a display rate, not
+//! at the packet rate.
+//!
+//! A move is "being executed" from the first packet with a TCP speed above `moveThreshold` after
+//! a packet at rest; its live speed series starts at t = 0 (the time of the last packet at rest,
+//! from the feedback's TimeStamp: the controller's clock) and is drawn over the plotted plan,
+//! whose time axis also starts at the move's start. A new move clears the series.
+
+#include <QObject>
+#include <QPointF>
+#include <vector>
+
+#include "DobotSession.h"
+#include "pickline/cell/cell.hpp"
+#include "pickline/widgets/LiveRobotPose.h"
+
+class QTimer;
+
+namespace pickline::widgets {
+class WorkspaceView;
+class ProfilePlotWidget;
+}  // namespace pickline::widgets
+
+namespace pickline::gui {
+
+class LiveConnections;
+
+//! The arm's pose in the cell frame from one feedback state (base frame on the wire): the tool
+//! from ToolVectorActual, the elbow from q1 and link 1 (pure; also used by the tests' checks).
+[[nodiscard]] widgets::LiveRobotPose livePoseInCell(const cell::Cell& cell, const link::RobotState& state);
+
+class LiveOverlay : public QObject {
+  Q_OBJECT
+ public:
+  LiveOverlay(LiveConnections* live, widgets::WorkspaceView* workspace, widgets::ProfilePlotWidget* plots,
+              QObject* parent = nullptr);
+
+  //! The cell the pose is mapped with (its robot base and links).
+  void setCell(const cell::Cell& cell) { m_cell = cell; }
+  void setFramePeriodMs(int ms);
+  //! TCP speed above which the robot counts as moving [mm/s] (default 1).
+  void setMoveThreshold(double mmPerS) { m_threshold = mmPerS; }
+
+  //! The last pose handed to the workspace view.
+  [[nodiscard]] const widgets::LiveRobotPose& pose() const { return m_pose; }
+  //! Moves seen (rest -> motion transitions) and frames handed to the views.
+  [[nodiscard]] quint64 movesSeen() const { return m_moves; }
+  [[nodiscard]] quint64 framesDrawn() const { return m_frames; }
+  [[nodiscard]] quint64 samplesSeen() const { return m_samples; }
+
+ signals:
+  //! A move started (the live speed series was cleared).
+  void moveStarted();
+
+ private:
+  void onFeedback(const comms::DobotFeedbackSample& sample);
+  void flush();
+
+  LiveConnections* m_live;
+  widgets::WorkspaceView* m_workspace;
+  widgets::ProfilePlotWidget* m_plots;
+  cell::Cell m_cell;
+  QTimer* m_timer;
+  double m_threshold{1.0};
+  bool m_moving{false};
+  bool m_haveRest{false};
+  std::uint64_t m_restStampMs{0};
+  std::uint64_t m_moveStartMs{0};
+  bool m_clearPending{false};
+  bool m_havePending{false};
+  comms::DobotFeedbackSample m_latest;
+  std::vector<QPointF> m_speed;  // (t [s] since the move started, |v| [mm/s]) not drawn yet
+  widgets::LiveRobotPose m_pose;
+  quint64 m_moves{0};
+  quint64 m_frames{0};
+  quint64 m_samples{0};
+};
+
+}  // namespace pickline::gui
