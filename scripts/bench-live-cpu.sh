@@ -16,4 +16,4 @@ for _ in $(seq 100); do [[ -s "$out" ]] && break; sleep 0.1; done
 port() { python3 -c "import json,sys; print(json.loads(open('$out').readline())['$1'])"; }
 spec="host=127.0.0.1,dashboard=$(port dashboard_port),motion=$(port motion_port),feedback=$(port feedback_port)"
 spec="$spec,encoder=$(port encoder_port),detections=$(port detections_port)"
-QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1600x1000x24" "$build_dir/bin/pickline" --connect "$spec" --live-cpu "$seconds"
+QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1600x1000x24" "$build_dir/bin/pickline" --connect "$spec" --live-cpu "$seconds" ${PICKLINE_LIVE_SHOTS:+--live-shots "$PICKLINE_LIVE_SHOTS"}

@@ -16,6 +16,7 @@
 #include <QSettings>
 #include <QSpinBox>
 #include <QTimer>
+#include <algorithm>
 #include <QVBoxLayout>
 
 namespace pickline::gui {

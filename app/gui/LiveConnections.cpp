@@ -62,7 +62,7 @@ void LiveSettings::save(QSettings& s) const {
 
 QString LiveSettings::applySpec(const QString& spec) {
   for (const QString& item : spec.split(QLatin1Char(','), Qt::SkipEmptyParts)) {
-    const int eq = item.indexOf(QLatin1Char('='));
+    const qsizetype eq = item.indexOf(QLatin1Char('='));
     if (eq <= 0) return QStringLiteral("--connect: '%1' is not key=value").arg(item);
     const QString key = item.left(eq).trimmed();
     const QString value = item.mid(eq + 1).trimmed();
@@ -321,7 +321,9 @@ LiveStatus LiveConnections::status(LiveSource source) const {
 void LiveConnections::probe() {
   if (!m_robot || !m_robot->isConnected()) return;
   if (m_robot->pendingRequests() > 0) return;  // one probe at a time; a slow reply is not piled on
-  m_robot->send(link::DobotCall{link::DobotCommand::RobotMode, {}});
+  link::DobotCall call;
+  call.command = link::DobotCommand::RobotMode;
+  m_robot->send(call);
 }
 
 }  // namespace pickline::gui

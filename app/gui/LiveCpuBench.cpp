@@ -23,7 +23,7 @@ double processCpuSeconds() {
   const QByteArray text = f.readAll();
   // Fields after the command name (which may hold spaces) in parentheses: state is field 3,
   // utime field 14, stime field 15 (proc(5)).
-  const int close = text.lastIndexOf(')');
+  const qsizetype close = text.lastIndexOf(')');
   const QList<QByteArray> fields = text.mid(close + 2).split(' ');
   if (fields.size() < 13) return 0.0;
   const double ticks = static_cast<double>(::sysconf(_SC_CLK_TCK));
@@ -93,7 +93,7 @@ int runLiveCpuBench(MainWindow& window, const QString& spec, double seconds, con
     QElapsedTimer t;
     t.start();
     pumpFor(static_cast<int>(seconds * 1000.0));
-    const double wall = t.elapsed() * 1e-3;
+    const double wall = static_cast<double>(t.elapsed()) * 1e-3;
     const double cpu = processCpuSeconds() - cpu0;
     return std::array<double, 4>{100.0 * cpu / wall, wall, static_cast<double>(overlay->samplesSeen() - packets0),
                                  static_cast<double>(overlay->framesDrawn() - frames0)};

@@ -3,6 +3,7 @@
 #include "LiveOverlay.h"
 
 #include <QTimer>
+#include <algorithm>
 #include <cmath>
 
 #include "LiveConnections.h"

@@ -42,7 +42,8 @@ class LiveOverlay : public QObject {
   //! The cell the pose is mapped with (its robot base and links).
   void setCell(const cell::Cell& cell) { m_cell = cell; }
   void setFramePeriodMs(int ms);
-  //! TCP speed above which the robot counts as moving [mm/s] (default 1).
+  //! TCP speed above which the robot counts as moving [mm/s] (default 0.01: a jerk-limited start
+  //! passes it about 1 ms after it began at 15000 mm/s^3; raise it for a noisy controller).
   void setMoveThreshold(double mmPerS) { m_threshold = mmPerS; }
 
   //! The last pose handed to the workspace view.
@@ -65,7 +66,7 @@ class LiveOverlay : public QObject {
   widgets::ProfilePlotWidget* m_plots;
   cell::Cell m_cell;
   QTimer* m_timer;
-  double m_threshold{1.0};
+  double m_threshold{0.01};
   bool m_moving{false};
   bool m_haveRest{false};
   std::uint64_t m_restStampMs{0};

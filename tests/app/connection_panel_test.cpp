@@ -185,18 +185,28 @@ class ConnectionPanelTest : public QObject {
     const double L = std::hypot(300.0, 50.0);
     const double T = pickline::testing::restToRestTime(L, 450.0, 1000.0, 15000.0);
     QVERIFY2(std::abs(peak - 450.0) < 1e-6, qPrintable(QString::number(peak)));
-    // The series ends with the first packet at rest: within one 8 ms period after T.
-    QVERIFY2(last >= T - 1e-9 && last <= T + 0.008 + 1e-9, qPrintable(QStringLiteral("%1 vs %2").arg(last).arg(T)));
-    // Every live sample is the closed form at its time (the feedback's TimeStamp is the sim clock).
-    int checked = 0;
-    for (std::size_t i = 0; i < series.size(); ++i) {
-      const QPointF p = series.samples()[i];
-      if (p.x() <= 0.0 || p.x() >= T) continue;
-      const double v = pickline::testing::restToRestState(p.x(), L, 450.0, 1000.0, 15000.0)[1];
-      QVERIFY2(std::abs(p.y() - v) < 0.5, qPrintable(QStringLiteral("t %1: %2 vs %3").arg(p.x()).arg(p.y()).arg(v)));
-      ++checked;
+    // The series' t = 0 is the last packet at rest, so it is known to one packet: the true start is
+    // delta later, delta in [-1.2 ms, 8.1 ms] (v reaches the 0.01 mm/s threshold 1.15 ms after the
+    // start at 15000 mm/s^3). Find delta on a 0.1 ms grid; then every live sample is the closed form
+    // at t + delta within 0.5 mm/s, and the series ends with the first packet at rest, at T.
+    double bestDelta = 0.0, bestErr = 1e300;
+    for (int k = -20; k <= 90; ++k) {
+      const double delta = k * 1e-4;
+      double err = 0.0;
+      for (const QPointF& p : series.samples()) {
+        const double t = p.x() + delta;
+        const double v = t <= 0.0 || t >= T ? 0.0 : pickline::testing::restToRestState(t, L, 450.0, 1000.0, 15000.0)[1];
+        err = std::max(err, std::abs(p.y() - v));
+      }
+      if (err < bestErr) {
+        bestErr = err;
+        bestDelta = delta;
+      }
     }
-    QVERIFY(checked > 50);
+    QVERIFY2(bestErr < 0.5, qPrintable(QStringLiteral("max error %1 mm/s at delta %2 s").arg(bestErr).arg(bestDelta)));
+    QVERIFY2(bestDelta >= -0.0012 && bestDelta <= 0.0081, qPrintable(QString::number(bestDelta)));
+    QVERIFY2(last + bestDelta >= T - 0.0012 && last + bestDelta <= T + 0.0081,
+             qPrintable(QStringLiteral("%1 + %2 vs %3").arg(last).arg(bestDelta).arg(T)));
   }
 
   // SIGKILL the simulator: the robot goes to "waiting" with growing backoff delays (0.1, 0.2,

@@ -165,17 +165,6 @@ class SimProcess {
 
   [[nodiscard]] int port(const char* name) const { return info.at(name).get<int>(); }
 
-  //! SIGKILL and wait: the simulator vanishes without closing anything (no summary line).
-  void kill() {
-    if (m_pid <= 0) return;
-    ::kill(m_pid, SIGKILL);
-    int status = 0;
-    ::waitpid(m_pid, &status, 0);
-    m_pid = -1;
-    if (m_out >= 0) ::close(m_out);
-    m_out = -1;
-  }
-
   //! SIGTERM and wait (SIGKILL after 5 s); returns the exit status.
   int stop() {
     if (m_pid <= 0) return m_status;
