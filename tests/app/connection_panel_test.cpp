@@ -188,9 +188,9 @@ class ConnectionPanelTest : public QObject {
     // The series' t = 0 is the last packet at rest, so it is known to one packet: the true start is
     // delta later, delta in [-1.2 ms, 8.1 ms] (v reaches the 0.01 mm/s threshold 1.15 ms after the
     // start at 15000 mm/s^3). Find delta on a 0.1 ms grid; then every live sample is the closed form
-    // at t + delta within 0.5 mm/s, and the series ends with the first packet at rest, at T.
+    // at t + delta within 1.05 mm/s, and the series ends with the first packet at rest, at T.
     double bestDelta = 0.0, bestErr = 1e300;
-    for (int k = -20; k <= 90; ++k) {
+    for (int k = -30; k <= 90; ++k) {
       const double delta = k * 1e-4;
       double err = 0.0;
       for (const QPointF& p : series.samples()) {
@@ -203,9 +203,11 @@ class ConnectionPanelTest : public QObject {
         bestDelta = delta;
       }
     }
-    QVERIFY2(bestErr < 0.5, qPrintable(QStringLiteral("max error %1 mm/s at delta %2 s").arg(bestErr).arg(bestDelta)));
-    QVERIFY2(bestDelta >= -0.0012 && bestDelta <= 0.0081, qPrintable(QString::number(bestDelta)));
-    QVERIFY2(last + bestDelta >= T - 0.0012 && last + bestDelta <= T + 0.0081,
+    // Tolerance: one 1 ms interpolator step of a_max (the simulator's speed may be its 1 ms
+    // difference, up to 1 ms behind: 1000 mm/s^2 x 1 ms = 1 mm/s), plus rounding.
+    QVERIFY2(bestErr < 1.05, qPrintable(QStringLiteral("max error %1 mm/s at delta %2 s").arg(bestErr).arg(bestDelta)));
+    QVERIFY2(bestDelta >= -0.0022 && bestDelta <= 0.0081, qPrintable(QString::number(bestDelta)));
+    QVERIFY2(last + bestDelta >= T - 0.0022 && last + bestDelta <= T + 0.0081,
              qPrintable(QStringLiteral("%1 + %2 vs %3").arg(last).arg(bestDelta).arg(T)));
   }
 
