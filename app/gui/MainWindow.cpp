@@ -43,6 +43,7 @@
 #include "CellMapping.h"
 #include "ComparisonRunner.h"
 #include "HelpDialogs.h"
+#include "LiveDock.h"
 #include "ParameterCommand.h"
 #include "SimulationPage.h"
 #include "ViewExport.h"
@@ -299,6 +300,8 @@ void MainWindow::Private::buildDocks() {
   q->tabifyDockWidget(rdock, udock);
   rdock->raise();
   q->resizeDocks({rdock}, {pickTable->minimumHeight() + 30}, Qt::Vertical);
+  // Live: the connection panel (robot, encoder, detections) and the live pose / speed overlay.
+  installLiveDock(q, model, workspace, plots, options.useSettings);
 
   QObject::connect(panel, &widgets::ParametersPanel::parametersEdited, q,
                    [this](const widgets::ParameterSet& before, const widgets::ParameterSet& after,

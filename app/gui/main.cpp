@@ -3,6 +3,7 @@
 
 #include "CameraPanel.h"
 #include "HeadlessModes.h"
+#include "LiveCpuBench.h"
 #include "MainWindow.h"
 #include "PlaybackModes.h"
 #include "pickline/widgets/DoorPathView3D.h"
@@ -53,6 +54,19 @@ int main(int argc, char** argv) {
                              QStringLiteral("Time N frames of the 3D cell playing a run (~200 workpieces) and exit."),
                              QStringLiteral("N"));
   parser.addOption(bench3d);
+  QCommandLineOption connectSpec(QStringLiteral("connect"),
+                                 QStringLiteral("Live settings for --live-cpu: key=value,... (host, dashboard, motion, "
+                                                "feedback, encoder, detections, heartbeat_ms, ...)."),
+                                 QStringLiteral("SPEC"));
+  QCommandLineOption liveCpu(QStringLiteral("live-cpu"),
+                             QStringLiteral("Connect (see --connect), run moves, print the CPU % of S seconds per view, exit."),
+                             QStringLiteral("S"));
+  QCommandLineOption liveShots(QStringLiteral("live-shots"),
+                               QStringLiteral("With --live-cpu: save the connected window per view into DIR."),
+                               QStringLiteral("DIR"));
+  parser.addOption(liveShots);
+  parser.addOption(connectSpec);
+  parser.addOption(liveCpu);
   parser.addOption(screenshot);
   parser.addOption(benchLive);
   parser.addOption(cellFile);
@@ -62,7 +76,7 @@ int main(int argc, char** argv) {
   parser.process(app);
 
   const bool headless = parser.isSet(screenshot) || parser.isSet(bench) || parser.isSet(benchLive) ||
-                        parser.isSet(bench3d);
+                        parser.isSet(bench3d) || parser.isSet(liveCpu);
   pickline::gui::MainWindow::Options options;
   options.useSettings = !headless;  // headless runs are reproducible: no restored layout or last file
   pickline::gui::MainWindow window(options);
@@ -91,6 +105,12 @@ int main(int argc, char** argv) {
   }
   if (parser.isSet(cameraSource) || parser.isSet(cameraImage)) window.showView(pickline::gui::MainWindow::View::Camera);
 
+  if (parser.isSet(liveCpu)) {
+    bool ok = false;
+    const double seconds = parser.value(liveCpu).toDouble(&ok);
+    return pickline::gui::runLiveCpuBench(window, parser.value(connectSpec), ok && seconds > 0 ? seconds : 30.0,
+                                           parser.value(liveShots));
+  }
   if (parser.isSet(screenshot)) {
     const QStringList wh = parser.value(shotSize).split(QLatin1Char('x'));
     bool okW = false, okH = false;

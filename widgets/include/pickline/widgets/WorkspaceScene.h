@@ -9,6 +9,7 @@
 #include "pickline/common/validation.hpp"
 #include "pickline/pick/critical_points.hpp"
 #include "pickline/pick/prediction.hpp"
+#include "pickline/widgets/LiveRobotPose.h"
 
 namespace pickline::widgets {
 
@@ -25,6 +26,7 @@ struct WorkspaceScene {
   std::string message;                              //!< shown when not empty (e.g. an invalid input)
   std::vector<std::string> problems;                //!< why the shown pick cannot be executed (red list)
   std::string stale;  //!< not empty: an input is invalid and this is the last valid scene (the reason)
+  LiveRobotPose live;                               //!< the live arm (WorkspaceView::setLivePose; setScene keeps it)
 };
 
 //! "the path of D meets parts II and III (not I)" for the trajectory case (what alpha, beta and
