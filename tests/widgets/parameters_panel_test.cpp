@@ -107,7 +107,7 @@ class ParametersPanelTest : public QObject {
     QVERIFY(yOf(label) > yOf(panel.spinBox(ParameterField::StartVelocity)));
     QVERIFY(yOf(label) < yOf(panel.spinBox(ParameterField::EndVelocity)));
     // A message naming no panel field goes under the form.
-    panel.setValidation(pickline::Validation::invalid("effector.x", "effector.x must be finite"));
+    panel.setValidation(pickline::Validation::invalid("/robot/joint_max_velocity/2", "/robot/joint_max_velocity/2 must be positive"));
     QApplication::processEvents();
     QCOMPARE(panel.invalidField(), -1);
     QVERIFY(yOf(label) > yOf(panel.spinBox(ParameterField::VerticalMaxJerk)));
@@ -127,13 +127,14 @@ class ParametersPanelTest : public QObject {
         {"start_velocity", ParameterField::StartVelocity},
         {"distance", ParameterField::Distance},
         {"max_acceleration", ParameterField::MaxAcceleration},
+        {"effector.x", ParameterField::EffectorX},  // E is a panel field (issue 13, section 1.3)
     };
     for (const auto& [name, field] : rows) {
       QVERIFY2(pickline::widgets::fieldFromCoreName(name, &f), name);
       QCOMPARE(f, field);
     }
     // Exact names only: a joint's velocity limit is not F, and no substring matches.
-    for (const char* other : {"/robot/joint_max_velocity/2", "/robot/joint_max_acceleration/0", "effector.x",
+    for (const char* other : {"/robot/joint_max_velocity/2", "/robot/joint_max_acceleration/0", "effector.z",
                               "/heights/lift_height", "vertical.max_jerk", "max_velocity (F)", "/conveyor/speed/x",
                               "/output/speed", ""})
       QVERIFY2(!pickline::widgets::fieldFromCoreName(other, &f), other);

@@ -9,8 +9,8 @@
 
 namespace pickline::sim {
 
-RunRecord take_record(const cell::Cell& cell, LineSimulation&& finished) {
-  RunRecord r;
+ReplayRecord take_record(const cell::Cell& cell, LineSimulation&& finished) {
+  ReplayRecord r;
   r.cell = cell;
   r.workpieces = finished.workpieces();
   r.timeline = finished.timeline();
@@ -18,7 +18,7 @@ RunRecord take_record(const cell::Cell& cell, LineSimulation&& finished) {
   return r;
 }
 
-RunReplay::RunReplay(RunRecord record) : m_record(std::move(record)), m_error{} {
+RunReplay::RunReplay(ReplayRecord record) : m_record(std::move(record)), m_error{} {
   const auto& w = m_record.workpieces;
   const auto& ev = m_record.events;
   const auto& en = m_record.timeline.entries;

@@ -448,7 +448,12 @@ TEST(CellFields, EveryAcceptedCellAtALowerBoundGivesFiniteResults) {
     pickline::sim::SimulationConfig config;
     config.count = 5;
     const auto s = pickline::sim::simulate(c, config);
-    ASSERT_TRUE(s.ok()) << f.pointer << ": " << s.error.message;
+    if (!s.ok()) {
+      // The only accepted refusal: the bounded joint check (sim::kMaxMoveSamples) of a cell whose
+      // limits make a move last longer than the bound allows (e.g. a_max at its lower bound).
+      EXPECT_EQ(s.error.field, "/motion") << f.pointer << ": " << s.error.message;
+      continue;
+    }
     EXPECT_TRUE(std::isfinite(s.stats.duration)) << f.pointer;
     EXPECT_TRUE(std::isfinite(s.stats.picks_per_minute)) << f.pointer;
     EXPECT_TRUE(std::isfinite(s.stats.cycle_mean)) << f.pointer;

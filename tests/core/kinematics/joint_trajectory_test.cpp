@@ -112,7 +112,7 @@ TEST(JointTrajectory, PeaksAndViolationAreTheChecksOwn) {
 
 TEST(JointTrajectory, StopsAtTheFirstUnreachableSample) {
   pk::SampledTrajectory traj;
-  for (int i = 0; i <= 100; ++i) traj.push_back({i * 1e-3, 300.0 + 5.0 * i, 0.0, -50.0, 0.0});  // leaves 600 mm
+  for (int i = 0; i <= 100; ++i) traj.push_back({i * 0.1, 300.0 + 5.0 * i, 0.0, -50.0, 0.0});  // 50 mm/s, leaves 600 mm
   const auto jt = pk::joint_trajectory(arm(), traj);
   ASSERT_EQ(jt.report.status, pk::FeasibilityStatus::Violation);
   EXPECT_EQ(jt.report.violation->kind, pk::ViolationKind::Unreachable);

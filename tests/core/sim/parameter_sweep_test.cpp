@@ -52,6 +52,6 @@ TEST(ParameterSweep, InvalidPointNamesTheCellField) {
   cfg.count = 10;
   const auto r = ps::simulate_sweep_point(cell, cfg, {100.0, 1000.0, 15000.0, 150.0});  // v_c >= F
   EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.error.field.rfind("cell/", 0), 0u) << r.error.field;
+  EXPECT_EQ(r.error.field, "/conveyor/speed") << r.error.field;  // the cell pointer (docs/errors.md)
   EXPECT_FALSE(r.error.message.empty());
 }

@@ -25,7 +25,7 @@
 namespace pickline::sim {
 
 //! Everything a playback of one run needs (plain data).
-struct RunRecord {
+struct ReplayRecord {
   cell::Cell cell;                     //!< the cell that was simulated
   std::vector<Workpiece> workpieces;   //!< LineSimulation::workpieces(), in id order
   std::vector<WorkpieceEvent> events;  //!< the final event log (record_events), in id order
@@ -35,13 +35,13 @@ struct RunRecord {
 //! Moves the record out of a LineSimulation that has run to its end (run_to_end(), or advanced
 //! until finished()). The simulation must have been configured with record_events and
 //! record_timeline; RunReplay::validate() reports what is missing.
-[[nodiscard]] RunRecord take_record(const cell::Cell& cell, LineSimulation&& finished);
+[[nodiscard]] ReplayRecord take_record(const cell::Cell& cell, LineSimulation&& finished);
 
-//! State queries over a RunRecord at any time.
+//! State queries over a ReplayRecord at any time.
 class RunReplay {
  public:
   RunReplay() = default;
-  explicit RunReplay(RunRecord record);
+  explicit RunReplay(ReplayRecord record);
 
   //! Empty when the record can be played back; otherwise the reason: "events" (not one event per
   //! workpiece in id order: the run did not record its events), "timeline" (entries not in time
@@ -50,7 +50,7 @@ class RunReplay {
   [[nodiscard]] const Validation& validate() const noexcept { return m_error; }
   [[nodiscard]] bool ok() const noexcept { return m_error.ok(); }
 
-  [[nodiscard]] const RunRecord& record() const noexcept { return m_record; }
+  [[nodiscard]] const ReplayRecord& record() const noexcept { return m_record; }
   //! First arrival (0) [s].
   [[nodiscard]] double start_time() const noexcept { return 0.0; }
   //! The last event of the run: the latest of arrivals, decisions, releases and the timeline's
@@ -71,7 +71,7 @@ class RunReplay {
   [[nodiscard]] std::size_t arrived_count(double t) const noexcept;
 
  private:
-  RunRecord m_record;
+  ReplayRecord m_record;
   Validation m_error{Validation::invalid("events", "no run recorded")};
   double m_end{0.0};
 };
