@@ -41,7 +41,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 }
 
 TEST(CliCellMapping, FlagErrorsNameTheFlagAndThePointer) {
-  const std::string base = "predict --effector 0,-300 --workpiece -500,300 ";
+  const std::string base = "predict --effector 20,-300 --workpiece -500,300 ";
   expect_one_line_error(run_cli(base + "--vmax -50"),
                         "--vmax (/motion/max_velocity): F (level max velocity) must be a finite number in "
                         "[1e-06, 1e+07] mm/s, got -50");

@@ -44,7 +44,7 @@ std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 TEST(CliOutput, StandardOutputToAFullDeviceIsAnError) {
   // Every command that prints to standard output: /dev/full accepts the open and fails the write.
   for (const std::string args :
-       {"profile --distance 300 --vmax 450 --amax 1000 --jmax 15000", "predict --effector 0,-300 --workpiece -500,300",
+       {"profile --distance 300 --vmax 450 --amax 1000 --jmax 15000", "predict --effector 20,-300 --workpiece -500,300",
         "simulate --count 3", "simulate --table4 --count 2", "sweep --count 2 --F 400 --amax 1000 --jmax 20000 --vc 100",
         "compare --repeats 1", "--help"}) {
     const std::string cmd = "'" + std::string(PICKLINE_CLI) + "' " + args + " >/dev/full 2>'" +
@@ -242,8 +242,8 @@ TEST(CliLimits, WorkIsBoundedBeforeItStarts) {
   EXPECT_FALSE(fs::exists(temp_dir() / "ts.csv"));
   // A cell that validates but whose moves would need billions of joint-check samples.
   auto cell = nlohmann::ordered_json::parse(read_file(std::string(PICKLINE_SOURCE_DIR) + "/resources/default_cell.json"));
-  cell["motion"] = {{"max_velocity", 1e-3}, {"max_acceleration", 1e-3}, {"max_jerk", 1e-3}};
-  cell["conveyor"]["speed"] = 1e-4;
+  cell["motion"] = {{"max_velocity", 2e-3}, {"max_acceleration", 1e-3}, {"max_jerk", 1e-3}};
+  cell["conveyor"]["speed"] = 1e-3;  // the lowest belt speed a cell accepts, below F
   const auto slow = temp_dir() / "slow_cell.json";
   write_file(slow, cell.dump(2));
   expect_error_line(run_cli("simulate --count 2 --cell " + q(slow)), 2, "/motion", "slow cell");

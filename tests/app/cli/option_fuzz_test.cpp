@@ -43,7 +43,7 @@ const std::vector<Command>& commands() {
        {{"--distance", Kind::Real}, {"--vmax", Kind::Real}, {"--amax", Kind::Real}, {"--jmax", Kind::Real},
         {"--vs", Kind::Real}, {"--ve", Kind::Real}, {"--ts", Kind::Real}}},
       {"predict",
-       {{"--effector", "0,-300"}, {"--workpiece", "-500,300"}},
+       {{"--effector", "20,-300"}, {"--workpiece", "-500,300"}},
        {{"--effector", Kind::Point}, {"--workpiece", Kind::Point}, {"--base", Kind::Point}, {"--vc", Kind::Real},
         {"--vmax", Kind::Real}, {"--amax", Kind::Real}, {"--jmax", Kind::Real}, {"--vmax-z", Kind::Real},
         {"--amax-z", Kind::Real}, {"--jmax-z", Kind::Real}, {"--lup", Kind::Real}, {"--ldown", Kind::Real},
