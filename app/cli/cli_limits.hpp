@@ -21,6 +21,10 @@ inline constexpr std::size_t kMaxCsvColumns = 1'000;
 inline constexpr std::size_t kMaxProfileSamples = 1'000'000;
 //! Most workpieces of one `simulate` run (--count).
 inline constexpr std::uint64_t kMaxSimulateCount = 1'000'000;
+//! Most workpieces of one `simulate-vision` run (--count); every one is rendered and detected.
+inline constexpr std::uint64_t kMaxSimulateVisionCount = 10'000;
+//! Most camera frames one `simulate-vision` run renders and detects (~3 ms of CPU each: ~5 min).
+inline constexpr std::uint64_t kMaxSimulateVisionFrames = 100'000;
 //! Most rows `simulate --trace` writes (about 100 bytes each: ~0.5 GB, streamed, never held).
 inline constexpr std::size_t kMaxTraceRows = 5'000'000;
 //! Most workpieces per set of `simulate --table4` (10 runs: 5 sets x 2 methods).

@@ -177,6 +177,13 @@ void run_predict(const PredictOptions& o) {
                                                                                         : "";
     for (const auto& [pointer, opt] : given)
       if (v.field == pointer) option = opt;
+    // A cell rule broken by a combination (--base moving the place points out of reach): every
+    // given flag is named, the cell's pointer stays in the message.
+    if (option.empty() && !given.empty()) {
+      for (const auto& [pointer, opt] : given)
+        if (option.find(opt) == std::string::npos) option += (option.empty() ? "" : ", ") + opt;
+      if (o.cell) option += ", --cell";
+    }
     if (option.empty() && o.cell) option = "--cell";
     throw UsageError{with_option(std::move(v), option).message};
   }

@@ -7,10 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "closed_loop_run.hpp"
 #include "command_registry.hpp"
+#include "option_values.hpp"
 #include "run_record_options.hpp"
 #include "sim_common.hpp"
 
@@ -21,7 +23,7 @@ struct RunOptions {
   std::string robot;
   std::string encoder;
   std::string detections;
-  std::string cell_path;
+  std::optional<std::string> cell_path;  // unset: the built-in cell
   std::uint64_t count{0};
   int dashboard_port{29999};
   int motion_port{30003};
@@ -123,7 +125,7 @@ const CommandRegistration kRun{[](CLI::App& root) {
       ->required();
   cmd->add_option("--encoder", o->encoder, "belt encoder, Modbus TCP HOST:PORT")->required();
   cmd->add_option("--detections", o->detections, "camera detection lines, TCP HOST:PORT")->required();
-  cmd->add_option("--cell", o->cell_path, "cell file (default: the built-in cell)");
+  add_text_option(cmd, "--cell", o->cell_path, "cell file (default: the built-in cell)");
   cmd->add_option("--count", o->count,
                   "complete once the camera's id N-1 has been seen and every workpiece is decided (0 = no limit)");
   cmd->add_option("--dashboard-port", o->dashboard_port, "Dobot dashboard port (29999)");
@@ -148,7 +150,7 @@ const CommandRegistration kRun{[](CLI::App& root) {
     char name[] = "pickline-cli";
     char* argv[] = {name, nullptr};
     QCoreApplication app(argc, argv);
-    config.hooks = makeRunHooks(*ro, config, o->cell_path.empty() ? "built-in" : o->cell_path);
+    config.hooks = makeRunHooks(*ro, config, o->cell_path ? *o->cell_path : std::string{"built-in"});
     const RunOutcome out = runClosedLoop(config);
     fmt::print("{}", sim::run_summary_json(out.summary));
     std::fflush(stdout);

@@ -9,8 +9,11 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
+#include "cli_limits.hpp"
 #include "command_registry.hpp"
+#include "option_values.hpp"
 #include "pickline/camera/camera_model.hpp"
 #include "pickline/camera/scene.hpp"
 #include "pickline/camera/workpiece_geometry.hpp"
@@ -26,11 +29,16 @@ namespace {
 struct SimulateVisionOptions {
   SimOptions sim;
   std::string format{"mono"};
+  std::optional<std::string> exposure_text;  // [ms], (0.01, 33)
+  std::optional<std::string> noise_text;     // [DN], [0, 50]
   double exposure_ms{5.0};
   double noise{2.0};
 };
 
-void run_simulate_vision(const SimulateVisionOptions& o) {
+void run_simulate_vision(SimulateVisionOptions& o) {
+  parse_sim_numbers(o.sim, limits::kMaxSimulateVisionCount);
+  if (o.exposure_text) o.exposure_ms = real_option("--exposure-ms", *o.exposure_text, 0.01, 33.0, "ms");
+  if (o.noise_text) o.noise = real_option("--noise", *o.noise_text, 0.0, 50.0, "DN");
   cell::Cell c = load_cell_option(o.sim.cell_path);
   sim::SimulationConfig config;
   apply_sim_options(o.sim, c, config);
@@ -52,6 +60,12 @@ void run_simulate_vision(const SimulateVisionOptions& o) {
   const double half_view = 0.5 * std::hypot(cam.width, cam.height) * cam.mm_per_px;
   vc.t_begin = 0.0;
   vc.t_end = stream.workpieces.back().arrival_time + (cam.center.x + half_view + 60.0) / c.conveyor.speed;
+  const double frames = std::floor((vc.t_end - vc.t_begin) * cam.frame_rate) + 1.0;
+  if (!(frames <= static_cast<double>(limits::kMaxSimulateVisionFrames)))
+    throw UsageError{fmt::format(
+        "--count: {} workpieces at {} /min make {} camera frames at {} frames/s; at most {} frames are rendered "
+        "(fewer workpieces or a higher --rate)",
+        config.count, config.stream.rate, frames, cam.frame_rate, limits::kMaxSimulateVisionFrames)};
   Validation error;
   const auto seen = vision::observe_stream(scene, vc, &error);
   if (!error.ok()) throw UsageError{"vision: " + error.message};
@@ -106,9 +120,9 @@ const CommandRegistration kSimulateVision{[](CLI::App& root) {
   add_sim_flags(cmd, o->sim);
   cmd->add_option("--pixel-format", o->format, "mono (the paper's acA1300-30gm) or color")
       ->check(CLI::IsMember({"mono", "color"}));
-  cmd->add_option("--exposure-ms", o->exposure_ms, "exposure [ms] (motion blur = belt speed x exposure)")
-      ->check(CLI::Range(0.01, 33.0));
-  cmd->add_option("--noise", o->noise, "sensor noise sigma [DN]")->check(CLI::Range(0.0, 50.0));
+  add_text_option(cmd, "--exposure-ms", o->exposure_text,
+                  "exposure [ms], 0.01 to 33 (motion blur = belt speed x exposure; default 5)");
+  add_text_option(cmd, "--noise", o->noise_text, "sensor noise sigma [DN], 0 to 50 (default 2)");
   cmd->callback([o] { run_simulate_vision(*o); });
 }};
 

@@ -8,10 +8,16 @@
 
 #include <fmt/core.h>
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <new>
+#include <string>
 
 #include "cli_output.hpp"
 
@@ -42,6 +48,29 @@ int finish(int status) {
   return status;
 }
 
+#if !PICKLINE_CLI_FULL
+// pickline-cli runs the commands it has; anything else (the camera commands, --help, --version,
+// no command, a mistyped one) is pickline-cli-vision's, the same CLI with OpenCV (app/CMakeLists.txt).
+bool runs_here(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    if (sub->get_name() == argv[1]) return true;
+  return false;
+}
+
+// Replaces this process with pickline-cli-vision (same arguments, same standard streams); returns
+// the exit status only when that fails.
+int run_vision_cli(char** argv) {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path full = (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "pickline-cli-vision";
+  ::execv(full.c_str(), argv);
+  print_error(fmt::format("this command needs pickline-cli-vision next to pickline-cli, and '{}' cannot be run ({})",
+                          full.string(), std::strerror(errno)));
+  return static_cast<int>(pickline::cli::ExitCode::Failure);
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -54,6 +83,9 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", PICKLINE_VERSION);
     app.require_subcommand(1);
     for (const auto& setup : command_setups()) setup(app);
+#if !PICKLINE_CLI_FULL
+    if (!runs_here(app, argc, argv)) return run_vision_cli(argv);
+#endif
     try {
       app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -3,6 +3,7 @@
 #include <QDockWidget>
 #include <QMainWindow>
 #include <QScrollArea>
+#include <algorithm>
 
 #include "ConnectionPanel.h"
 #include "LiveConnections.h"
@@ -20,12 +21,21 @@ void installLiveDock(QMainWindow* window, WorkbenchModel* model, widgets::Worksp
   scroll->setWidget(panel);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
-  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  scroll->setMinimumWidth(panel->sizeHint().width() + 16);
+  // Narrow screens (1280 x 720) keep the whole window on screen: the panel scrolls sideways below
+  // 360 px instead of widening the window.
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+  scroll->setMinimumWidth(std::min(panel->sizeHint().width() + 16, 360));
   auto* dock = new QDockWidget(QObject::tr("Connections"), window);
   dock->setObjectName(QStringLiteral("connectionsDock"));
   dock->setWidget(scroll);
-  window->addDockWidget(Qt::RightDockWidgetArea, dock);
+  // A tab beside the parameters (the engineer's panel stays in front; the operator clicks
+  // "Connections"): one side column, so the views keep the width.
+  if (auto* parameters = window->findChild<QDockWidget*>(QStringLiteral("parametersDock"))) {
+    window->tabifyDockWidget(parameters, dock);
+    parameters->raise();
+  } else {
+    window->addDockWidget(Qt::LeftDockWidgetArea, dock);
+  }
 
   auto* overlay = new LiveOverlay(live, workspace, plots, window);
   overlay->setObjectName(QStringLiteral("liveOverlay"));

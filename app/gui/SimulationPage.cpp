@@ -127,12 +127,16 @@ SimulationPage::SimulationPage(std::function<cell::Cell()> cellSource, QWidget* 
   m_play = new QPushButton(tr("Play in 3D"), runPage);
   m_play->setToolTip(tr("Play the finished run in the 3D cell tab"));
   m_export = new QPushButton(tr("Export events CSV…"), runPage);
-  bar->addWidget(m_run);
-  bar->addWidget(m_cancel);
-  bar->addWidget(m_progress, 1);
-  bar->addWidget(m_play);
-  bar->addWidget(m_export);
+  bar->addStretch(1);
   rl->addLayout(bar);
+  // Inputs above, actions below: the page fits beside the parameters on a 1280 px screen.
+  auto* actions = new QHBoxLayout;
+  actions->addWidget(m_run);
+  actions->addWidget(m_cancel);
+  actions->addWidget(m_progress, 1);
+  actions->addWidget(m_play);
+  actions->addWidget(m_export);
+  rl->addLayout(actions);
   m_counters = new QLabel(runPage);
   m_counters->setObjectName(QStringLiteral("simCounters"));
   QFont big = m_counters->font();
@@ -177,7 +181,7 @@ SimulationPage::SimulationPage(std::function<cell::Cell()> cellSource, QWidget* 
   auto* sweepPage = new QWidget(m_tabs);
   auto* sl = new QVBoxLayout(sweepPage);
   sl->setContentsMargins(8, 6, 8, 6);
-  auto* axes = new QHBoxLayout;
+  auto* axes = new QVBoxLayout;  // one axis per row (narrow screens)
   const auto axisBox = [&](const QString& title, AxisFields& f) {
     auto* g = new QGroupBox(title, sweepPage);
     auto* fl = new QHBoxLayout(g);

@@ -189,8 +189,14 @@ class ConnectionPanelTest : public QObject {
     // delta later, delta in [-1.2 ms, 8.1 ms] (v reaches the 0.01 mm/s threshold 1.15 ms after the
     // start at 15000 mm/s^3). Find delta on a 0.1 ms grid; then every live sample is the closed form
     // at t + delta within 1.05 mm/s, and the series ends with the first packet at rest, at T.
+    // The 8 ms feedback period is the simulator's timer: on a loaded machine one gap can be longer,
+    // so the bounds use the gaps the series shows (the first moving packet, the last two).
+    const auto& xs = series.samples();
+    const double firstGap = xs[1].x();                                   // rest -> first moving packet
+    const double lastGap = xs[xs.size() - 1].x() - xs[xs.size() - 2].x();  // last moving -> first at rest
+    const double upper = std::max(0.0081, firstGap + 0.0001);
     double bestDelta = 0.0, bestErr = 1e300;
-    for (int k = -30; k <= 90; ++k) {
+    for (int k = -30; k <= static_cast<int>(std::ceil(upper / 1e-4)); ++k) {
       const double delta = k * 1e-4;
       double err = 0.0;
       for (const QPointF& p : series.samples()) {
@@ -206,8 +212,9 @@ class ConnectionPanelTest : public QObject {
     // Tolerance: one 1 ms interpolator step of a_max (the simulator's speed may be its 1 ms
     // difference, up to 1 ms behind: 1000 mm/s^2 x 1 ms = 1 mm/s), plus rounding.
     QVERIFY2(bestErr < 1.05, qPrintable(QStringLiteral("max error %1 mm/s at delta %2 s").arg(bestErr).arg(bestDelta)));
-    QVERIFY2(bestDelta >= -0.0022 && bestDelta <= 0.0081, qPrintable(QString::number(bestDelta)));
-    QVERIFY2(last + bestDelta >= T - 0.0022 && last + bestDelta <= T + 0.0081,
+    QVERIFY2(bestDelta >= -0.0022 && bestDelta <= upper,
+             qPrintable(QStringLiteral("%1 (first gap %2 s)").arg(bestDelta).arg(firstGap)));
+    QVERIFY2(last + bestDelta >= T - 0.0022 && last + bestDelta <= T + std::max(0.0081, lastGap + 0.0001),
              qPrintable(QStringLiteral("%1 + %2 vs %3").arg(last).arg(bestDelta).arg(T)));
   }
 

@@ -54,7 +54,7 @@ Validation ScurveInput::validate() const {
 }
 
 Validation validate_sampling(double duration, double period) {
-  if (!(std::isfinite(period) && period > 0.0)) return check_range(kSamplePeriod, period, {0.0, 1.0e3, true, false});
+  if (!(std::isfinite(period) && period > 0.0 && period <= 1.0e3)) return check_range(kSamplePeriod, period, {0.0, 1.0e3, true, false});
   if (!(std::isfinite(duration) && duration >= 0.0))
     return Validation::invalid(FieldName{"duration", "profile duration", "s"}, format_value(duration),
                                "a finite number >= 0 s");

@@ -45,8 +45,10 @@ TEST(CliCellMapping, FlagErrorsNameTheFlagAndThePointer) {
   expect_one_line_error(run_cli(base + "--vmax -50"),
                         "--vmax (/motion/max_velocity): F (level max velocity) must be a finite number in "
                         "[1e-06, 1e+07] mm/s, got -50");
-  expect_one_line_error(run_cli(base + "--vc 1e-320"), "--vc (/conveyor/speed): v_c (conveyor speed)");
-  expect_one_line_error(run_cli(base + "--vc 1e-320"), "got 1e-320");
+  // A subnormal is refused by the strict number parser before the cell sees it (issue 8 section 6).
+  expect_one_line_error(run_cli(base + "--vc 1e-320"), "--vc: '1e-320' is too small to be represented");
+  expect_one_line_error(run_cli(base + "--vc 1e-7"), "--vc (/conveyor/speed): v_c (conveyor speed)");
+  expect_one_line_error(run_cli(base + "--vc 1e-7"), "[0.001, 5000] mm/s, got 1e-07");
   expect_one_line_error(run_cli(base + "--vc 450"), "less than /motion/max_velocity");
   expect_one_line_error(run_cli(base + "--x-min 900 --x-max 1000"), "/pick_window");
   expect_one_line_error(run_cli("predict --effector 0,-300,500 --workpiece -500,300"), "--effector (effector.z)");

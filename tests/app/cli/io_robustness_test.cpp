@@ -257,10 +257,24 @@ TEST(CliSweep, AnExceptionInAWorkerIsAnErrorNamingItsCause) {
   GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: ulimit -v cannot be used";
 #endif
 #endif
-  // A grid point of 1,000,000 workpieces allocates ~200 MB when its simulation starts; 200 MB of
-  // address space makes that fail inside both worker threads at once (an exception escaping a
-  // std::thread used to call std::terminate: exit 134).
-  const std::string cmd = "ulimit -v 200000; '" + std::string(PICKLINE_CLI) +
+  // A grid point of 1,000,000 workpieces allocates ~200 MB when its simulation starts; 120 MB of
+  // address space above what the program needs to start makes that fail inside both worker
+  // threads at once (an exception escaping a std::thread used to call std::terminate: exit 134).
+  // The start-up need (shared libraries: Qt, OpenCV) is found by bisection on `--help`.
+  auto starts_within = [](long kb) {
+    const std::string probe = "ulimit -v " + std::to_string(kb) + "; '" + std::string(PICKLINE_CLI) +
+                              "' --help >/dev/null 2>&1";
+    const int r = std::system(probe.c_str());
+    return WIFEXITED(r) && WEXITSTATUS(r) == 0;
+  };
+  long lo = 16 * 1024, hi = 4 * 1024 * 1024;  // [kB]: fails at lo, starts at hi
+  ASSERT_TRUE(starts_within(hi)) << "pickline-cli --help needs more than 4 GB of address space";
+  while (hi - lo > 4096) {
+    const long mid = (lo + hi) / 2;
+    (starts_within(mid) ? hi : lo) = mid;
+  }
+  const long limit_kb = hi + 120 * 1024;
+  const std::string cmd = "ulimit -v " + std::to_string(limit_kb) + "; '" + std::string(PICKLINE_CLI) +
                           "' sweep --count 1000000 --F 400,500 --amax 1000 --jmax 20000 --vc 100 --threads 2 "
                           ">/dev/null 2>'" + (temp_dir() / "oom.err").string() + "'";
   const int raw = std::system(cmd.c_str());

@@ -315,6 +315,13 @@ TEST(CliSimulateVision, VisionIsTheCameraOfTheLineSimulation) {
   EXPECT_EQ(j["vision"]["reported"].get<int>() + j["vision"]["not_reported"].get<int>(), 12);
   expect_error("simulate-vision --pixel-format bayer", 2, "--pixel-format");
   expect_error("simulate-vision --exposure-ms 100", 2, "--exposure-ms");
+  expect_error("simulate-vision --exposure-ms 5x", 2, "--exposure-ms");
+  expect_error("simulate-vision --noise nan", 2, "--noise");
+  expect_error("simulate-vision --count 0", 2, "--count");
+  expect_error("simulate-vision --count 20000", 2, "--count");
+  // 1,000 pieces at 1 per minute are 1,000 min of belt: ~1.8 million frames at 30 frames/s, refused
+  // before one is rendered.
+  expect_error("simulate-vision --count 1000 --rate 1", 2, "camera frames");
 }
 
 TEST(CliAcquireTrack, ServeNeedsAValidAddress) {

@@ -170,6 +170,11 @@ TEST(ScurveReference, SamplingIncludesExactEnd) {
   EXPECT_NEAR(samples[100].t, 0.1, 1e-15);
   EXPECT_FALSE(validate_sampling(1.0, 0.0).ok());
   EXPECT_FALSE(validate_sampling(1.0e6, 1e-9).ok());
+  // The period's range is (0, 1000] s whatever the duration (a 1e300 s period used to pass).
+  EXPECT_TRUE(validate_sampling(1.0, 1.0e3).ok());
+  const auto huge = validate_sampling(1.0, 1.0e300);
+  ASSERT_FALSE(huge.ok());
+  EXPECT_NE(huge.message.find("(0, 1000] s, got 1e+300"), std::string::npos) << huge.message;
   EXPECT_TRUE(r.profile.sample(-1.0).empty());
 }
 
