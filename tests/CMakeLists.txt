@@ -75,7 +75,7 @@ if(cli_tests)
   target_include_directories(pickline_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(pickline_cli_tests PRIVATE
     PICKLINE_CLI="$<TARGET_FILE:pickline_cli>" PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
+    PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}" PICKLINE_VERSION_TEXT="${PROJECT_VERSION}")
   add_dependencies(pickline_cli_tests pickline_cli)
   # The vision commands' tests draw their own images (OpenCV) and use the camera simulator's snapshots.
   if(TARGET pickline_vision)

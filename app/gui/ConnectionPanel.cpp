@@ -188,7 +188,8 @@ ConnectionPanel::ConnectionPanel(LiveConnections* live, bool useSettings, QWidge
 ConnectionPanel::~ConnectionPanel() { saveSettings(); }
 
 LiveSettings ConnectionPanel::editedSettings() const {
-  LiveSettings s = m_live->settings();
+  // At shutdown the window may delete the LiveConnections before this panel's dock.
+  LiveSettings s = m_live ? m_live->settings() : m_lastSettings;
   s.robotHost = m_rows[0].host->text().trimmed();
   s.dashboardPort = static_cast<quint16>(m_rows[0].ports[0]->value());
   s.motionPort = static_cast<quint16>(m_rows[0].ports[1]->value());
@@ -219,7 +220,8 @@ void ConnectionPanel::setSettings(const LiveSettings& s) {
   m_backoffInitial->setValue(s.backoffInitialMs);
   m_backoffMax->setValue(s.backoffMaxMs);
   m_heartbeat->setValue(s.heartbeatMs);
-  m_live->setSettings(s);
+  m_lastSettings = s;
+  if (m_live) m_live->setSettings(s);
 }
 
 void ConnectionPanel::saveSettings() const {

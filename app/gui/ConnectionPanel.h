@@ -7,6 +7,7 @@
 //! The settings are saved with QSettings ("live/...") when a source is connected and when the
 //! panel closes.
 
+#include <QPointer>
 #include <QWidget>
 
 #include "LiveConnections.h"
@@ -58,7 +59,8 @@ class ConnectionPanel : public QWidget {
   void refreshRow(LiveSource source);
   void saveSettings() const;
 
-  LiveConnections* m_live;
+  QPointer<LiveConnections> m_live;  //!< may go first when the window is destroyed
+  LiveSettings m_lastSettings;        //!< the live settings last seen (for fields without a widget)
   bool m_useSettings;
   Row m_rows[3];
   QDoubleSpinBox* m_countsPerMm{nullptr};

@@ -36,11 +36,16 @@ LiveOverlay::LiveOverlay(LiveConnections* live, widgets::WorkspaceView* workspac
   connect(m_live, &LiveConnections::robotFeedback, this, &LiveOverlay::onFeedback);
   connect(m_live, &LiveConnections::stateChanged, this, [this](LiveSource s) {
     if (s != LiveSource::Robot) return;
-    const bool up = m_live->status(LiveSource::Robot).state == comms::LinkState::Connected;
+    // The status is read when this queued signal is handled: on a loaded machine the link may
+    // already be connected again (a short backoff). A connect count that moved is a loss too.
+    const auto status = m_live->status(LiveSource::Robot);
+    const bool up = status.state == comms::LinkState::Connected;
+    const bool reconnected = status.connects != m_connectsSeen;
+    m_connectsSeen = status.connects;
     if (!m_live->isActive(LiveSource::Robot)) {
       m_pose = {};
       m_workspace->setLivePose(m_pose);
-    } else if (!up && m_pose.valid) {
+    } else if ((!up || reconnected) && m_pose.valid) {
       m_pose.stale = true;  // the last pose of a lost link, greyed until the feedback is back
       m_workspace->setLivePose(m_pose);
     }

@@ -79,6 +79,7 @@ class LiveOverlay : public QObject {
   quint64 m_moves{0};
   quint64 m_frames{0};
   quint64 m_samples{0};
+  quint64 m_connectsSeen{0};  // the robot's connect count at the last state change
 };
 
 }  // namespace pickline::gui

@@ -156,7 +156,8 @@ class ConnectionPanelTest : public QObject {
     const auto simPose = pickline::testing::replyNumbers(reply);
     QCOMPARE(simPose.size(), std::size_t{4});
     QTRY_VERIFY_WITH_TIMEOUT(std::abs(w->workspaceView()->livePose().tool.x - 150.0) < 1e-6 &&
-                                 std::abs(w->workspaceView()->livePose().tool.y - 200.0) < 1e-6,
+                                 std::abs(w->workspaceView()->livePose().tool.y - 200.0) < 1e-6 &&
+                                 w->workspaceView()->livePose().condition == "idle",  // the packet after the last step
                              2000);
     const auto pose = w->workspaceView()->livePose();
     QVERIFY(std::abs(pose.tool.x - simPose[0]) < 1e-3);
@@ -185,37 +186,36 @@ class ConnectionPanelTest : public QObject {
     const double L = std::hypot(300.0, 50.0);
     const double T = pickline::testing::restToRestTime(L, 450.0, 1000.0, 15000.0);
     QVERIFY2(std::abs(peak - 450.0) < 1e-6, qPrintable(QString::number(peak)));
-    // The series' t = 0 is the last packet at rest, so it is known to one packet: the true start is
-    // delta later, delta in [-1.2 ms, 8.1 ms] (v reaches the 0.01 mm/s threshold 1.15 ms after the
-    // start at 15000 mm/s^3). Find delta on a 0.1 ms grid; then every live sample is the closed form
-    // at t + delta within 1.05 mm/s, and the series ends with the first packet at rest, at T.
-    // The 8 ms feedback period is the simulator's timer: on a loaded machine one gap can be longer,
-    // so the bounds use the gaps the series shows (the first moving packet, the last two).
+    // The series' t = 0 is the last packet at rest, so the move starts s0 after it, 0 <= s0 and
+    // s0 <= x1 - 1.15 ms (x1: the first moving packet; v reaches the 0.01 mm/s threshold 1.15 ms
+    // after the start at 15000 mm/s^3). The command arrives at any phase of the 8 ms feedback, so
+    // s0 is anywhere in that range. Fit the offset on a 0.1 ms grid: every live sample at series
+    // time x is the closed form at x - s0 within 1.05 mm/s, and the series ends with the first
+    // packet at rest after the end (at most one packet gap after T).
     const auto& xs = series.samples();
-    const double firstGap = xs[1].x();                                   // rest -> first moving packet
+    const double x1 = xs[1].x();                                        // first moving packet
     const double lastGap = xs[xs.size() - 1].x() - xs[xs.size() - 2].x();  // last moving -> first at rest
-    const double upper = std::max(0.0081, firstGap + 0.0001);
-    double bestDelta = 0.0, bestErr = 1e300;
-    for (int k = -30; k <= static_cast<int>(std::ceil(upper / 1e-4)); ++k) {
-      const double delta = k * 1e-4;
+    double bestStart = 0.0, bestErr = 1e300;
+    for (int k = -12; k <= static_cast<int>(std::ceil(x1 / 1e-4)); ++k) {
+      const double s0 = k * 1e-4;
       double err = 0.0;
-      for (const QPointF& p : series.samples()) {
-        const double t = p.x() + delta;
+      for (const QPointF& p : xs) {
+        const double t = p.x() - s0;
         const double v = t <= 0.0 || t >= T ? 0.0 : pickline::testing::restToRestState(t, L, 450.0, 1000.0, 15000.0)[1];
         err = std::max(err, std::abs(p.y() - v));
       }
       if (err < bestErr) {
         bestErr = err;
-        bestDelta = delta;
+        bestStart = s0;
       }
     }
     // Tolerance: one 1 ms interpolator step of a_max (the simulator's speed may be its 1 ms
     // difference, up to 1 ms behind: 1000 mm/s^2 x 1 ms = 1 mm/s), plus rounding.
-    QVERIFY2(bestErr < 1.05, qPrintable(QStringLiteral("max error %1 mm/s at delta %2 s").arg(bestErr).arg(bestDelta)));
-    QVERIFY2(bestDelta >= -0.0022 && bestDelta <= upper,
-             qPrintable(QStringLiteral("%1 (first gap %2 s)").arg(bestDelta).arg(firstGap)));
-    QVERIFY2(last + bestDelta >= T - 0.0022 && last + bestDelta <= T + std::max(0.0081, lastGap + 0.0001),
-             qPrintable(QStringLiteral("%1 + %2 vs %3").arg(last).arg(bestDelta).arg(T)));
+    QVERIFY2(bestErr < 1.05, qPrintable(QStringLiteral("max error %1 mm/s at start %2 s").arg(bestErr).arg(bestStart)));
+    QVERIFY2(bestStart >= -0.0012 && bestStart <= x1 - 0.00115 + 0.0001,
+             qPrintable(QStringLiteral("start %1 s after the rest packet, first moving packet at %2 s").arg(bestStart).arg(x1)));
+    QVERIFY2(last - bestStart >= T - 0.0012 && last - bestStart <= T + lastGap + 0.0001,
+             qPrintable(QStringLiteral("%1 - %2 vs %3 (last gap %4)").arg(last).arg(bestStart).arg(T).arg(lastGap)));
   }
 
   // SIGKILL the simulator: the robot goes to "waiting" with growing backoff delays (0.1, 0.2,

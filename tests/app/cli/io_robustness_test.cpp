@@ -260,15 +260,16 @@ TEST(CliSweep, AnExceptionInAWorkerIsAnErrorNamingItsCause) {
   // A grid point of 1,000,000 workpieces allocates ~200 MB when its simulation starts; 120 MB of
   // address space above what the program needs to start makes that fail inside both worker
   // threads at once (an exception escaping a std::thread used to call std::terminate: exit 134).
-  // The start-up need (shared libraries: Qt, OpenCV) is found by bisection on `--help`.
+  // The start-up need (shared libraries: Qt) is found by bisection on `sweep --help` (the same
+  // executable: `--help` alone would be pickline-cli-vision, with OpenCV).
   auto starts_within = [](long kb) {
     const std::string probe = "ulimit -v " + std::to_string(kb) + "; '" + std::string(PICKLINE_CLI) +
-                              "' --help >/dev/null 2>&1";
+                              "' sweep --help >/dev/null 2>&1";
     const int r = std::system(probe.c_str());
     return WIFEXITED(r) && WEXITSTATUS(r) == 0;
   };
   long lo = 16 * 1024, hi = 4 * 1024 * 1024;  // [kB]: fails at lo, starts at hi
-  ASSERT_TRUE(starts_within(hi)) << "pickline-cli --help needs more than 4 GB of address space";
+  ASSERT_TRUE(starts_within(hi)) << "pickline-cli sweep --help needs more than 4 GB of address space";
   while (hi - lo > 4096) {
     const long mid = (lo + hi) / 2;
     (starts_within(mid) ? hi : lo) = mid;
