@@ -8,6 +8,7 @@
 
 #include <QtTest>
 
+#include <algorithm>
 #include <cmath>
 
 using pickline::pick::Point2;
@@ -41,6 +42,74 @@ WorkspaceScene sceneFor(Point2 e, Point2 d) {
 class WorkspaceViewTest : public QObject {
   Q_OBJECT
  private slots:
+  // A new live pose (8 ms feedback) repaints only the live layer over the cached static layers;
+  // the scene, a zoom and a resize repaint them. The picture equals the uncached one: the live arm
+  // is drawn (pixels under its links change) and nothing else differs from a frame without it
+  // except around the arm and its label.
+  void livePoseRepaintsOnlyTheLiveLayer() {
+    WorkspaceView v;
+    v.resize(900, 600);
+    v.setScene(sceneFor({-150, 200}, {-700, 400}));
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    const QImage without = v.grab().toImage();
+    const quint64 painted = v.staticPaintCount();
+    QVERIFY(painted >= 1);
+    pickline::widgets::LiveRobotPose pose;
+    pose.valid = true;
+    pose.elbow = {0.0, 325.0};
+    pose.tool = {275.0, 325.0};
+    pose.condition = "idle";
+    for (int i = 0; i < 20; ++i) {
+      pose.tool.x = 275.0 - 5.0 * i;  // a moving arm
+      v.setLivePose(pose);
+      v.repaint();
+    }
+    QCOMPARE(v.staticPaintCount(), painted);
+    const QImage with = v.grab().toImage();
+    QCOMPARE(v.staticPaintCount(), painted);
+    QCOMPARE(with.size(), without.size());
+    // Pixels that differ lie near the arm (links from the base to the elbow to the tool) or its label.
+    const QPointF base = v.mapFromWorld({0.0, 0.0}), elbow = v.mapFromWorld(pose.elbow), tool = v.mapFromWorld(pose.tool);
+    const auto nearSegment = [](QPointF p, QPointF a, QPointF b, double r) {
+      const QPointF ab = b - a;
+      const double len2 = QPointF::dotProduct(ab, ab);
+      const double t = len2 > 0 ? std::clamp(QPointF::dotProduct(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+      const QPointF c = a + t * ab;
+      return std::hypot(p.x() - c.x(), p.y() - c.y()) <= r;
+    };
+    QRectF liveLabel;
+    for (const auto& [text, rect] : v.labelRects())
+      if (text.contains(QStringLiteral("idle"))) liveLabel = rect;
+    QVERIFY2(!liveLabel.isNull(), "the live pose's label was not placed");
+    int changed = 0, farAway = 0;
+    const qreal dpr = with.devicePixelRatio();
+    for (int y = 0; y < with.height(); ++y)
+      for (int x = 0; x < with.width(); ++x) {
+        if (with.pixel(x, y) == without.pixel(x, y)) continue;
+        ++changed;
+        const QPointF p(x / dpr, y / dpr);
+        if (!nearSegment(p, base, elbow, 14) && !nearSegment(p, elbow, tool, 14) &&
+            !liveLabel.adjusted(-3, -3, 3, 3).contains(p))
+          ++farAway;
+      }
+    QVERIFY2(changed > 200, qPrintable(QString::number(changed)));
+    QVERIFY2(farAway == 0, qPrintable(QStringLiteral("%1 of %2 changed pixels away from the arm").arg(farAway).arg(changed)));
+    // The live label overlaps no static label.
+    for (const auto& [text, rect] : v.labelRects())
+      if (rect != liveLabel) QVERIFY2(!rect.intersects(liveLabel), qPrintable(text));
+    // Scene, zoom and resize repaint the static layers once each.
+    v.setScene(sceneFor({-150, 200}, {-650, 400}));
+    v.repaint();
+    QCOMPARE(v.staticPaintCount(), painted + 1);
+    v.zoomAt(QPointF(450, 300), 1.25);
+    v.repaint();
+    QCOMPARE(v.staticPaintCount(), painted + 2);
+    v.resize(800, 600);
+    v.repaint();
+    QCOMPARE(v.staticPaintCount(), painted + 3);
+  }
+
   void mappingRoundTrips() {
     WorkspaceView v;
     v.resize(900, 600);

@@ -7,6 +7,7 @@
 
 #include <QFontMetricsF>
 #include <QHelpEvent>
+#include <QImage>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QToolTip>
@@ -54,8 +55,18 @@ struct WorkspaceView::Private {
   WorkspaceScene scene;
   // The mapping follows the widget's current size (also while hidden, before any resize event).
   mutable WorkspaceViewport viewport;
-  std::vector<std::unique_ptr<workspace::WorkspaceLayer>> layers = workspace::defaultWorkspaceLayers();
-  std::vector<workspace::PlacedLabel> placedLabels;  // of the last paint
+  // Everything but the live pose is painted into `cache` when the scene, the viewport, the size or
+  // the font change; a frame with only a new live pose (8 ms feedback, drawn at 30 frames/s) draws
+  // the cache and the live layer (issue 9: the GUI's CPU with a live stream).
+  std::vector<std::unique_ptr<workspace::WorkspaceLayer>> layers = workspace::staticWorkspaceLayers();
+  std::unique_ptr<workspace::WorkspaceLayer> liveLayer = workspace::makeLivePoseLayer();
+  std::vector<workspace::PlacedLabel> placedLabels;  // of the last paint (static, then live)
+  std::vector<workspace::PlacedLabel> staticLabels;  // of the cached image
+  QImage cache;
+  quint64 generation{1};       // bumped by every change of what the static layers show
+  quint64 cacheGeneration{0};  // the generation the cache shows
+  QString cacheKey;            // viewport, size, pixel ratio and font of the cache
+  quint64 staticPaints{0};
   bool fitted{false};
   bool userAdjusted{false};  // zoomed or panned since the last fit: resizing keeps the view
   enum class Drag { None, Effector, Workpiece, Pan } drag{Drag::None};
@@ -92,6 +103,7 @@ void WorkspaceView::setScene(const WorkspaceScene& scene) {
   LiveRobotPose live = std::move(d->scene.live);
   d->scene = scene;
   d->scene.live = std::move(live);
+  ++d->generation;
   if (!d->fitted && width() > 50) d->fit();
   update();
 }
@@ -130,26 +142,55 @@ const pick::PredictionResult* WorkspaceView::selectedPrediction() const {
 QString WorkspaceView::toolTipAt(QPointF pos) const { return workspace::toolTipText(d->scene, d->vp(), pos); }
 
 void WorkspaceView::paintEvent(QPaintEvent*) {
-  QPainter p(this);
-  p.fillRect(rect(), QColor(0xf7, 0xf7, 0xf4));
-  p.setRenderHint(QPainter::Antialiasing, true);
   QFont small = font();
   small.setPointSizeF(small.pointSizeF() * 0.9);
   QFont bold = font();
   bold.setBold(true);
+  const auto rectOf = [](const workspace::Label& l) {
+    const QFontMetricsF fm(l.font);
+    return l.boxed ? fm.boundingRect(l.rect, l.flags, l.text)
+                   : QRectF(l.baseline.x(), l.baseline.y() - fm.ascent(), fm.horizontalAdvance(l.text), fm.height());
+  };
+  const WorkspaceViewport& vp = d->vp();
+  const QPointF o = vp.toPixel(0.0, 0.0), u = vp.toPixel(1000.0, 1000.0);
+  const qreal dpr = devicePixelRatioF();
+  const QString key = QStringLiteral("%1,%2,%3,%4,%5x%6@%7|%8")
+                          .arg(o.x(), 0, 'g', 17).arg(o.y(), 0, 'g', 17).arg(u.x(), 0, 'g', 17).arg(u.y(), 0, 'g', 17)
+                          .arg(width()).arg(height()).arg(dpr).arg(font().key());
+  if (d->cache.isNull() || d->cacheGeneration != d->generation || d->cacheKey != key) {
+    d->cache = QImage((QSizeF(size()) * dpr).toSize(), QImage::Format_ARGB32_Premultiplied);
+    d->cache.setDevicePixelRatio(dpr);
+    QPainter c(&d->cache);
+    c.fillRect(rect(), QColor(0xf7, 0xf7, 0xf4));
+    c.setRenderHint(QPainter::Antialiasing, true);
+    std::vector<workspace::Label> labels;
+    std::vector<QRectF> obstacles;
+    const workspace::LayerContext ctx{d->scene, vp, QRectF(rect()), font(), small, bold, labels, obstacles};
+    for (const auto& layer : d->layers) layer->paint(c, ctx);
+    d->staticLabels.clear();
+    for (const auto& l : labels) d->staticLabels.push_back({l.text, rectOf(l)});
+    d->cacheGeneration = d->generation;
+    d->cacheKey = key;
+    ++d->staticPaints;
+  }
+  QPainter p(this);
+  p.drawImage(QPointF(0, 0), d->cache);
+  p.setRenderHint(QPainter::Antialiasing, true);
   std::vector<workspace::Label> labels;
   std::vector<QRectF> obstacles;
-  const workspace::LayerContext ctx{d->scene, d->vp(), QRectF(rect()), font(), small, bold, labels, obstacles};
-  for (const auto& layer : d->layers) layer->paint(p, ctx);
+  const workspace::LayerContext ctx{d->scene, vp, QRectF(rect()), font(), small, bold, labels, obstacles};
   if (d->playback) workspace::paintPlaybackFrame(p, ctx, *d->playback);
-  d->placedLabels.clear();
-  for (const auto& l : labels) {
-    const QFontMetricsF fm(l.font);
-    d->placedLabels.push_back(
-        {l.text, l.boxed ? fm.boundingRect(l.rect, l.flags, l.text)
-                         : QRectF(l.baseline.x(), l.baseline.y() - fm.ascent(), fm.horizontalAdvance(l.text), fm.height())});
-  }
+  d->liveLayer->paint(p, ctx);
+  // The live label keeps clear of the static labels and of the live markers.
+  std::vector<QRectF> taken = obstacles;
+  for (const auto& l : d->staticLabels) taken.push_back(l.rect);
+  workspace::layoutLabels(labels, taken);
+  workspace::drawLabels(p, labels);
+  d->placedLabels = d->staticLabels;
+  for (const auto& l : labels) d->placedLabels.push_back({l.text, rectOf(l)});
 }
+
+quint64 WorkspaceView::staticPaintCount() const { return d->staticPaints; }
 
 QList<QPair<QString, QRectF>> WorkspaceView::labelRects() const {
   QList<QPair<QString, QRectF>> out;
@@ -203,9 +244,11 @@ void WorkspaceView::mouseMoveEvent(QMouseEvent* e) {
       const pick::Point2 target{w.x + d->grabOffset.x(), w.y + d->grabOffset.y()};
       if (d->drag == Private::Drag::Effector) {
         d->scene.input.effector = target;  // drawn at once; the app answers with a new scene
+        ++d->generation;
         emit effectorMoved(target);
       } else {
         d->scene.input.workpiece = target;
+        ++d->generation;
         emit workpieceMoved(target);
       }
       update();

@@ -414,6 +414,15 @@ Cell read_cell(json& j) {
   }
   const int file_version = cell.version;
   migrate(j, file_version);
+  // /workbench is the GUI's document state (effector, workpiece, v_s, v_e, L: docs/cell-format.md).
+  // It belongs to the application, not to the cell: every reader of cells accepts it and the core
+  // ignores its contents (the GUI validates them), so a file saved by the GUI runs in the CLI.
+  if (const auto it = j.find("workbench"); it != j.end()) {
+    if (!it->is_object())
+      fail("/workbench", fmt::format("/workbench must be an object (the workbench's document state), got {}",
+                                     type_of(*it)));
+    j.erase(it);
+  }
   Reader reader(cell, file_version);
   reader.read(root, j, "", 0);
   cell.version = kCellFormatVersion;  // in memory a cell is always of the current version

@@ -125,5 +125,16 @@ TEST(CliCellMapping, MalformedCellFilesExitTwoNamingThePointer) {
                         "the pick area is empty");
 }
 
+TEST(CliCellMapping, AFileSavedByTheGuiRunsInTheCli) {
+  // The GUI adds its document state as /workbench (docs/cell-format.md); the CLI reads the cell.
+  auto j = nlohmann::ordered_json::parse(read_file(kDefaultCell));
+  j["workbench"] = {{"effector", {{"x", 20.0}, {"y", -300.0}}}, {"workpiece", {{"x", -500.0}, {"y", 300.0}}}};
+  const std::string path = write_cell("gui_saved.json", j.dump(2));
+  const auto a = run_cli("predict --cell '" + path + "' --effector 20,-300 --workpiece -500,300");
+  const auto b = run_cli("predict --cell '" + kDefaultCell + "' --effector 20,-300 --workpiece -500,300");
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+}
+
 }  // namespace
 }  // namespace pickline

@@ -317,6 +317,30 @@ TEST(CellFiles, DuplicateKeysAreRejected) {
   EXPECT_EQ(odd.error.message.find('\n'), std::string::npos) << odd.error.message;
 }
 
+TEST(CellFiles, TheWorkbenchMemberOfAGuiFileIsAcceptedAndIgnored) {
+  // The GUI saves its document state (E, D, v_s, v_e, L) as /workbench next to the cell; the core
+  // reads the same cell from such a file, and only insists that the member is an object.
+  std::string t = pc::default_cell_json();
+  const auto end = t.rfind('}');
+  ASSERT_NE(end, std::string::npos);
+  std::string with = t.substr(0, end);
+  while (!with.empty() && (with.back() == '\n' || with.back() == ' ')) with.pop_back();
+  with += ",\n  \"workbench\": {\"effector\": {\"x\": 20, \"y\": -300}, \"anything\": [1, 2]}\n}\n";
+  const auto r = pc::parse_cell_json(with);
+  ASSERT_TRUE(r.ok()) << r.error.message;
+  EXPECT_EQ(pc::to_json_text(r.cell), t);  // the same cell; the member is not written back by the core
+  std::string bad = with;
+  bad.replace(bad.find("{\"effector\""), std::string("{\"effector\": {\"x\": 20, \"y\": -300}, \"anything\": [1, 2]}").size(), "5");
+  const auto b = pc::parse_cell_json(bad);
+  ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.error.field, "/workbench");
+  EXPECT_NE(b.error.message.find("must be an object"), std::string::npos) << b.error.message;
+  // Any other unknown top-level member is still a typo.
+  std::string typo = with;
+  typo.replace(typo.find("\"workbench\""), 11, "\"workbenh\"");
+  EXPECT_FALSE(pc::parse_cell_json(typo).ok());
+}
+
 TEST(CellFiles, ADirectoryIsNamedAsSuch) {
   const auto r = pc::load_cell_file(std::filesystem::temp_directory_path());
   ASSERT_FALSE(r.ok());

@@ -81,18 +81,22 @@ class LabelLayer final : public WorkspaceLayer {
  public:
   void paint(QPainter& p, const LayerContext& ctx) const override {
     layoutLabels(ctx.labels, ctx.obstacles);
-    for (const Label& l : ctx.labels) {
-      p.setFont(l.font);
-      p.setPen(l.color);
-      if (l.boxed)
-        p.drawText(l.rect, l.flags, l.text);
-      else
-        p.drawText(l.baseline, l.text);
-    }
+    drawLabels(p, ctx.labels);
   }
 };
 
 }  // namespace
+
+void drawLabels(QPainter& p, const std::vector<Label>& labels) {
+  for (const Label& l : labels) {
+    p.setFont(l.font);
+    p.setPen(l.color);
+    if (l.boxed)
+      p.drawText(l.rect, l.flags, l.text);
+    else
+      p.drawText(l.baseline, l.text);
+  }
+}
 
 std::unique_ptr<WorkspaceLayer> makeLabelLayer() { return std::make_unique<LabelLayer>(); }
 

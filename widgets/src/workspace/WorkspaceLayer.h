@@ -82,6 +82,13 @@ class WorkspaceLayer {
 //! base, part circles around E, workpiece path and intervals, critical points, picks, E and D,
 //! labels, then the legend, scale bar and status overlays.
 [[nodiscard]] std::vector<std::unique_ptr<WorkspaceLayer>> defaultWorkspaceLayers();
+//! The layers that do not change with the live pose (defaultWorkspaceLayers() without the live
+//! pose layer): the view paints them once into a cached image and the live layer over it.
+[[nodiscard]] std::vector<std::unique_ptr<WorkspaceLayer>> staticWorkspaceLayers();
+//! The live robot pose (tool, both links, its label), drawn every frame over the cache.
+[[nodiscard]] std::unique_ptr<WorkspaceLayer> makeLivePoseLayer();
+//! Draws labels (after layoutLabels) as the label layer does.
+void drawLabels(QPainter& p, const std::vector<Label>& labels);
 
 // Extents of the drawn cell [mm, cell frame], shared by the belt layer and the view's fit:
 // conveyor I's low-x and high-x ends (for a -x belt the entry is the high-x end) and its

@@ -16,11 +16,20 @@ std::unique_ptr<WorkspaceLayer> makeIntervalLayer();
 std::unique_ptr<WorkspaceLayer> makeCriticalPointLayer();
 std::unique_ptr<WorkspaceLayer> makePickLayer();
 std::unique_ptr<WorkspaceLayer> makeEffectorWorkpieceLayer();
-std::unique_ptr<WorkspaceLayer> makeLivePoseLayer();
 std::unique_ptr<WorkspaceLayer> makeLabelLayer();
 std::unique_ptr<WorkspaceLayer> makeLegendLayer();
 std::unique_ptr<WorkspaceLayer> makeScaleBarLayer();
 std::unique_ptr<WorkspaceLayer> makeStatusLayer();
+
+namespace {
+constexpr std::size_t kLivePoseLayerIndex = 11;  // in defaultWorkspaceLayers()
+}  // namespace
+
+std::vector<std::unique_ptr<WorkspaceLayer>> staticWorkspaceLayers() {
+  auto layers = defaultWorkspaceLayers();
+  layers.erase(layers.begin() + kLivePoseLayerIndex);
+  return layers;
+}
 
 std::vector<std::unique_ptr<WorkspaceLayer>> defaultWorkspaceLayers() {
   std::vector<std::unique_ptr<WorkspaceLayer>> layers;
@@ -35,7 +44,7 @@ std::vector<std::unique_ptr<WorkspaceLayer>> defaultWorkspaceLayers() {
   layers.push_back(makeCriticalPointLayer());
   layers.push_back(makePickLayer());
   layers.push_back(makeEffectorWorkpieceLayer());
-  layers.push_back(makeLivePoseLayer());
+  layers.push_back(makeLivePoseLayer());  // kLivePoseLayerIndex
   layers.push_back(makeLabelLayer());
   layers.push_back(makeLegendLayer());
   layers.push_back(makeScaleBarLayer());

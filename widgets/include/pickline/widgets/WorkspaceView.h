@@ -50,6 +50,9 @@ class WorkspaceView : public QWidget {
   //! The labels of the last paint with the rectangles they were drawn in [px] (after the
   //! collision-free layout).
   [[nodiscard]] QList<QPair<QString, QRectF>> labelRects() const;
+  //! How often the static layers (all but the live pose) were painted into the view's cache; a
+  //! frame with only a new live pose does not repaint them.
+  [[nodiscard]] quint64 staticPaintCount() const;
 
   //! Text of the tooltip at a pixel (empty if nothing is there).
   [[nodiscard]] QString toolTipAt(QPointF pixel) const;
