@@ -4,7 +4,8 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts Svg OpenGLWidge
 # VTK renders the optional 3D door-path view through vtkGenericOpenGLRenderWindow into a Qt 6
 # QOpenGLWidget (Debian's VTK::GUISupportQt is Qt 5: never link it). Components listed on purpose.
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonTransforms FiltersCore
-  FiltersGeneral FiltersSources RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle RenderingUI)
+  FiltersGeneral FiltersSources RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle RenderingUI
+  RenderingAnnotation)
 set(CMAKE_AUTOMOC ON)
 
 # src/ holds the public widgets' .cpp files; src/profile and src/workspace their internal parts
@@ -20,5 +21,5 @@ target_include_directories(pickline_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pickline_widgets
   PUBLIC pickline::core Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGLWidgets
-  PRIVATE Qt6::Charts Qt6::Svg ${VTK_LIBRARIES} pickline::warnings)
+  PRIVATE Qt6::Charts Qt6::Svg ${VTK_LIBRARIES} pickline::vision pickline::warnings)
 vtk_module_autoinit(TARGETS pickline_widgets MODULES ${VTK_LIBRARIES})

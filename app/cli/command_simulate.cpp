@@ -2,19 +2,21 @@
 // `--table4`: the paper's sorting experiment (Table 4) in simulation.
 #include <fmt/format.h>
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "cli_limits.hpp"
+#include "cli_output.hpp"
 #include "command_registry.hpp"
 #include "csv_table.hpp"
+#include "option_values.hpp"
+#include "pickline/common/atomic_file.hpp"
 #include "pickline/sim/line_simulation.hpp"
 #include "sim_common.hpp"
 
@@ -23,21 +25,24 @@ namespace {
 
 struct SimulateOptions {
   SimOptions sim;
-  std::string events_path;
-  std::string trace_path;
+  std::optional<std::string> events_text;        // --events as typed
+  std::string events_path;                        // path_option("--events", events_text)
+  std::optional<std::string> trace_text;          // --trace as typed
+  std::string trace_path;                         // path_option("--trace", trace_text)
+  std::optional<std::string> trace_period_text;   // --trace-period as typed
   double trace_period{0.01};
   bool table4{false};
   std::string format{"text"};
 };
 
-//! Most rows `--trace` writes (about 100 bytes each: ~0.5 GB).
-constexpr std::size_t kMaxTraceRows = 5'000'000;
+using limits::kMaxTraceRows;
 //! Range of --trace-period [s].
 constexpr double kMinTracePeriod = 1e-4;
 constexpr double kMaxTracePeriod = 3600.0;
 
-// Numbers in the CSV files: the shortest text that reads back as the same double.
-std::string number(double v) { return fmt::format("{}", v); }
+// Numbers in the CSV files: the shortest text that reads back as the same double (finite only:
+// a NaN or inf is an internal error, never an empty or "nan" field).
+std::string number(double v) { return finite_text(v, "an event time or position"); }
 
 void write_events(const std::string& path, const cell::Cell& c, const std::vector<sim::WorkpieceEvent>& events) {
   std::string out =
@@ -68,37 +73,20 @@ void write_events(const std::string& path, const cell::Cell& c, const std::vecto
   write_output(out, path, "--events");
 }
 
-// The robot trace of --trace: written to a temporary file next to the target and renamed over it
-// at the end, so a failure never leaves a fragment or destroys an existing file.
+// The robot trace of --trace, streamed through pickline::AtomicFileWriter (temporary file next to
+// the target, fsync, rename at the end), so a failure never leaves a fragment or destroys an
+// existing file, and a trace of millions of rows is never held in memory.
 class TraceWriter {
  public:
-  explicit TraceWriter(const std::string& path) : path_(path) {
-    tmp_ = path + ".tmp-XXXXXX";
-    const int fd = ::mkstemp(tmp_.data());
-    if (fd < 0) throw UsageError{"--trace: cannot write '" + path + "'"};
-    // mkstemp creates the file 0600; give it the permissions a plain fopen would.
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::fchmod(fd, 0666 & ~mask);
-    file_ = ::fdopen(fd, "wb");
-    if (!file_) {
-      ::close(fd);
-      std::remove(tmp_.c_str());
-      throw UsageError{"--trace: cannot write '" + path + "'"};
-    }
+  explicit TraceWriter(const std::string& path) : file_(path) {
+    if (!file_.status().ok()) throw UsageError{"--trace: " + file_.status().message};
     buffer_ = "t,x,y,z,q1,q2,q3,q4,state,workpiece\n";
-  }
-  TraceWriter(const TraceWriter&) = delete;
-  TraceWriter& operator=(const TraceWriter&) = delete;
-  ~TraceWriter() {
-    if (file_) {
-      std::fclose(file_);
-      std::remove(tmp_.c_str());
-    }
   }
 
   void row(const sim::RobotSample& r) {
     // mm with 7 decimals, rad with 10: FK of the printed joints matches the printed TCP to ~1e-7 mm.
+    for (double v : {r.t, r.tcp.x, r.tcp.y, r.tcp.z, r.q[0], r.q[1], r.q[2], r.q[3]})
+      (void)finite_text(v, "a trace time, position or joint angle");
     fmt::format_to(std::back_inserter(buffer_), "{:.9f},{:.7f},{:.7f},{:.7f},{:.10f},{:.10f},{:.7f},{:.10f},{},",
                    r.t, r.tcp.x, r.tcp.y, r.tcp.z, r.q[0], r.q[1], r.q[2], r.q[3], sim::to_string(r.phase));
     if (r.workpiece) fmt::format_to(std::back_inserter(buffer_), "{}", *r.workpiece);
@@ -108,23 +96,15 @@ class TraceWriter {
 
   void commit() {
     flush();
-    const bool closed = std::fclose(file_) == 0;
-    file_ = nullptr;
-    if (!closed || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-      std::remove(tmp_.c_str());
-      throw CommandFailure{"--trace: failed writing '" + path_ + "'"};
-    }
+    if (const auto done = file_.commit(); !done.ok()) throw CommandFailure{"--trace: " + done.message};
   }
 
  private:
   void flush() {
-    if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
-      throw CommandFailure{"--trace: failed writing '" + path_ + "'"};
+    if (!file_.write(buffer_)) throw CommandFailure{"--trace: " + file_.status().message};
     buffer_.clear();
   }
-  std::string path_;
-  std::string tmp_;
-  std::FILE* file_{nullptr};
+  AtomicFileWriter file_;
   std::string buffer_;
 };
 
@@ -144,7 +124,7 @@ class TraceWriter {
 sim::SimulationResult simulate_with_trace(const cell::Cell& c, const sim::SimulationConfig& config,
                                           const std::string& path, double period) {
   sim::LineSimulation s(c, config);
-  if (!s.ok()) throw UsageError{s.error().message};
+  if (!s.ok()) throw UsageError{"--cell: " + s.error().message};
   // Up front: the run lasts at least until the last arrival and the last camera report.
   double lower = 0.0;
   for (const auto& w : s.workpieces()) lower = std::max({lower, w.arrival_time, w.detection_time});
@@ -206,7 +186,7 @@ void run_table4(const SimulateOptions& o, bool count_given) {
       apply_sim_options(so, c, config);
       config.record_events = false;
       const auto r = sim::simulate(c, config);
-      if (!r.ok()) throw UsageError{fmt::format("set ({}): {}", t.label, r.error.message)};
+      if (!r.ok()) throw UsageError{fmt::format("--cell: set ({}): {}", t.label, r.error.message)};
       const auto& s = r.stats;
       row[method] = statistics_json(s);
       text += fmt::format("({})  {:<6} {:<20} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9.2f}\n", t.label,
@@ -218,11 +198,11 @@ void run_table4(const SimulateOptions& o, bool count_given) {
   if (o.format == "json") {
     nlohmann::ordered_json j;
     j["table4"] = rows;
-    fmt::print("{}\n", j.dump(2));
+    write_stdout(checked_dump(j, 2) + "\n");
   } else {
-    fmt::print(
+    write_stdout(fmt::format(
         "Table 4 in simulation: missed picks per method and workpiece kind (stream {}, {} /min, seed {})\n{}",
-        o.sim.stream, o.sim.rate, o.sim.seed, text);
+        o.sim.stream, o.sim.rate, o.sim.seed, text));
   }
 }
 
@@ -233,7 +213,8 @@ void run_simulate(const SimulateOptions& o) {
   config.record_events = !o.events_path.empty();
   const auto r = o.trace_path.empty() ? sim::simulate(c, config)
                                       : simulate_with_trace(c, config, o.trace_path, o.trace_period);
-  if (!r.ok()) throw UsageError{r.error.message};
+  // Every flag was checked when parsed: what simulate() refuses is the cell's.
+  if (!r.ok()) throw UsageError{"--cell: " + r.error.message};
   nlohmann::ordered_json j = statistics_json(r.stats);
   j["method"] = std::string(pick::to_string(c.strategy.method));
   j["policy"] = std::string(cell::to_string(c.strategy.policy));
@@ -242,33 +223,35 @@ void run_simulate(const SimulateOptions& o) {
   j["rate_per_min"] = config.stream.rate;
   j["seed"] = config.seed;
   j["cell"] = c.name;
+  const std::string text = checked_dump(j, 2) + "\n";  // checked before any file is written
   if (!o.events_path.empty()) write_events(o.events_path, c, r.events);
-  fmt::print("{}\n", j.dump(2));
+  write_stdout(text);
 }
 
 const CommandRegistration kSimulate{[](CLI::App& root) {
   auto o = std::make_shared<SimulateOptions>();
   auto* cmd = root.add_subcommand("simulate", "Simulate the pick line: throughput and missed picks (JSON)");
   add_sim_flags(cmd, o->sim);
-  cmd->add_option("--events", o->events_path, "write the per-workpiece event log to this CSV file");
-  auto* trace = cmd->add_option("--trace", o->trace_path,
+  add_text_option(cmd, "--events", o->events_text, "write the per-workpiece event log to this CSV file");
+  auto* trace = add_text_option(cmd, "--trace", o->trace_text,
                                 "write the robot trace (t,x,y,z,q1..q4,state,workpiece) to this CSV file");
-  cmd->add_option("--trace-period", o->trace_period, "sampling period of --trace [s], in [0.0001, 3600]")
-      ->check(CLI::Range(kMinTracePeriod, kMaxTracePeriod))
+  add_text_option(cmd, "--trace-period", o->trace_period_text, "sampling period of --trace [s], in [0.0001, 3600]")
       ->needs(trace);
   cmd->add_flag("--table4", o->table4, "run the paper's Table 4 experiment (5 kinds x 500, sets (a)-(e))");
   cmd->add_option("--format", o->format, "--table4 output: text or json")
       ->check(CLI::IsMember({"text", "json"}));
-  cmd->callback([o, cmd] {
+  cmd->callback([o] {
+    o->events_path = path_option("--events", o->events_text);
+    o->trace_path = path_option("--trace", o->trace_text);
+    if (o->trace_period_text)
+      o->trace_period = real_option("--trace-period", *o->trace_period_text, kMinTracePeriod, kMaxTracePeriod, "s");
     if (o->table4) {
       if (!o->events_path.empty()) throw UsageError{"--events: not available with --table4"};
       if (!o->trace_path.empty()) throw UsageError{"--trace: not available with --table4"};
-      run_table4(*o, cmd->count("--count") > 0);
+      parse_sim_numbers(o->sim, limits::kMaxTable4Count);
+      run_table4(*o, o->sim.count_text.has_value());
     } else {
-      // CLI11's range check lets NaN through.
-      if (!(o->trace_period >= kMinTracePeriod && o->trace_period <= kMaxTracePeriod))
-        throw UsageError{fmt::format("--trace-period: must be in [{:g}, {:g}] s, got {}", kMinTracePeriod,
-                                     kMaxTracePeriod, o->trace_period)};
+      parse_sim_numbers(o->sim, limits::kMaxSimulateCount);
       run_simulate(*o);
     }
   });

@@ -1,7 +1,10 @@
 #include "HeadlessModes.h"
 
+#include "CameraPanel.h"
 #include "MainWindow.h"
+#include "PlaybackModes.h"
 #include "WorkbenchModel.h"
+#include "pickline/widgets/CameraView.h"
 #include "pickline/widgets/ParametersPanel.h"
 #include "pickline/widgets/ProfilePlotWidget.h"
 
@@ -18,7 +21,9 @@
 #include <QHash>
 #include <QPainter>
 #include <QOpenGLWidget>
+#include <QTabWidget>
 #include <QTimer>
+#include <QUndoStack>
 
 #include <algorithm>
 #include <limits>
@@ -79,24 +84,30 @@ bool waitForComparison(MainWindow& w, int timeoutMs) {
 
 }  // namespace
 
-int runScreenshots(MainWindow& window, const QString& dir) {
+int runScreenshots(MainWindow& window, const QString& dir, QSize size) {
   if (!QDir().mkpath(dir)) {
     std::fprintf(stderr, "error: cannot create %s\n", qPrintable(dir));
     return 1;
   }
-  window.resize(1500, 950);
+  window.resize(size);
   window.show();
+  window.fitToScreen();
   window.model()->waitForPlan();
   settle(200);
   struct Shot {
     MainWindow::View view;
     bool door;
     QString name;
+    int detail{0};       // tab under the profile plots: 0 segments, 1 joints
+    bool tools{false};   // cursors A/B on, a pinned profile A under a changed B
   };
+  auto* details = window.findChild<QTabWidget*>(QStringLiteral("profileDetails"));
   const std::vector<Shot> shots{{MainWindow::View::Profiles, false, QStringLiteral("profiles")},
-                                {MainWindow::View::Profiles, true, QStringLiteral("profiles-door-path")},
+                                {MainWindow::View::Profiles, false, QStringLiteral("profiles-tools"), 0, true},
+                                {MainWindow::View::Profiles, true, QStringLiteral("profiles-door-path"), 1},
                                 {MainWindow::View::Workspace, false, QStringLiteral("workspace")},
                                 {MainWindow::View::Comparison, false, QStringLiteral("comparison")},
+                                {MainWindow::View::Camera, false, QStringLiteral("camera")},
                                 {MainWindow::View::Door3D, false, QStringLiteral("door-path-3d")}};
   int failures = 0;
   for (const auto& shot : shots) {
@@ -105,8 +116,35 @@ int runScreenshots(MainWindow& window, const QString& dir) {
                   qPrintable(QGuiApplication::platformName()));
       continue;
     }
+    if (shot.view == MainWindow::View::Camera) {
+      auto* camera = window.cameraPanel();
+      // A live source: wait for a few frames (tracks need three sightings before they have ids).
+      if (camera->isRunning()) {
+        QElapsedTimer t;
+        t.start();
+        while (camera->framesShown() < 10 && camera->isRunning() && t.elapsed() < 15000) settle(20);
+      }
+      if (camera->view()->frame().empty()) {
+        std::printf("(camera: no frame; pass --camera SPEC or --camera-image FILE for it)\n");
+        continue;
+      }
+    }
     window.setDoorPathMode(shot.door);
     window.showView(shot.view);
+    if (details) details->setCurrentIndex(shot.detail);
+    const int undoIndex = window.undoStack()->index();
+    if (shot.tools) {
+      // A/B: pin the profile, raise a_max by half (one undo step, undone after the shot).
+      auto* plots = window.profilePlot();
+      plots->pinCurrent();
+      auto* spin = window.parametersPanel()->spinBox(widgets::ParameterField::MaxAcceleration);
+      spin->setValue(spin->value() * 1.5);
+      window.model()->waitForPlan();
+      settle(100);
+      const auto r = plots->timeRange();
+      plots->setCursorsEnabled(true);
+      plots->setCursorTimes(r.x() + 0.15 * (r.y() - r.x()), r.x() + 0.55 * (r.y() - r.x()));
+    }
     if (shot.view == MainWindow::View::Comparison) {
       window.runComparison();
       if (!waitForComparison(window, 120000)) {
@@ -115,7 +153,7 @@ int runScreenshots(MainWindow& window, const QString& dir) {
       }
     }
     settle(150);
-    if (shot.view == MainWindow::View::Profiles) {
+    if (shot.view == MainWindow::View::Profiles && !shot.tools) {
       // Show the crosshair readout, as when hovering, at 40 % of the profile.
       const auto r = window.profilePlot()->timeRange();
       window.profilePlot()->setCrosshairTime(r.x() + 0.4 * (r.y() - r.x()));
@@ -142,7 +180,14 @@ int runScreenshots(MainWindow& window, const QString& dir) {
       continue;
     }
     std::printf("%s\n", qPrintable(file));
+    if (shot.tools) {
+      window.profilePlot()->setCursorsEnabled(false);
+      window.profilePlot()->clearPinned();
+      while (window.undoStack()->index() > undoIndex) window.undoStack()->undo();
+    }
   }
+  if (details) details->setCurrentIndex(0);
+  failures += saveSimulationScreenshots(window, dir);  // gui3d: simulation, sweep, 3D cell, playback
   window.setDoorPathMode(false);
   window.profilePlot()->setCrosshairTime(std::numeric_limits<double>::quiet_NaN());
   return failures == 0 ? 0 : 1;

@@ -1,11 +1,13 @@
 #pragma once
-//! \file The workbench main window: views in tabs (profiles, workspace, comparison), the
+//! \file The workbench main window: views in tabs (profiles, workspace, comparison, camera), the
 //! parameters and pick-result docks, menus, toolbar, status bar, files, export, undo/redo,
 //! settings. Planning is the WorkbenchModel's; the comparison study runs off the GUI thread.
 
 #include "pickline/pick/comparison_study.hpp"
 
 #include <QMainWindow>
+#include <QRect>
+#include <QSize>
 #include <QString>
 
 #include <memory>
@@ -20,11 +22,17 @@ class ProfilePlotWidget;
 class WorkspaceView;
 class ComparisonView;
 class DoorPathView3D;
+class SegmentTable;
+class JointPlotWidget;
+class PredictionTable;
 }  // namespace pickline::widgets
 
 namespace pickline::gui {
 
 class WorkbenchModel;
+class CameraPanel;
+class CellPage;
+class SimulationPage;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -32,9 +40,11 @@ class MainWindow : public QMainWindow {
   struct Options {
     bool useSettings{true};  //!< restore/save window layout, recent files and the last file
   };
-  //! The views of the central tab widget, in order. Door3D exists only on an OpenGL platform
-  //! (not with QT_QPA_PLATFORM=offscreen): see hasView().
-  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Door3D = 3 };
+  //! The views of the central tab widget, in order. Door3D and the 3D view of Cell3D exist only on
+  //! an OpenGL platform (not with QT_QPA_PLATFORM=offscreen): see hasView(). Simulation is the
+  //! line simulation tab, Cell3D the 3D cell with the playback (CellPage), Camera the camera tab.
+  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Camera = 3, Door3D = 4, Simulation = 5, Cell3D = 6 };
+  static constexpr int kViewCount = 7;
 
   explicit MainWindow(const Options& options, QWidget* parent = nullptr);
   MainWindow() : MainWindow(Options{}) {}
@@ -71,11 +81,28 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QUndoStack* undoStack() const;
   [[nodiscard]] widgets::ParametersPanel* parametersPanel() const;
   [[nodiscard]] widgets::ProfilePlotWidget* profilePlot() const;
+  [[nodiscard]] widgets::SegmentTable* segmentTable() const;
+  [[nodiscard]] widgets::JointPlotWidget* jointPlot() const;
+  [[nodiscard]] widgets::PredictionTable* predictionTable() const;
   [[nodiscard]] widgets::WorkspaceView* workspaceView() const;
   [[nodiscard]] widgets::ComparisonView* comparisonView() const;
+  //! The Camera tab (live frames or an image with the vision overlays, calibration).
+  [[nodiscard]] CameraPanel* cameraPanel() const;
   //! The 3D view, or nullptr on a platform without OpenGL widgets.
   [[nodiscard]] widgets::DoorPathView3D* doorPathView3D() const;
   [[nodiscard]] QStringList recentFiles() const;
+  //! The 3D cell tab with the playback, and the line simulation tab.
+  [[nodiscard]] CellPage* cellPage() const;
+  [[nodiscard]] SimulationPage* simulationPage() const;
+
+  //! The size the window asks for on a large screen; on a smaller one it fits the screen.
+  static constexpr QSize kPreferredSize{1500, 950};
+  //! `wanted` bounded so that it plus the window frame fits `available` (a screen's available
+  //! geometry, without task bars) [px].
+  [[nodiscard]] static QSize fittedSize(QSize wanted, const QRect& available, QSize frame);
+  //! Shrinks and moves the window so that it, frame included, lies on its screen's available
+  //! geometry (done at start, after restoring a layout and when first shown).
+  void fitToScreen();
 
   //! "Qt 6.4.2, VTK 9.1.0, OpenCV 4.6.0, Eigen 3.4.0" (the versions in the About box).
   [[nodiscard]] static QString libraryVersions();
@@ -85,6 +112,7 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
 
  private:
   struct Private;

@@ -13,7 +13,7 @@ EncoderSession::EncoderSession(LinkManager& manager, EncoderSessionConfig config
       m_unwrapper(m_config.link.registers.counter_bits),
       m_speed(m_config.speed) {
   qRegisterMetaType<pickline::comms::EncoderSample>();
-  m_link = manager.createModbusLink(m_config.link);
+  m_link = manager.createLink(m_config.link);
   connect(m_link, &LinkInterface::bytesReceived, this, &EncoderSession::onBytes);
 }
 
@@ -60,6 +60,8 @@ void EncoderSession::onBytes(const LinkChunk& chunk) {
   if (!hasSample()) m_t0 = t;
   EncoderSample s;
   s.timeNs = t;
+  s.requestNs = chunk.requestNs;
+  s.replyNs = chunk.receivedNs;
   s.raw = raw;
   s.count = m_unwrapper.update(raw);
   s.positionMm = m_config.scale.to_mm(s.count);

@@ -22,6 +22,8 @@ struct EncoderSessionConfig {
 //! One reading of the belt.
 struct EncoderSample {
   qint64 timeNs{0};         //!< sample time (monotonicNs, middle of the poll)
+  qint64 requestNs{0};      //!< the poll's request left (monotonicNs; 0 when unknown): the count is no older
+  qint64 replyNs{0};        //!< its reply arrived (monotonicNs): the count is no newer
   quint32 raw{0};           //!< counter value as read
   qint64 count{0};          //!< continuous count (first reading = its raw value)
   double positionMm{0.0};   //!< count / counts_per_mm [mm]
@@ -37,7 +39,7 @@ class EncoderSession : public QObject {
   ~EncoderSession() override;
 
   [[nodiscard]] const EncoderSessionConfig& config() const { return m_config; }
-  [[nodiscard]] ModbusEncoderLink* link() const { return m_link; }
+  [[nodiscard]] LinkInterface* link() const { return m_link; }
   void connectSession();
   void disconnectSession();
 
@@ -59,7 +61,7 @@ class EncoderSession : public QObject {
 
   QPointer<LinkManager> m_manager;
   const EncoderSessionConfig m_config;
-  QPointer<ModbusEncoderLink> m_link;
+  QPointer<LinkInterface> m_link;
   link::CounterUnwrapper m_unwrapper;
   link::BeltSpeedEstimator m_speed;
   qint64 m_t0{0};

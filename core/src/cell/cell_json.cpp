@@ -2,6 +2,7 @@
 // is required, unknown members and duplicate keys are rejected, and each error names the JSON
 // pointer. Reader and writer walk the field table (cell_fields.cpp); nothing here lists members.
 #include "pickline/cell/cell_json.hpp"
+#include "pickline/common/atomic_file.hpp"
 
 #include <fmt/format.h>
 
@@ -12,7 +13,6 @@
 #include <set>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 
 #include "pickline/cell/cell_fields.hpp"
 
@@ -414,6 +414,15 @@ Cell read_cell(json& j) {
   }
   const int file_version = cell.version;
   migrate(j, file_version);
+  // /workbench is the GUI's document state (effector, workpiece, v_s, v_e, L: docs/cell-format.md).
+  // It belongs to the application, not to the cell: every reader of cells accepts it and the core
+  // ignores its contents (the GUI validates them), so a file saved by the GUI runs in the CLI.
+  if (const auto it = j.find("workbench"); it != j.end()) {
+    if (!it->is_object())
+      fail("/workbench", fmt::format("/workbench must be an object (the workbench's document state), got {}",
+                                     type_of(*it)));
+    j.erase(it);
+  }
   Reader reader(cell, file_version);
   reader.read(root, j, "", 0);
   cell.version = kCellFormatVersion;  // in memory a cell is always of the current version
@@ -545,31 +554,10 @@ std::string to_json_text(const Cell& cell) { return write(schema(), cell, 0).dum
 
 Validation save_cell_file(const Cell& cell, const std::filesystem::path& path) {
   if (auto v = cell.validate(); !v.ok()) return v;
-  // Write a temporary file next to the target and rename it: a failed write never leaves a
-  // fragment in place of the old file.
-  const std::string shown_path = escape_text(path.string(), 400);
-  std::filesystem::path tmp = path;
-  tmp += fmt::format(".tmp-{}", static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Validation::invalid("file", fmt::format("cannot write cell file '{}'", shown_path));
-    out << to_json_text(cell);
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ignore;
-      std::filesystem::remove(tmp, ignore);
-      return Validation::invalid("file", fmt::format("writing cell file '{}' failed", shown_path));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignore;
-    std::filesystem::remove(tmp, ignore);
-    return Validation::invalid("file",
-                               fmt::format("writing cell file '{}' failed: {}", shown_path, escape_text(ec.message())));
-  }
+  // Atomic (temporary + fsync + rename, pickline::write_file_atomic): a failed save keeps the old
+  // cell file, never a fragment.
+  const WriteResult written = write_file_atomic(path, to_json_text(cell));
+  if (!written.ok()) return Validation::invalid("file", "cell file: " + escape_text(written.message, 400));
   return Validation::valid();
 }
 

@@ -41,12 +41,14 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 }
 
 TEST(CliCellMapping, FlagErrorsNameTheFlagAndThePointer) {
-  const std::string base = "predict --effector 0,-300 --workpiece -500,300 ";
+  const std::string base = "predict --effector 20,-300 --workpiece -500,300 ";
   expect_one_line_error(run_cli(base + "--vmax -50"),
                         "--vmax (/motion/max_velocity): F (level max velocity) must be a finite number in "
                         "[1e-06, 1e+07] mm/s, got -50");
-  expect_one_line_error(run_cli(base + "--vc 1e-320"), "--vc (/conveyor/speed): v_c (conveyor speed)");
-  expect_one_line_error(run_cli(base + "--vc 1e-320"), "got 1e-320");
+  // A subnormal is refused by the strict number parser before the cell sees it (issue 8 section 6).
+  expect_one_line_error(run_cli(base + "--vc 1e-320"), "--vc: '1e-320' is too small to be represented");
+  expect_one_line_error(run_cli(base + "--vc 1e-7"), "--vc (/conveyor/speed): v_c (conveyor speed)");
+  expect_one_line_error(run_cli(base + "--vc 1e-7"), "[0.001, 5000] mm/s, got 1e-07");
   expect_one_line_error(run_cli(base + "--vc 450"), "less than /motion/max_velocity");
   expect_one_line_error(run_cli(base + "--x-min 900 --x-max 1000"), "/pick_window");
   expect_one_line_error(run_cli("predict --effector 0,-300,500 --workpiece -500,300"), "--effector (effector.z)");
@@ -121,6 +123,17 @@ TEST(CliCellMapping, MalformedCellFilesExitTwoNamingThePointer) {
   expect_one_line_error(run_cli("simulate --count 5 --cell '" + beside + "'"), "the pick area is empty");
   expect_one_line_error(run_cli("predict --effector 0,200 --workpiece -600,400 --cell '" + beside + "'"),
                         "the pick area is empty");
+}
+
+TEST(CliCellMapping, AFileSavedByTheGuiRunsInTheCli) {
+  // The GUI adds its document state as /workbench (docs/cell-format.md); the CLI reads the cell.
+  auto j = nlohmann::ordered_json::parse(read_file(kDefaultCell));
+  j["workbench"] = {{"effector", {{"x", 20.0}, {"y", -300.0}}}, {"workpiece", {{"x", -500.0}, {"y", 300.0}}}};
+  const std::string path = write_cell("gui_saved.json", j.dump(2));
+  const auto a = run_cli("predict --cell '" + path + "' --effector 20,-300 --workpiece -500,300");
+  const auto b = run_cli("predict --cell '" + kDefaultCell + "' --effector 20,-300 --workpiece -500,300");
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
 }
 
 }  // namespace

@@ -21,6 +21,16 @@ std::unique_ptr<WorkspaceLayer> makeLegendLayer();
 std::unique_ptr<WorkspaceLayer> makeScaleBarLayer();
 std::unique_ptr<WorkspaceLayer> makeStatusLayer();
 
+namespace {
+constexpr std::size_t kLivePoseLayerIndex = 11;  // in defaultWorkspaceLayers()
+}  // namespace
+
+std::vector<std::unique_ptr<WorkspaceLayer>> staticWorkspaceLayers() {
+  auto layers = defaultWorkspaceLayers();
+  layers.erase(layers.begin() + kLivePoseLayerIndex);
+  return layers;
+}
+
 std::vector<std::unique_ptr<WorkspaceLayer>> defaultWorkspaceLayers() {
   std::vector<std::unique_ptr<WorkspaceLayer>> layers;
   layers.push_back(makeGridLayer());
@@ -34,6 +44,7 @@ std::vector<std::unique_ptr<WorkspaceLayer>> defaultWorkspaceLayers() {
   layers.push_back(makeCriticalPointLayer());
   layers.push_back(makePickLayer());
   layers.push_back(makeEffectorWorkpieceLayer());
+  layers.push_back(makeLivePoseLayer());  // kLivePoseLayerIndex
   layers.push_back(makeLabelLayer());
   layers.push_back(makeLegendLayer());
   layers.push_back(makeScaleBarLayer());
@@ -116,6 +127,12 @@ QColor partColor(motion::Part part) {
 QString partName(motion::Part p) {
   const auto s = motion::to_string(p);
   return QString::fromLatin1(s.data(), static_cast<qsizetype>(s.size()));
+}
+
+QString criticalName(const pick::CriticalPoints& points, char label) {
+  for (std::size_t i = 0; i < points.point_count; ++i)
+    if (points.points[i].label == label) return QStringLiteral("c%1").arg(i + 1);
+  return QStringLiteral("c?");
 }
 
 }  // namespace pickline::widgets::workspace

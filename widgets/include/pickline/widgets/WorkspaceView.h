@@ -7,12 +7,17 @@
 //! fit (double-click), legend, scale bar in mm, tooltips. Painted as a stack of layers
 //! (widgets/src/workspace/) through a WorkspaceViewport.
 
+#include "pickline/widgets/CellFrame.h"
 #include "pickline/widgets/WorkspaceScene.h"
 #include "pickline/widgets/WorkspaceViewport.h"
 
+#include <QList>
+#include <QPair>
+#include <QRectF>
 #include <QWidget>
 
 #include <memory>
+#include <optional>
 
 namespace pickline::widgets {
 
@@ -24,6 +29,9 @@ class WorkspaceView : public QWidget {
 
   void setScene(const WorkspaceScene& scene);
   [[nodiscard]] const WorkspaceScene& scene() const;
+  //! The live arm drawn over the scene (cell frame); kept by setScene(). Repaints only when it changed.
+  void setLivePose(const LiveRobotPose& pose);
+  [[nodiscard]] const LiveRobotPose& livePose() const;
 
   //! World [mm] <-> widget pixel mapping of the current zoom and pan.
   [[nodiscard]] QPointF mapFromWorld(pick::Point2 p) const;
@@ -39,8 +47,20 @@ class WorkspaceView : public QWidget {
 
   //! The prediction of the selected method, or nullptr if there is none.
   [[nodiscard]] const pick::PredictionResult* selectedPrediction() const;
+  //! The labels of the last paint with the rectangles they were drawn in [px] (after the
+  //! collision-free layout).
+  [[nodiscard]] QList<QPair<QString, QRectF>> labelRects() const;
+  //! How often the static layers (all but the live pose) were painted into the view's cache; a
+  //! frame with only a new live pose does not repaint them.
+  [[nodiscard]] quint64 staticPaintCount() const;
+
   //! Text of the tooltip at a pixel (empty if nothing is there).
   [[nodiscard]] QString toolTipAt(QPointF pixel) const;
+
+  //! A playback instant drawn over the scene (the arm from its joints and the scene's robot, the
+  //! workpieces, the caption); nullopt hides it. Kept across setScene().
+  void setPlaybackFrame(const std::optional<CellFrame>& frame);
+  [[nodiscard]] const std::optional<CellFrame>& playbackFrame() const;
 
   QSize sizeHint() const override { return {900, 640}; }
   QSize minimumSizeHint() const override { return {320, 240}; }

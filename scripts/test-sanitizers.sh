@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Part (b) of README command (2), also on its own: the core and CLI tests under AddressSanitizer +
+# UndefinedBehaviorSanitizer (issue 8, section 6).
+#
+# Build: ${PICKLINE_ASAN_BUILD_DIR:-build-asan}, core + CLI without Qt (PICKLINE_BUILD_GUI=OFF, no
+# benchmarks), -fsanitize=address,undefined -fno-sanitize-recover=all (the first report aborts the
+# process), -O1 -g1: the optimisation ASan recommends and line tables for the reports, which
+# compiles about twice as fast as RelWithDebInfo (-O2 -g). Only the targets the tests need are built
+# (pickline_cli, pickline_core_<area>_tests, pickline_cli_tests), not the Qt link layer.
+# Tests: ctest -L "core|cli". Property tests run 5 % of their default case counts
+# (PICKLINE_CASES_SCALE=0.05, never 0 cases; an explicit PICKLINE_CASES still wins); the CLI
+# option-fuzz tests try every bad value on every option as in the normal run. Leak checking is on.
+# Prints the build and test times at the end. Extra arguments go to ctest (e.g. -R Cli).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+asan_dir=${PICKLINE_ASAN_BUILD_DIR:-$root/build-asan}
+jobs=${PICKLINE_JOBS:-2}
+start=$(date +%s)
+if [[ ! -f "$asan_dir/build.ninja" ]]; then
+  launcher=()
+  if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache); fi
+  cmake -S "$root" -B "$asan_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+    -DPICKLINE_BUILD_GUI=OFF -DPICKLINE_BUILD_BENCHMARK=OFF -DPICKLINE_SANITIZE=address,undefined \
+    "${launcher[@]}" >/dev/null
+fi
+mapfile -t targets < <(ninja -C "$asan_dir" -t targets all |
+  sed -n 's/^\(pickline_cli\|pickline_cli_tests\|pickline_core_[a-z0-9_]*_tests\): phony$/\1/p' | sort -u)
+cmake --build "$asan_dir" -j "$jobs" --target "${targets[@]}"
+built=$(date +%s)
+(
+  cd "$asan_dir"
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-abort_on_error=1:halt_on_error=1:print_stacktrace=1}
+  export PICKLINE_CASES_SCALE=${PICKLINE_CASES_SCALE:-0.05}
+  ctest --output-on-failure --timeout 900 -j "$jobs" -L "core|cli" "$@"
+)
+echo "sanitizer run ($asan_dir): build $((built - start)) s, tests $(($(date +%s) - built)) s"
