@@ -27,32 +27,43 @@ CellPage::CellPage(QWidget* parent) : QWidget(parent) {
   m_sourceBox->addItem(tr("Last line-simulation run"));
   top->addWidget(m_sourceBox);
   if (widgets::CellView3D::platformSupported()) {
-    m_view = new widgets::CellView3D(this);
-    m_view->setObjectName(QStringLiteral("cellView3D"));
     top->addSpacing(12);
     top->addWidget(new QLabel(tr("Camera:"), this));
     const auto preset = [this, top](const QString& text, widgets::CellView3D::CameraPreset p, const QString& tip) {
       auto* b = new QPushButton(text, this);
       b->setToolTip(tip);
       top->addWidget(b);
-      connect(b, &QPushButton::clicked, this, [this, p] { m_view->setCameraPreset(p); });
+      connect(b, &QPushButton::clicked, this, [this, p] {
+        ensureView();
+        if (m_view) m_view->setCameraPreset(p);
+      });
     };
     preset(tr("Top"), widgets::CellView3D::CameraPreset::Top, tr("Look straight down (T)"));
     preset(tr("Front"), widgets::CellView3D::CameraPreset::Front, tr("Look along +y (F)"));
     preset(tr("Iso"), widgets::CellView3D::CameraPreset::Iso, tr("Isometric view (I, double-click)"));
-    auto* grid = new QCheckBox(tr("Grid"), this);
-    grid->setChecked(true);
-    auto* axes = new QCheckBox(tr("Axes"), this);
-    axes->setChecked(true);
-    top->addWidget(grid);
-    top->addWidget(axes);
-    connect(grid, &QCheckBox::toggled, m_view, &widgets::CellView3D::setGridVisible);
-    connect(axes, &QCheckBox::toggled, m_view, &widgets::CellView3D::setAxesVisible);
+    m_grid = new QCheckBox(tr("Grid"), this);
+    m_grid->setChecked(true);
+    m_axes = new QCheckBox(tr("Axes"), this);
+    m_axes->setChecked(true);
+    top->addWidget(m_grid);
+    top->addWidget(m_axes);
+    connect(m_grid, &QCheckBox::toggled, this, [this](bool on) {
+      if (m_view) m_view->setGridVisible(on);
+    });
+    connect(m_axes, &QCheckBox::toggled, this, [this](bool on) {
+      if (m_view) m_view->setAxesVisible(on);
+    });
   }
   top->addStretch(1);
   l->addLayout(top);
-  if (m_view) {
-    l->addWidget(m_view, 1);
+  if (widgets::CellView3D::platformSupported()) {
+    // The OpenGL view is created when the page is first shown (ensureView): an OpenGL widget in a
+    // window makes Qt compose the whole window through OpenGL from then on, which costs a
+    // software-rendered desktop (Mesa llvmpipe) most of a core with a live 8 ms stream.
+    m_viewHost = new QWidget(this);
+    auto* hl = new QVBoxLayout(m_viewHost);
+    hl->setContentsMargins(0, 0, 0, 0);
+    l->addWidget(m_viewHost, 1);
   } else {
     auto* note = new QLabel(tr("The 3D cell needs an OpenGL platform (run with QT_QPA_PLATFORM=xcb). "
                                "The playback below drives the 2D workspace."),
@@ -70,6 +81,22 @@ CellPage::CellPage(QWidget* parent) : QWidget(parent) {
 }
 
 CellPage::~CellPage() = default;
+
+void CellPage::ensureView() {
+  if (m_view || !m_viewHost) return;
+  m_view = new widgets::CellView3D(m_viewHost);
+  m_view->setObjectName(QStringLiteral("cellView3D"));
+  m_viewHost->layout()->addWidget(m_view);
+  m_view->setGridVisible(m_grid->isChecked());
+  m_view->setAxesVisible(m_axes->isChecked());
+  if (m_haveCell) m_view->setCell(m_cell);
+  m_view->setFrame(m_frame);
+}
+
+void CellPage::showEvent(QShowEvent* e) {
+  ensureView();
+  QWidget::showEvent(e);
+}
 
 void CellPage::setPlan(std::shared_ptr<const WorkbenchPlan> plan) {
   m_plan = std::move(plan);
@@ -99,9 +126,10 @@ void CellPage::activate() {
   } else {
     m_active.reset();
   }
-  if (m_view && c && !(*c == m_cell)) {
+  if (c && (!m_haveCell || !(*c == m_cell))) {
     m_cell = *c;
-    m_view->setCell(m_cell);
+    m_haveCell = true;
+    if (m_view) m_view->setCell(m_cell);
   }
   if (!m_active) {
     m_clock->setRange(0.0, 0.0);

@@ -12,6 +12,7 @@
 
 #include "CellPlayback.h"
 
+class QCheckBox;
 class QComboBox;
 
 namespace pickline::widgets {
@@ -41,8 +42,12 @@ class CellPage : public QWidget {
 
   [[nodiscard]] widgets::PlaybackClock* clock() const { return m_clock; }
   [[nodiscard]] widgets::PlaybackBar* bar() const { return m_bar; }
-  //! The 3D view, or nullptr without OpenGL widgets.
+  //! The 3D view, or nullptr without OpenGL widgets or before the page was first shown.
   [[nodiscard]] widgets::CellView3D* view() const { return m_view; }
+  //! Creates the 3D view now (it is created when the page is first shown).
+  void ensureView();
+  //! True where the page can have a 3D view (an OpenGL platform).
+  [[nodiscard]] bool supports3d() const { return m_viewHost != nullptr; }
   //! The frame shown (of the clock's time).
   [[nodiscard]] const widgets::CellFrame& frame() const { return m_frame; }
   [[nodiscard]] const PlaybackSource* playbackSource() const { return m_active.get(); }
@@ -51,6 +56,9 @@ class CellPage : public QWidget {
   //! A new frame at the clock's time; plotTime: the time on the profile plots' door-path axis.
   void frameChanged(const pickline::widgets::CellFrame& frame, std::optional<double> plotTime);
 
+ protected:
+  void showEvent(QShowEvent* e) override;
+
  private:
   void activate();
   void showTime(double t);
@@ -58,6 +66,10 @@ class CellPage : public QWidget {
   widgets::PlaybackClock* m_clock{nullptr};
   widgets::PlaybackBar* m_bar{nullptr};
   widgets::CellView3D* m_view{nullptr};
+  QWidget* m_viewHost{nullptr};  // holds m_view once created
+  QCheckBox* m_grid{nullptr};
+  QCheckBox* m_axes{nullptr};
+  bool m_haveCell{false};
   QComboBox* m_sourceBox{nullptr};
   std::shared_ptr<const WorkbenchPlan> m_plan;
   std::shared_ptr<const sim::RunReplay> m_run;

@@ -87,7 +87,9 @@ struct MainWindow::Private {
   widgets::ProfilePlotWidget* plots{nullptr};
   widgets::WorkspaceView* workspace{nullptr};
   widgets::ComparisonView* comparison{nullptr};
-  widgets::DoorPathView3D* view3d{nullptr};
+  widgets::DoorPathView3D* view3d{nullptr};  // created when first shown (ensureView3d)
+  QWidget* door3dPage{nullptr};               // the tab that holds it
+  void ensureView3d();
   CameraPanel* camera{nullptr};
   widgets::PredictionTable* pickTable{nullptr};
   widgets::SegmentTable* segmentTable{nullptr};
@@ -210,12 +212,13 @@ void MainWindow::Private::buildViews() {
   pages[static_cast<int>(View::Camera)] = camera;
 
   if (widgets::DoorPathView3D::platformSupported()) {
-    view3d = new widgets::DoorPathView3D(tabs);
-    view3d->setObjectName(QStringLiteral("doorPathView3D"));
-    view3d->setToolTip(
-        tr("The pick cycle's door path in the cell: drag to rotate, wheel to zoom, double-click to reset"));
-    tabs->addTab(view3d, tr("3D door path"));
-    pages[static_cast<int>(View::Door3D)] = view3d;
+    // The OpenGL view is created when its tab is first shown (ensureView3d): an OpenGL widget
+    // makes Qt compose the whole window through OpenGL from then on (CellPage.cpp has the figures).
+    door3dPage = new QWidget(tabs);
+    auto* dl = new QVBoxLayout(door3dPage);
+    dl->setContentsMargins(0, 0, 0, 0);
+    tabs->addTab(door3dPage, tr("3D door path"));
+    pages[static_cast<int>(View::Door3D)] = door3dPage;
   }
   buildSimulationViews();
 
@@ -241,7 +244,10 @@ void MainWindow::Private::buildViews() {
   QObject::connect(tabs, &QTabWidget::currentChanged, q, [this](int i) {
     if (i == static_cast<int>(View::Comparison) && !comparison->hasReport() && !study->isRunning())
       q->runComparison();
-    if (tabs->widget(i) == view3d) update3d();
+    if (door3dPage && tabs->widget(i) == door3dPage) {
+      ensureView3d();
+      update3d();
+    }
   });
 }
 
@@ -538,7 +544,7 @@ void MainWindow::Private::updateScene() {
 
 // The 3D scene is rebuilt only while its tab is shown (VTK pipelines are not free).
 void MainWindow::Private::update3d() {
-  if (!view3d || tabs->currentWidget() != view3d) return;
+  if (!view3d || tabs->currentWidget() != door3dPage) return;
   view3d->setScene(scene, model->doorPath(), model->doorPathIsPickCycle());
 }
 
@@ -658,16 +664,23 @@ QWidget* MainWindow::viewWidget(View view) const {
     case View::Camera:
       return d->camera;
     case View::Door3D:
+      d->ensureView3d();
       return d->view3d;
     case View::Simulation:
       return d->simPage;
     case View::Cell3D:
+      d->cellPage->ensureView();
       return d->cellPage->view();
   }
   return nullptr;
 }
 
-bool MainWindow::hasView(View view) const { return viewWidget(view) != nullptr; }
+bool MainWindow::hasView(View view) const {
+  // Without creating the OpenGL views (they are made when first shown).
+  if (view == View::Door3D) return d->door3dPage != nullptr;
+  if (view == View::Cell3D) return d->cellPage->supports3d();
+  return viewWidget(view) != nullptr;
+}
 
 QString MainWindow::viewName(View view) {
   switch (view) {
@@ -703,10 +716,12 @@ bool MainWindow::exportCurrentView(const QString& fileName) {
     case View::Camera:
       return renderWidgetToFile(d->camera->view(), fileName);
     case View::Door3D:
+      d->ensureView3d();
       return d->view3d && d->view3d->grabFramebuffer().save(fileName);
     case View::Simulation:
       return renderWidgetToFile(d->simPage, fileName);
     case View::Cell3D:
+      d->cellPage->ensureView();
       return d->cellPage->view() && d->cellPage->view()->grabFramebuffer().save(fileName);
   }
   return false;
@@ -754,7 +769,19 @@ widgets::JointPlotWidget* MainWindow::jointPlot() const { return d->jointPlot; }
 widgets::PredictionTable* MainWindow::predictionTable() const { return d->pickTable; }
 widgets::WorkspaceView* MainWindow::workspaceView() const { return d->workspace; }
 widgets::ComparisonView* MainWindow::comparisonView() const { return d->comparison; }
-widgets::DoorPathView3D* MainWindow::doorPathView3D() const { return d->view3d; }
+widgets::DoorPathView3D* MainWindow::doorPathView3D() const {
+  d->ensureView3d();
+  return d->view3d;
+}
+
+void MainWindow::Private::ensureView3d() {
+  if (view3d || !door3dPage) return;
+  view3d = new widgets::DoorPathView3D(door3dPage);
+  view3d->setObjectName(QStringLiteral("doorPathView3D"));
+  view3d->setToolTip(
+      tr("The pick cycle's door path in the cell: drag to rotate, wheel to zoom, double-click to reset"));
+  door3dPage->layout()->addWidget(view3d);
+}
 CameraPanel* MainWindow::cameraPanel() const { return d->camera; }
 CellPage* MainWindow::cellPage() const { return d->cellPage; }
 SimulationPage* MainWindow::simulationPage() const { return d->simPage; }

@@ -3,6 +3,7 @@
 // the drawn arm is where the closed-form kinematics puts the joints and where the door path (pick
 // cycle) or the core's timeline (run) says the tool is; a run from the simulation tab plays.
 #include <QElapsedTimer>
+#include <QOpenGLWidget>
 #include <QtTest>
 #include <cmath>
 
@@ -48,8 +49,13 @@ class CellPageGlTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(w.model()->waitForPlan());
     QVERIFY(w.hasView(MainWindow::View::Cell3D));
+    // No OpenGL widget exists before a 3D tab is shown (one would make Qt compose the whole
+    // window through OpenGL: docs/connecting.md, CPU figure).
+    QVERIFY(w.findChildren<QOpenGLWidget*>().isEmpty());
     w.showView(MainWindow::View::Cell3D);
     QCOMPARE(w.currentView(), MainWindow::View::Cell3D);
+    QVERIFY(w.findChild<pickline::widgets::CellView3D*>() != nullptr);
+    QVERIFY(w.findChild<pickline::widgets::DoorPathView3D*>() == nullptr);
     auto* page = w.cellPage();
     auto* view = page->view();
     QVERIFY(view);
