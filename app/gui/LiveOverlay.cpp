@@ -58,6 +58,7 @@ void LiveOverlay::setFramePeriodMs(int ms) { m_timer->start(std::max(1, ms)); }
 
 void LiveOverlay::onFeedback(const comms::DobotFeedbackSample& sample) {
   ++m_samples;
+  m_sinceFeedback.restart();
   const auto& st = sample.state;
   const std::uint64_t stamp = sample.packet.time_stamp;
   const bool moving = st.tcp_speed > m_threshold;
@@ -85,7 +86,16 @@ void LiveOverlay::onFeedback(const comms::DobotFeedbackSample& sample) {
 }
 
 void LiveOverlay::flush() {
-  if (!m_havePending) return;
+  if (!m_havePending) {
+    // No packet for longer than the heartbeat: the pose shown is stale, whatever the link states
+    // say (their queued signals may arrive after a quick reconnect).
+    if (m_pose.valid && !m_pose.stale && m_sinceFeedback.isValid() &&
+        m_sinceFeedback.elapsed() > m_live->settings().heartbeatMs) {
+      m_pose.stale = true;
+      m_workspace->setLivePose(m_pose);
+    }
+    return;
+  }
   m_havePending = false;
   m_pose = livePoseInCell(m_cell, m_latest.state);
   m_workspace->setLivePose(m_pose);

@@ -10,6 +10,7 @@
 //! from the feedback's TimeStamp: the controller's clock) and is drawn over the plotted plan,
 //! whose time axis also starts at the move's start. A new move clears the series.
 
+#include <QElapsedTimer>
 #include <QObject>
 #include <QPointF>
 #include <vector>
@@ -73,6 +74,7 @@ class LiveOverlay : public QObject {
   std::uint64_t m_moveStartMs{0};
   bool m_clearPending{false};
   bool m_havePending{false};
+  QElapsedTimer m_sinceFeedback;  // wall time since the last feedback packet
   comms::DobotFeedbackSample m_latest;
   std::vector<QPointF> m_speed;  // (t [s] since the move started, |v| [mm/s]) not drawn yet
   widgets::LiveRobotPose m_pose;
