@@ -146,11 +146,6 @@ void WorkspaceView::paintEvent(QPaintEvent*) {
   small.setPointSizeF(small.pointSizeF() * 0.9);
   QFont bold = font();
   bold.setBold(true);
-  const auto rectOf = [](const workspace::Label& l) {
-    const QFontMetricsF fm(l.font);
-    return l.boxed ? fm.boundingRect(l.rect, l.flags, l.text)
-                   : QRectF(l.baseline.x(), l.baseline.y() - fm.ascent(), fm.horizontalAdvance(l.text), fm.height());
-  };
   const WorkspaceViewport& vp = d->vp();
   const QPointF o = vp.toPixel(0.0, 0.0), u = vp.toPixel(1000.0, 1000.0);
   const qreal dpr = devicePixelRatioF();
@@ -168,7 +163,7 @@ void WorkspaceView::paintEvent(QPaintEvent*) {
     const workspace::LayerContext ctx{d->scene, vp, QRectF(rect()), font(), small, bold, labels, obstacles};
     for (const auto& layer : d->layers) layer->paint(c, ctx);
     d->staticLabels.clear();
-    for (const auto& l : labels) d->staticLabels.push_back({l.text, rectOf(l)});
+    for (const auto& l : labels) d->staticLabels.push_back({l.text, workspace::labelRect(l)});
     d->cacheGeneration = d->generation;
     d->cacheKey = key;
     ++d->staticPaints;
@@ -187,7 +182,7 @@ void WorkspaceView::paintEvent(QPaintEvent*) {
   workspace::layoutLabels(labels, taken);
   workspace::drawLabels(p, labels);
   d->placedLabels = d->staticLabels;
-  for (const auto& l : labels) d->placedLabels.push_back({l.text, rectOf(l)});
+  for (const auto& l : labels) d->placedLabels.push_back({l.text, workspace::labelRect(l)});
 }
 
 quint64 WorkspaceView::staticPaintCount() const { return d->staticPaints; }

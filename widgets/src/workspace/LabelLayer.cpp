@@ -87,6 +87,10 @@ class LabelLayer final : public WorkspaceLayer {
 
 }  // namespace
 
+QRectF labelRect(const Label& l) {
+  return l.boxed ? QFontMetricsF(l.font).boundingRect(l.rect, l.flags, l.text) : textRect(l, l.baseline);
+}
+
 void drawLabels(QPainter& p, const std::vector<Label>& labels) {
   for (const Label& l : labels) {
     p.setFont(l.font);

@@ -87,6 +87,8 @@ class WorkspaceLayer {
 [[nodiscard]] std::vector<std::unique_ptr<WorkspaceLayer>> staticWorkspaceLayers();
 //! The live robot pose (tool, both links, its label), drawn every frame over the cache.
 [[nodiscard]] std::unique_ptr<WorkspaceLayer> makeLivePoseLayer();
+//! The rectangle a label's text covers [px] (boxed: its bounding rectangle in its box).
+[[nodiscard]] QRectF labelRect(const Label& label);
 //! Draws labels (after layoutLabels) as the label layer does.
 void drawLabels(QPainter& p, const std::vector<Label>& labels);
 
