@@ -175,6 +175,24 @@ if(closed_loop_tests AND TARGET pickline_robot_sim)
     PROPERTIES LABELS "closed_loop" TIMEOUT 180 RUN_SERIAL TRUE)
 endif()
 
+# Plant side (issue 10 section 5): `pickline-cli run --mqtt` against a real mosquitto broker on
+# 127.0.0.1 (started by the tests on a free port with a generated config) and the real simulator;
+# the tests subscribe with libmosquitto themselves. Serial: a broker is restarted on a fixed port.
+find_package(Threads REQUIRED)
+find_program(PICKLINE_MOSQUITTO_BROKER mosquitto PATHS /usr/sbin /usr/local/sbin)
+file(GLOB mqtt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/mqtt/*_test.cpp)
+if(mqtt_tests AND TARGET pickline_robot_sim AND TARGET pickline_plant AND PICKLINE_MOSQUITTO_BROKER)
+  add_executable(pickline_mqtt_tests ${mqtt_tests})
+  target_link_libraries(pickline_mqtt_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
+    PkgConfig::MOSQUITTO Threads::Threads pickline::warnings)
+  target_include_directories(pickline_mqtt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop)
+  target_compile_definitions(pickline_mqtt_tests PRIVATE PICKLINE_CLI="$<TARGET_FILE:pickline_cli>"
+    PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>" PICKLINE_MOSQUITTO="${PICKLINE_MOSQUITTO_BROKER}")
+  add_dependencies(pickline_mqtt_tests pickline_cli pickline_robot_sim)
+  gtest_discover_tests(pickline_mqtt_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "closed_loop;mqtt" TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
+
 # The live cell's detections source on real parts: pickline-camera-sim (GigE Vision), `pickline-cli
 # track --serve` (vision + tracking, the smart camera's TCP port) and DetectionsSession (app/link).
 # Holds the GigE Vision resource lock like the acquisition tests.

@@ -546,6 +546,8 @@ void ClosedLoop::onFailed(quint64 id, link::DobotCommand command, int errorId, c
 
 void ClosedLoop::onModeChanged(qint64 mode) {
   m_mode = mode;
+  // issue 10 hook: the robot mode of the dashboard and the MQTT state (one event per change).
+  event(fmt::format(R"({{"event":"robot_mode","mode":{}}})", mode));
   if (mode == static_cast<qint64>(link::RobotMode::Error) &&
       (m_state == State::Running || m_state == State::Homing || m_state == State::Enabling)) {
     // An alarm stops the line: nothing more is sent; the texts come with alarmsChanged.

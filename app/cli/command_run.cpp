@@ -13,6 +13,7 @@
 #include "closed_loop_run.hpp"
 #include "command_registry.hpp"
 #include "option_values.hpp"
+#include "run_mqtt.hpp"
 #include "run_record_options.hpp"
 #include "sim_common.hpp"
 
@@ -120,6 +121,7 @@ RunConfig make_config(const RunOptions& o) {
 const CommandRegistration kRun{[](CLI::App& root) {
   auto o = std::make_shared<RunOptions>();
   auto ro = std::make_shared<RecordOptions>();  // issue 10: --history, --record
+  auto mo = std::make_shared<MqttOptions>();    // issue 10 section 5: --mqtt
   auto* cmd = root.add_subcommand("run", "Closed-loop picking against a live controller (JSON summary)");
   cmd->add_option("--robot", o->robot, "controller address (Dobot TCP/IP: dashboard, motion, feedback ports)")
       ->required();
@@ -144,13 +146,25 @@ const CommandRegistration kRun{[](CLI::App& root) {
   cmd->add_option("--counts-per-mm", o->counts_per_mm, "encoder counts per mm of belt travel (100)");
   cmd->add_option("--events", o->events, "write one JSON line per event (workpieces, links, alarms) to FILE");
   addRecordOptions(cmd, *ro);
-  cmd->callback([o, ro] {
+  addMqttOptions(cmd, *mo);
+  cmd->callback([o, ro, mo] {
     RunConfig config = make_config(*o);
+    (void)mqttConfig(*mo);  // usage errors before anything starts
     int argc = 1;
     char name[] = "pickline-cli";
     char* argv[] = {name, nullptr};
     QCoreApplication app(argc, argv);
-    config.hooks = makeRunHooks(*ro, config, o->cell_path ? *o->cell_path : std::string{"built-in"});
+    const std::string cellName = o->cell_path ? *o->cell_path : std::string{"built-in"};
+    std::shared_ptr<RunHooks> recordHooks = makeRunHooks(*ro, config, cellName);
+    std::shared_ptr<RunHooks> mqttHooks = makeMqttHooks(*mo, config, cellName);
+    if (recordHooks && mqttHooks) {
+      auto list = std::make_shared<RunHookList>();
+      list->add(recordHooks);
+      list->add(mqttHooks);
+      config.hooks = list;
+    } else {
+      config.hooks = recordHooks ? recordHooks : mqttHooks;
+    }
     const RunOutcome out = runClosedLoop(config);
     fmt::print("{}", sim::run_summary_json(out.summary));
     std::fflush(stdout);
