@@ -67,6 +67,7 @@ struct Message {
   std::string topic;
   json payload;
   bool retained{false};
+  Clock::time_point received;  // when the subscriber's thread got it
 };
 
 //! A subscriber to PREFIX/# (QoS 1) on its own libmosquitto thread.
@@ -91,6 +92,7 @@ class Subscriber {
       msg.payload = json::parse(std::string(static_cast<const char*>(m->payload), static_cast<std::size_t>(m->payloadlen)),
                                 nullptr, false);
       msg.retained = m->retain;
+      msg.received = Clock::now();
       std::lock_guard lock(s->m_mutex);
       s->m_messages.push_back(std::move(msg));
     });
@@ -220,6 +222,31 @@ TEST(Mqtt, LateSubscriberGetsRetainedStateAndCountersAndTheFinalCountersEqualThe
     EXPECT_GE(counters[i].payload.at("generated"), counters[i - 1].payload.at("generated"));
   }
   EXPECT_LE(static_cast<double>(counters.size()), wallS / 0.25 + 2.0) << counters.size() << " in " << wallS << " s";
+
+  // picks_per_min = picks in the last 60 s of the line's clock = the last 60 / K = 3 s of wall
+  // time at K = 20: compare with the picks the subscriber itself saw arrive in the 3 s before
+  // each message (its own clock), for every message at least 3 s after the first pick. The
+  // tolerance covers the pacing (0.25 s) and the delivery at both ends of the window: 2 picks.
+  const double windowWall = 60.0 / kScale;
+  std::optional<Clock::time_point> firstPick;
+  for (const auto& m : counters)
+    if (!firstPick && m.payload.at("picked").get<int>() > 0) firstPick = m.received;
+  ASSERT_TRUE(firstPick);
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < counters.size(); ++i) {
+    const Message& m = counters[i];
+    if (m.payload.at("final").get<bool>()) continue;
+    if (std::chrono::duration<double>(m.received - *firstPick).count() < windowWall + 0.5) continue;
+    // The picked count at (received - window): the newest message before that instant.
+    int before = 0;
+    for (std::size_t k = 0; k < i; ++k)
+      if (std::chrono::duration<double>(m.received - counters[k].received).count() >= windowWall)
+        before = counters[k].payload.at("picked").get<int>();
+    const double seen = m.payload.at("picked").get<int>() - before;
+    EXPECT_NEAR(m.payload.at("picks_per_min").get<double>(), seen, 2.0) << m.payload;
+    ++compared;
+  }
+  EXPECT_GE(compared, 3u);
 
   // After the run: everything is still retained for a newcomer.
   Subscriber after(broker.port(), prefix);
