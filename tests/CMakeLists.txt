@@ -184,7 +184,7 @@ file(GLOB mqtt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/mqtt/*_te
 if(mqtt_tests AND TARGET pickline_robot_sim AND TARGET pickline_plant AND PICKLINE_MOSQUITTO_BROKER)
   add_executable(pickline_mqtt_tests ${mqtt_tests})
   target_link_libraries(pickline_mqtt_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
-    PkgConfig::MOSQUITTO Threads::Threads pickline::warnings)
+    PkgConfig::MOSQUITTO Threads::Threads pickline::plant pickline::warnings)
   target_include_directories(pickline_mqtt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop)
   target_compile_definitions(pickline_mqtt_tests PRIVATE PICKLINE_CLI="$<TARGET_FILE:pickline_cli>"
     PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>" PICKLINE_MOSQUITTO="${PICKLINE_MOSQUITTO_BROKER}")

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <QUuid>
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>

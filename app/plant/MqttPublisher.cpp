@@ -81,6 +81,7 @@ void MqttPublisher::setRetained(const std::string& subtopic, const std::string& 
   {
     std::lock_guard lock(m_mutex);
     Retained& r = m_retained[subtopic];
+    r.paced = false;
     if (!r.dirty && r.payload == payload && !r.payload.empty()) return;
     r.payload = payload;
     r.dirty = true;
@@ -201,6 +202,9 @@ void MqttPublisher::flushLocked() {
   auto sendRetained = [&](const std::string& name, Retained& r) {
     if (!r.dirty || r.payload.empty()) return;
     if (r.paced && now < r.due) return;
+    // One send per topic in flight: a slow broker gets the newest text once it acknowledged the
+    // previous one, never a backlog of stale ones.
+    if (r.mid >= 0) return;
     sendLocked(name, r.payload, true, &r.mid);
     if (r.mid < 0) return;
     r.dirty = false;
@@ -211,7 +215,12 @@ void MqttPublisher::flushLocked() {
   if (state != m_retained.end() && !m_stopRequested) sendRetained(state->first, state->second);
   for (auto& [name, r] : m_retained)
     if (name != "state") sendRetained(name, r);
-  if (state != m_retained.end() && m_stopRequested) sendRetained(state->first, state->second);
+  if (state != m_retained.end() && m_stopRequested) {
+    const bool othersDone = std::none_of(m_retained.begin(), m_retained.end(), [&](const auto& kv) {
+      return kv.first != "state" && !kv.second.payload.empty() && (kv.second.dirty || kv.second.mid >= 0);
+    });
+    if (othersDone) sendRetained(state->first, state->second);
+  }
   for (Event& e : m_events) {
     if (e.mid >= 0) continue;
     sendLocked(e.subtopic, e.payload, false, &e.mid);

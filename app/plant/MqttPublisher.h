@@ -61,8 +61,8 @@ class MqttPublisher {
   //! False with `error` only for what no retry can fix (libmosquitto refuses the settings).
   bool start(const std::string& willPayload, std::string* error);
 
-  //! Retained topic PREFIX/`subtopic` (QoS 1): published now when connected and changed, and
-  //! again after every reconnect.
+  //! Retained topic PREFIX/`subtopic` (QoS 1): published within 50 ms when connected and
+  //! changed (unpaced from now on), and again after every reconnect.
   void setRetained(const std::string& subtopic, const std::string& payload);
   //! As setRetained, but paced: at most once per countersMinIntervalS (the newest text wins).
   void setPaced(const std::string& subtopic, const std::string& payload);
@@ -71,7 +71,8 @@ class MqttPublisher {
 
   //! Sets the retained PREFIX/`subtopic` to `payload` (e.g. the final state), waits up to
   //! `timeoutS` until every retained topic and queued event is acknowledged by the broker, then
-  //! disconnects cleanly (no will) and stops the thread. Returns whether all was acknowledged.
+  //! disconnects cleanly (no will) and stops the thread. `subtopic` goes last, once every other
+  //! retained topic is acknowledged. Returns whether all was acknowledged.
   bool stop(const std::string& subtopic, const std::string& payload, double timeoutS);
 
   [[nodiscard]] MqttStatistics statistics() const;
