@@ -190,7 +190,9 @@ if(mqtt_tests AND TARGET pickline_robot_sim AND TARGET pickline_plant AND PICKLI
     PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>" PICKLINE_MOSQUITTO="${PICKLINE_MOSQUITTO_BROKER}")
   add_dependencies(pickline_mqtt_tests pickline_cli pickline_robot_sim)
   gtest_discover_tests(pickline_mqtt_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "closed_loop;mqtt" TIMEOUT 180 RUN_SERIAL TRUE)
+    # One label: a list ("a;b") would be spread over the PROPERTIES pairs (LABELS a, b TIMEOUT, ...).
+    # `ctest -L closed_loop` and `ctest -L mqtt` both match it (-L is a regular expression).
+    PROPERTIES LABELS "closed_loop_mqtt" TIMEOUT 180 RUN_SERIAL TRUE)
 endif()
 
 # The live cell's detections source on real parts: pickline-camera-sim (GigE Vision), `pickline-cli
