@@ -220,6 +220,10 @@ if(PICKLINE_BUILD_GUI)
       endif()
     endif()
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    if(name MATCHES "^history_")  # the history browser: its expectations read the file with the sqlite3 C library
+      find_package(SQLite3 REQUIRED)
+      target_link_libraries(${target} PRIVATE SQLite::SQLite3)
+    endif()
     if(name MATCHES "^camera_" AND TARGET pickline_vision)
       target_link_libraries(${target} PRIVATE pickline::vision)  # renders and detects the frames it shows
     endif()
@@ -249,6 +253,10 @@ if(PICKLINE_BUILD_BENCHMARK)
     target_link_libraries(${target} PRIVATE pickline::core benchmark::benchmark pickline::warnings)
     if(name MATCHES "^history_" AND TARGET pickline_history)  # the SQLite history (own main)
       target_link_libraries(${target} PRIVATE pickline::history)
+      if(TARGET pickline_gui_lib)  # ... and the GUI's history browser model and report painter
+        target_link_libraries(${target} PRIVATE pickline_gui_lib)
+        target_compile_definitions(${target} PRIVATE PICKLINE_HISTORY_BENCH_GUI=1)
+      endif()
     endif()
     if(name MATCHES "^link_" AND TARGET pickline_link)  # benchmarks of the Qt link layer
       set_target_properties(${target} PROPERTIES AUTOMOC ON)

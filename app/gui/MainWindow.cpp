@@ -43,6 +43,7 @@
 #include "CellMapping.h"
 #include "ComparisonRunner.h"
 #include "HelpDialogs.h"
+#include "HistoryBrowser.h"
 #include "LiveDock.h"
 #include "ParameterCommand.h"
 #include "SimulationPage.h"
@@ -342,6 +343,8 @@ void MainWindow::Private::buildActions() {
     if (!f.isEmpty() && !q->exportProfileCsv(f))
       QMessageBox::warning(q, tr("Export"), tr("Could not write %1").arg(f));
   });
+  // The history browser (issue 10 section 2): the cell's history file, shift report.
+  fileMenu->addAction(tr("Shift &history…"), q, [this] { showHistoryBrowser(q, files->currentFile(), options.useSettings); });
   fileMenu->addSeparator();
   auto* quit = fileMenu->addAction(tr("&Quit"), q, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);

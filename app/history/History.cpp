@@ -519,6 +519,52 @@ Where whereOf(const PickQuery& query, const QString& timeColumn, bool pickFilter
   return w;
 }
 
+PickRow readPick(const QSqlQuery& q, int o) {
+  PickRow p;
+  p.runId = q.value(o + 0).toLongLong();
+  p.shiftId = q.value(o + 1).toLongLong();
+  p.epoch = q.value(o + 2).toInt();
+  p.workpieceId = static_cast<quint64>(q.value(o + 3).toLongLong());
+  p.kind = q.value(o + 4).toString();
+  p.detected = q.value(o + 5).toInt() != 0;
+  p.detectionTime = num(q.value(o + 6));
+  p.detectionX = num(q.value(o + 7));
+  p.detectionY = num(q.value(o + 8));
+  p.arrivalTime = num(q.value(o + 9));
+  p.decisionTime = num(q.value(o + 10));
+  p.committed = q.value(o + 11).toInt() != 0;
+  p.predictedPickTime = num(q.value(o + 12));
+  p.predictedX = num(q.value(o + 13));
+  p.predictedY = num(q.value(o + 14));
+  p.placeIndex = q.value(o + 15).isNull() ? -1 : q.value(o + 15).toInt();
+  p.measured = q.value(o + 16).toInt() != 0;
+  p.executedPickTime = num(q.value(o + 17));
+  p.toolX = num(q.value(o + 18));
+  p.toolY = num(q.value(o + 19));
+  p.timingErrorMs = num(q.value(o + 20));
+  p.positionErrorMm = num(q.value(o + 21));
+  p.outcome = q.value(o + 22).toString();
+  p.cause = q.value(o + 23).toString();
+  p.message = q.value(o + 24).toString();
+  p.errorId = q.value(o + 25).toInt();
+  p.decidedUtc = q.value(o + 26).toDouble();
+  return p;
+}
+
+// The SQL of a primary sort column (shift: by its start, the shift names sort the same way).
+QString orderSql(const PickOrder& order) {
+  static const char* const kColumn[kPickColumnCount] = {
+      "run_id", "shift_id", "epoch", "workpiece_id", "kind", "detected", "decided_utc", "detection_time",
+      "detection_x", "detection_y", "predicted_pick_time", "predicted_x", "predicted_y", "executed_pick_time",
+      "tool_x", "tool_y", "timing_error_ms", "position_error_mm", "outcome", "cause", "message"};
+  const int c = std::clamp(static_cast<int>(order.column), 0, kPickColumnCount - 1);
+  QString sql = QString::fromLatin1(kColumn[c]);
+  if (order.column == PickColumn::Shift) sql = QStringLiteral("(SELECT planned_start_utc FROM shifts WHERE shifts.id = shift_id)");
+  // NULLs (no detection, no prediction, not measured) sort as the smallest value in SQLite.
+  return QStringLiteral(" ORDER BY %1 %2, decided_utc, run_id, epoch, workpiece_id")
+      .arg(sql, order.descending ? QStringLiteral("DESC") : QStringLiteral("ASC"));
+}
+
 }  // namespace
 
 QVector<PickRow> HistoryDatabase::picks(const PickQuery& query) const {
@@ -530,37 +576,7 @@ QVector<PickRow> HistoryDatabase::picks(const PickQuery& query) const {
                 .arg(QLatin1String(kPickColumns), w.sql));
   for (const QVariant& v : w.values) q.addBindValue(v);
   if (!q.exec()) return out;
-  while (q.next()) {
-    PickRow p;
-    p.runId = q.value(0).toLongLong();
-    p.shiftId = q.value(1).toLongLong();
-    p.epoch = q.value(2).toInt();
-    p.workpieceId = static_cast<quint64>(q.value(3).toLongLong());
-    p.kind = q.value(4).toString();
-    p.detected = q.value(5).toInt() != 0;
-    p.detectionTime = num(q.value(6));
-    p.detectionX = num(q.value(7));
-    p.detectionY = num(q.value(8));
-    p.arrivalTime = num(q.value(9));
-    p.decisionTime = num(q.value(10));
-    p.committed = q.value(11).toInt() != 0;
-    p.predictedPickTime = num(q.value(12));
-    p.predictedX = num(q.value(13));
-    p.predictedY = num(q.value(14));
-    p.placeIndex = q.value(15).isNull() ? -1 : q.value(15).toInt();
-    p.measured = q.value(16).toInt() != 0;
-    p.executedPickTime = num(q.value(17));
-    p.toolX = num(q.value(18));
-    p.toolY = num(q.value(19));
-    p.timingErrorMs = num(q.value(20));
-    p.positionErrorMm = num(q.value(21));
-    p.outcome = q.value(22).toString();
-    p.cause = q.value(23).toString();
-    p.message = q.value(24).toString();
-    p.errorId = q.value(25).toInt();
-    p.decidedUtc = q.value(26).toDouble();
-    out.push_back(std::move(p));
-  }
+  while (q.next()) out.push_back(readPick(q, 0));
   return out;
 }
 
@@ -605,25 +621,92 @@ QString g(double v) { return QString::number(v, 'g', 15); }
 
 }  // namespace
 
+QStringList pickCsvHeader() {
+  return {"run_id", "shift", "epoch", "workpiece_id", "kind", "detected", "decided_utc", "detection_time_s",
+          "detection_x_mm", "detection_y_mm", "predicted_pick_time_s", "predicted_x_mm", "predicted_y_mm",
+          "executed_pick_time_s", "tool_x_mm", "tool_y_mm", "timing_error_ms", "position_error_mm", "outcome",
+          "cause", "message"};
+}
+
+QStringList pickCsvFields(const PickRow& p, const QString& shiftName) {
+  QStringList f;
+  f << QString::number(p.runId) << shiftName << QString::number(p.epoch) << QString::number(p.workpieceId) << p.kind
+    << (p.detected ? "1" : "0") << isoUtc(p.decidedUtc) << (p.detected ? g(p.detectionTime) : "")
+    << (p.detected ? g(p.detectionX) : "") << (p.detected ? g(p.detectionY) : "")
+    << (p.committed ? g(p.predictedPickTime) : "") << (p.committed ? g(p.predictedX) : "")
+    << (p.committed ? g(p.predictedY) : "") << (p.measured ? g(p.executedPickTime) : "")
+    << (p.measured ? g(p.toolX) : "") << (p.measured ? g(p.toolY) : "") << (p.measured ? g(p.timingErrorMs) : "")
+    << (p.measured ? g(p.positionErrorMm) : "") << p.outcome << p.cause << p.message;
+  return f;
+}
+
 QString HistoryDatabase::picksCsv(const PickQuery& query) const {
-  QString out = QStringLiteral(
-      "run_id,shift,epoch,workpiece_id,kind,detected,decided_utc,detection_time_s,detection_x_mm,detection_y_mm,"
-      "predicted_pick_time_s,predicted_x_mm,predicted_y_mm,executed_pick_time_s,tool_x_mm,tool_y_mm,"
-      "timing_error_ms,position_error_mm,outcome,cause,message\n");
+  QString out = pickCsvHeader().join(',') + '\n';
   QHash<qint64, QString> shiftNames;
   for (const ShiftRow& s : shifts()) shiftNames.insert(s.id, s.name);
   for (const PickRow& p : picks(query)) {
-    QStringList f;
-    f << QString::number(p.runId) << csvField(shiftNames.value(p.shiftId)) << QString::number(p.epoch)
-      << QString::number(p.workpieceId) << csvField(p.kind) << (p.detected ? "1" : "0")
-      << isoUtc(p.decidedUtc)
-      << (p.detected ? g(p.detectionTime) : "") << (p.detected ? g(p.detectionX) : "") << (p.detected ? g(p.detectionY) : "")
-      << (p.committed ? g(p.predictedPickTime) : "") << (p.committed ? g(p.predictedX) : "")
-      << (p.committed ? g(p.predictedY) : "") << (p.measured ? g(p.executedPickTime) : "")
-      << (p.measured ? g(p.toolX) : "") << (p.measured ? g(p.toolY) : "") << (p.measured ? g(p.timingErrorMs) : "")
-      << (p.measured ? g(p.positionErrorMm) : "") << p.outcome << csvField(p.cause) << csvField(p.message);
+    QStringList f = pickCsvFields(p, shiftNames.value(p.shiftId));
+    for (QString& x : f) x = csvField(x);
     out += f.join(',') + '\n';
   }
+  return out;
+}
+
+QVector<qint64> HistoryDatabase::pickIds(const PickQuery& query, const PickOrder& order) const {
+  QVector<qint64> out;
+  const Where w = whereOf(query, QStringLiteral("decided_utc"), true);
+  QSqlQuery q(d->db);
+  q.setForwardOnly(true);
+  q.prepare(QStringLiteral("SELECT id FROM picks%1%2").arg(w.sql, orderSql(order)));
+  for (const QVariant& v : w.values) q.addBindValue(v);
+  if (!q.exec()) return out;
+  while (q.next()) out.push_back(q.value(0).toLongLong());
+  return out;
+}
+
+QVector<PickRow> HistoryDatabase::picksByIds(const QVector<qint64>& ids) const {
+  QVector<PickRow> out;
+  out.reserve(ids.size());
+  QHash<qint64, PickRow> byId;
+  QSqlQuery q(d->db);
+  q.setForwardOnly(true);
+  constexpr qsizetype kChunk = 500;  // below SQLite's bound-parameter limit (999 before 3.32)
+  for (qsizetype i = 0; i < ids.size(); i += kChunk) {
+    const qsizetype n = std::min(kChunk, ids.size() - i);
+    QStringList marks;
+    for (qsizetype k = 0; k < n; ++k) marks << QStringLiteral("?");
+    q.prepare(QStringLiteral("SELECT id, %1 FROM picks WHERE id IN (%2)").arg(QLatin1String(kPickColumns), marks.join(',')));
+    for (qsizetype k = 0; k < n; ++k) q.addBindValue(ids[i + k]);
+    if (!q.exec()) return out;
+    while (q.next()) byId.insert(q.value(0).toLongLong(), readPick(q, 1));
+  }
+  for (qint64 id : ids)
+    if (auto it = byId.find(id); it != byId.end()) out.push_back(it.value());
+  return out;
+}
+
+qint64 HistoryDatabase::pickCount(const PickQuery& query) const {
+  const Where w = whereOf(query, QStringLiteral("decided_utc"), true);
+  QSqlQuery q(d->db);
+  q.prepare(QStringLiteral("SELECT count(*) FROM picks%1").arg(w.sql));
+  for (const QVariant& v : w.values) q.addBindValue(v);
+  if (!q.exec() || !q.next()) return 0;
+  return q.value(0).toLongLong();
+}
+
+QStringList HistoryDatabase::pickKinds() const {
+  QStringList out;
+  QSqlQuery q(d->db);
+  q.exec(QStringLiteral("SELECT DISTINCT kind FROM picks ORDER BY kind"));
+  while (q.next()) out << q.value(0).toString();
+  return out;
+}
+
+QStringList HistoryDatabase::pickCauses() const {
+  QStringList out;
+  QSqlQuery q(d->db);
+  q.exec(QStringLiteral("SELECT DISTINCT cause FROM picks ORDER BY cause"));
+  while (q.next()) out << q.value(0).toString();
   return out;
 }
 

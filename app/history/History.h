@@ -116,6 +116,27 @@ struct PickQuery {
   std::optional<qint64> runId;     //!< one run
 };
 
+//! The columns of a pick table: the columns of `pickline-cli history --csv`, in its order (the
+//! GUI's history browser shows and sorts by them).
+enum class PickColumn {
+  RunId, Shift, Epoch, WorkpieceId, Kind, Detected, DecidedUtc, DetectionTime, DetectionX, DetectionY,
+  PredictedPickTime, PredictedX, PredictedY, ExecutedPickTime, ToolX, ToolY, TimingErrorMs, PositionErrorMm,
+  Outcome, Cause, Message
+};
+inline constexpr int kPickColumnCount = 21;
+
+//! The order of a pick query: one column, then (always) decided time, run, epoch, workpiece id.
+struct PickOrder {
+  PickColumn column{PickColumn::DecidedUtc};  //!< primary sort key
+  bool descending{false};                     //!< of the primary key only
+};
+
+//! CSV header names of the pick columns ("run_id", "shift", ...), one per PickColumn.
+[[nodiscard]] QStringList pickCsvHeader();
+//! One pick's CSV fields, unquoted (empty for NULL: detection of an id gap, prediction of an
+//! uncommitted workpiece, execution of an unmeasured one); what picksCsv writes.
+[[nodiscard]] QStringList pickCsvFields(const PickRow& pick, const QString& shiftName);
+
 //! The shift report (counts, rates, misses by cause, alarms, availability): the data a GUI
 //! renders as PDF/PNG and `pickline-cli history --report` prints as JSON.
 struct ShiftReport {
@@ -198,6 +219,15 @@ class HistoryDatabase {
   [[nodiscard]] QVector<PickRow> picks(const PickQuery& query) const;
   [[nodiscard]] QVector<AlarmRow> alarms(const PickQuery& query) const;
   [[nodiscard]] QVector<LinkEventRow> linkEvents(const PickQuery& query) const;
+  //! The row ids (picks.id) of the picks of `query` in `order`: what a lazy table model holds.
+  [[nodiscard]] QVector<qint64> pickIds(const PickQuery& query, const PickOrder& order = {}) const;
+  //! The picks with these row ids, in the order given (ids not in the file are skipped).
+  [[nodiscard]] QVector<PickRow> picksByIds(const QVector<qint64>& ids) const;
+  //! Number of picks of `query` (SELECT count(*)).
+  [[nodiscard]] qint64 pickCount(const PickQuery& query) const;
+  //! Distinct kinds and miss causes in the file, sorted ("" for the cause of picked rows).
+  [[nodiscard]] QStringList pickKinds() const;
+  [[nodiscard]] QStringList pickCauses() const;
   //! The picks of `query` as CSV (header line, RFC 4180 quoting, '\n' line ends).
   [[nodiscard]] QString picksCsv(const PickQuery& query) const;
   //! The report of one shift; empty optional when the shift is unknown.

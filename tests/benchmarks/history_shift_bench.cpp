@@ -1,10 +1,18 @@
 // Issue 10, section 6: an 8-hour shift at 30 picks/min (14,400 picks) in a real SQLite history
 // file: the shift query (every pick row of the shift) and the shift report. Targets: query
 // <= 100 ms, report <= 1 s. The file is written once per process through HistoryWriter (the
-// path `run --history` takes), with a few misses, alarms and line events in it.
+// path `run --history` takes), with a few misses, alarms and line events in it. With the GUI
+// built, also the history browser's shift query (HistoryPickModel: the ids of the shift and the
+// first page of rows, what the window shows) and the shift report drawn as PDF and PNG.
 #include <benchmark/benchmark.h>
 
 #include <QCoreApplication>
+#include <QDir>
+#ifdef PICKLINE_HISTORY_BENCH_GUI
+#include <QGuiApplication>
+#include "HistoryPickModel.h"
+#include "ShiftReportPainter.h"
+#endif
 #include <QDateTime>
 #include <filesystem>
 #include <random>
@@ -129,10 +137,73 @@ void BM_HistoryShiftCsv(benchmark::State& state) {
 }
 BENCHMARK(BM_HistoryShiftCsv)->Unit(benchmark::kMillisecond);
 
+#ifdef PICKLINE_HISTORY_BENCH_GUI
+// The browser's shift query: the model's id query of the whole shift (sorted by time) and the
+// rows of the first page, which a view shows at once.
+void BM_HistoryBrowserShiftQuery(benchmark::State& state) {
+  HistoryDatabase db;
+  QString why;
+  if (!db.open(shiftFile(), &why)) std::abort();
+  pickline::gui::HistoryPickModel model;
+  model.setDatabase(&db);
+  PickQuery q;
+  q.shift = "2026-12-15.1";
+  int rows = 0;
+  for (auto _ : state) {
+    model.setQuery(q);
+    rows = model.rowCount();
+    benchmark::DoNotOptimize(model.pickAt(0).workpieceId);
+    benchmark::DoNotOptimize(model.pickAt(pickline::gui::HistoryPickModel::kPageRows - 1).workpieceId);
+  }
+  if (rows != kPicks) state.SkipWithError("wrong row count");
+  state.counters["rows"] = rows;
+}
+BENCHMARK(BM_HistoryBrowserShiftQuery)->Unit(benchmark::kMillisecond);
+
+// The same, sorted by a column without an index (timing error, descending).
+void BM_HistoryBrowserShiftQuerySortedByTimingError(benchmark::State& state) {
+  HistoryDatabase db;
+  QString why;
+  if (!db.open(shiftFile(), &why)) std::abort();
+  pickline::gui::HistoryPickModel model;
+  model.setDatabase(&db);
+  model.sort(static_cast<int>(PickColumn::TimingErrorMs), Qt::DescendingOrder);
+  PickQuery q;
+  q.shift = "2026-12-15.1";
+  for (auto _ : state) {
+    model.setQuery(q);
+    benchmark::DoNotOptimize(model.pickAt(0).workpieceId);
+  }
+}
+BENCHMARK(BM_HistoryBrowserShiftQuerySortedByTimingError)->Unit(benchmark::kMillisecond);
+
+// The report as the GUI writes it: computed from the file, drawn, written (PDF or PNG).
+void reportToFile(benchmark::State& state, const char* suffix) {
+  HistoryDatabase db;
+  QString why;
+  if (!db.open(shiftFile(), &why)) std::abort();
+  const QString out = QDir::temp().filePath(QStringLiteral("pickline-history-bench-report-%1%2").arg(QCoreApplication::applicationPid()).arg(suffix));
+  for (auto _ : state) {
+    const auto r = db.shiftReport("2026-12-15.1");
+    if (!r || !pickline::gui::writeShiftReport(*r, out, {shiftFile(), {}}, &why)) state.SkipWithError("report not written");
+  }
+  QFile::remove(out);
+}
+void BM_HistoryShiftReportPdf(benchmark::State& state) { reportToFile(state, ".pdf"); }
+void BM_HistoryShiftReportPng(benchmark::State& state) { reportToFile(state, ".png"); }
+BENCHMARK(BM_HistoryShiftReportPdf)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HistoryShiftReportPng)->Unit(benchmark::kMillisecond);
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef PICKLINE_HISTORY_BENCH_GUI
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  QGuiApplication app(argc, argv);  // fonts for the report
+#else
   QCoreApplication app(argc, argv);
+#endif
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
