@@ -273,6 +273,8 @@ HistoryBrowser::HistoryBrowser(const QString& cellFile, bool useSettings, QWidge
   }
   d->table->horizontalHeader()->setStretchLastSection(true);
   const QFontMetrics fm = d->table->fontMetrics();
+  for (int c = 0; c < history::kPickColumnCount; ++c)  // the titles readable (sort arrow included)
+    d->table->setColumnWidth(c, std::max(72, fm.horizontalAdvance(HistoryPickModel::columnTitle(static_cast<PickColumn>(c))) + 30));
   d->table->setColumnWidth(static_cast<int>(PickColumn::DecidedUtc), fm.horizontalAdvance(QStringLiteral("2026-12-15 06:00:00.000")) + 24);
   d->table->setColumnWidth(static_cast<int>(PickColumn::Shift), fm.horizontalAdvance(QStringLiteral("2026-12-15.1")) + 24);
   for (auto c : {PickColumn::RunId, PickColumn::WorkpieceId})

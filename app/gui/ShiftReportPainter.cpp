@@ -20,8 +20,8 @@ namespace {
 
 constexpr double kMargin = 48.0;
 constexpr double kRow = 20.0;            // a table row [px]
-constexpr double kAlarmsTopFirst = 706.0;  // the alarm table's header on page 1
-constexpr double kAlarmsTopNext = 112.0;   // ... on the further pages
+constexpr double kAlarmsTopFirst = 654.0;  // the alarm table's header on page 1
+constexpr double kAlarmsTopNext = 142.0;   // ... on the further pages
 const QColor kInk(0x20, 0x24, 0x2a);
 const QColor kMuted(0x6a, 0x70, 0x78);
 const QColor kRule(0xd0, 0xd4, 0xda);
@@ -85,7 +85,7 @@ void bars(QPainter& p, double x, double y, double w, const QVector<std::pair<QSt
 
 void alarmTable(QPainter& p, double y, const QVector<history::AlarmRow>& alarms, int first, int count) {
   const double x = kMargin, w = kReportPageSize.width() - 2 * kMargin;
-  const double cTime = 150, cId = 60, cAck = 80, cClr = 80;
+  const double cTime = 150, cId = 50, cAck = 104, cClr = 80;
   const double cText = w - cTime - cId - cAck - cClr;
   auto row = [&](double yy, const QStringList& cells, const QFont& f, const QColor& c) {
     double xx = x + 4;
@@ -238,7 +238,7 @@ void paintShiftReportPage(QPainter& p, const history::ShiftReport& r, int page, 
   QVector<std::pair<QString, qint64>> kinds;
   for (auto it = r.byKind.begin(); it != r.byKind.end(); ++it) kinds.push_back({it.key().isEmpty() ? QStringLiteral("(none)") : it.key(), it.value()});
   std::stable_sort(kinds.begin(), kinds.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-  const double kindY = colY + 30 + 8 * kRow + 18;
+  const double kindY = colY + 30 + std::max<double>(1.0, static_cast<double>(std::min<qsizetype>(causes.size(), 8))) * kRow + 24;
   sectionTitle(p, rightX, kindY, rightW, QStringLiteral("Picked by kind"));
   bars(p, rightX, kindY + 30, rightW, kinds.mid(0, 4), r.picked, kGood, QStringLiteral("nothing picked"));
 

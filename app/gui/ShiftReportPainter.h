@@ -33,7 +33,7 @@ struct ReportContext {
 //! The page in logical units: A4 at 96 px per inch [px].
 inline constexpr QSizeF kReportPageSize{794.0, 1123.0};
 //! Alarm rows on the first page and on each further page.
-inline constexpr int kReportAlarmsFirstPage = 16;
+inline constexpr int kReportAlarmsFirstPage = 18;
 inline constexpr int kReportAlarmsPerPage = 44;
 
 //! The figure table (labels and formatted values; formats in docs/history.md).

@@ -135,7 +135,8 @@ class HistoryBrowserTest : public QObject {
       r.startedUtc = start + run * 3600.0;
       w.beginRun(r);
       for (int i = 0; i < 400; ++i) {
-        const QString kind = kinds[static_cast<int>(u(rng) * 3.999)];
+        const double kr = u(rng);  // 4 % id gaps
+        const QString kind = kr < 0.04 ? QString() : kinds[static_cast<int>((kr - 0.04) / 0.96 * 2.999)];
         const double o = u(rng);
         const QString outcome = kind.isEmpty() ? "missed" : o < 0.8 ? "picked" : o < 0.95 ? "missed" : "unfinished";
         const QString cause = outcome == "picked" ? "" : kind.isEmpty() ? "not_detected" : outcome == "unfinished" ? "unfinished"
@@ -431,7 +432,7 @@ class HistoryBrowserTest : public QObject {
   void reportIsWrittenAsPdfAndPng() {
     HistoryBrowser b({}, false);
     QVERIFY(b.openHistory(m_small));
-    // 3 alarms: one page. 65 alarms: 16 on page 1, 44 on page 2, 5 on page 3.
+    // 3 alarms: one page. 65 alarms: 18 on page 1, 44 on page 2, 3 on page 3.
     const QList<QPair<QString, int>> shifts{{"2026-12-15.1", 1}, {"2026-12-15.2", 3}};
     for (const auto& [shift, pages] : shifts) {
       QVERIFY(b.selectShift(shift));
@@ -459,6 +460,31 @@ class HistoryBrowserTest : public QObject {
           if (qGray(image.pixel(x, y)) < 100) ++dark;
       QVERIFY2(dark > 500, qPrintable(QString::number(dark)));  // the title and the tiles are drawn
     }
+  }
+
+  // docs/screenshots: only with PICKLINE_SCREENSHOT_DIR set (run under Xvfb, QT_QPA_PLATFORM=xcb).
+  void screenshots() {
+    const QString dir = qEnvironmentVariable("PICKLINE_SCREENSHOT_DIR");
+    if (dir.isEmpty()) QSKIP("PICKLINE_SCREENSHOT_DIR not set");
+    HistoryBrowser b({}, false);
+    QVERIFY(b.openHistory(m_random));
+    QVERIFY(b.selectShift("2026-12-15.1"));
+    b.resize(1500, 900);
+    b.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&b));
+    b.setChecked(Filter::Outcome, {"missed", "unfinished"});
+    QTest::qWait(200);
+    QVERIFY(b.grab().save(dir + "/history-browser.png"));
+    b.setChecked(Filter::Outcome, {"picked", "missed", "unfinished"});
+    QVERIFY(b.openHistory(m_small));
+    QVERIFY(b.selectShift("2026-12-15.1"));
+    b.showPage(1);
+    QTest::qWait(200);
+    QVERIFY(b.grab().save(dir + "/history-browser-report.png"));
+    QString why;
+    QVERIFY2(b.exportReport(dir + "/shift-report.png", &why), qPrintable(why));
+    QVERIFY(b.selectShift("2026-12-15.2"));
+    QVERIFY2(b.exportReport(dir + "/shift-report-alarms.png", &why), qPrintable(why));
   }
 
   void mainWindowFileMenuOpensTheBrowser() {
