@@ -611,7 +611,13 @@ QVector<LinkEventRow> HistoryDatabase::linkEvents(const PickQuery& query) const 
 namespace {
 
 QString csvField(const QString& s) {
-  if (!s.contains(',') && !s.contains('"') && !s.contains('\n') && !s.contains('\r')) return s;
+  bool quote = false;
+  for (const QChar c : s)
+    if (c == ',' || c == '"' || c == '\n' || c == '\r') {
+      quote = true;
+      break;
+    }
+  if (!quote) return s;
   QString q = s;
   q.replace('"', QStringLiteral("\"\""));
   return '"' + q + '"';

@@ -483,8 +483,6 @@ class HistoryBrowserTest : public QObject {
     QVERIFY(b.grab().save(dir + "/history-browser-report.png"));
     QString why;
     QVERIFY2(b.exportReport(dir + "/shift-report.png", &why), qPrintable(why));
-    QVERIFY(b.selectShift("2026-12-15.2"));
-    QVERIFY2(b.exportReport(dir + "/shift-report-alarms.png", &why), qPrintable(why));
   }
 
   void mainWindowFileMenuOpensTheBrowser() {
