@@ -139,6 +139,7 @@ struct HistoryBrowser::Private {
     }
     QString why;
     if (!query()) why = tr(" - a filter has nothing checked");
+    else if (byRange->isChecked() && fromEdit->dateTime() >= toEdit->dateTime()) why = tr(" - the time range is empty (from >= to)");
     status->setText(tr("%1 picks - query %2 ms%3").arg(rows).arg(ms, 0, 'f', 1).arg(why));
   }
 
@@ -495,8 +496,15 @@ void HistoryBrowser::showPage(int index) { d->tabs->setCurrentIndex(index); }
 
 HistoryBrowser* showHistoryBrowser(QWidget* parent, const QString& cellFile, bool useSettings) {
   auto* browser = parent ? parent->findChild<HistoryBrowser*>(QStringLiteral("historyBrowser"), Qt::FindDirectChildrenOnly) : nullptr;
+  if (browser && browser->property("pickline_cellFile").toString() != cellFile) {
+    // Another cell is open now: its own history file.
+    browser->setObjectName(QString());
+    browser->close();
+    browser = nullptr;
+  }
   if (!browser) {
     browser = new HistoryBrowser(cellFile, useSettings, parent);
+    browser->setProperty("pickline_cellFile", cellFile);
     browser->setAttribute(Qt::WA_DeleteOnClose);
   }
   browser->show();

@@ -102,7 +102,7 @@ void alarmTable(QPainter& p, double y, const QVector<history::AlarmRow>& alarms,
   y += kRow;
   p.setPen(QPen(kRule, 1));
   p.drawLine(QPointF(x, y), QPointF(x + w, y));
-  for (int i = first; i < std::min<int>(first + count, alarms.size()); ++i) {
+  for (qsizetype i = first; i < std::min<qsizetype>(first + count, alarms.size()); ++i) {
     const auto& a = alarms[i];
     if ((i - first) % 2 == 1) p.fillRect(QRectF(x, y, w, kRow), kBand);
     row(y,
