@@ -87,8 +87,7 @@ ordered_json limitJson(const motion::FittedLimit& f, double planned) {
     j["relative_standard_error"] = f.standard_error / f.value;
     j["ratio_to_planned"] = f.value / planned;
   } else {
-    j["value"] = nullptr;  // not claimed: no move reached it
-    j["lower_bound"] = f.lower_bound;
+    j["lower_bound"] = f.lower_bound;  // no "value": no move reached the limit, none is claimed
   }
   j["moves_at_limit"] = f.moves_at_limit;
   return j;
