@@ -10,6 +10,7 @@
 
 #include "pickline/motion/limit_fit.hpp"
 #include "property_env.hpp"
+#include "reference_scurve.hpp"
 
 namespace pickline::motion {
 namespace {
@@ -17,59 +18,10 @@ namespace {
 using pickline::testing::property_cases;
 using pickline::testing::property_seed;
 
-struct Law {
-  double F, a, J;
-};
-
-// Segment durations of the rest-to-rest move of length L (independent closed form + bisection).
-std::array<double, 7> durations(double L, const Law& k) {
-  const auto accTime = [&](double v, double& tj, double& ta) {
-    const double c = k.a * k.a / k.J;
-    if (v <= c) {
-      tj = std::sqrt(v / k.J);
-      ta = 0.0;
-    } else {
-      tj = k.a / k.J;
-      ta = v / k.a - tj;
-    }
-    return 2.0 * tj + ta;
-  };
-  double tj = 0.0, ta = 0.0;
-  const double dF = k.F * accTime(k.F, tj, ta);  // distance of accelerating to F and back
-  double vp = k.F, cruise = 0.0;
-  if (dF <= L) {
-    cruise = (L - dF) / k.F;
-  } else {
-    double lo = 0.0, hi = k.F;
-    for (int i = 0; i < 200; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (mid * accTime(mid, tj, ta) < L ? lo : hi) = mid;
-    }
-    vp = 0.5 * (lo + hi);
-  }
-  accTime(vp, tj, ta);
-  return {tj, ta, tj, cruise, tj, ta, tj};
-}
-
-// Position [mm] at time t of the move with those durations (piecewise-constant jerk integrated).
-double position(const std::array<double, 7>& d, const Law& k, double t) {
-  const double jerk[7] = {k.J, 0.0, -k.J, 0.0, -k.J, 0.0, k.J};
-  double s = 0.0, v = 0.0, a = 0.0;
-  for (int i = 0; i < 7 && t > 0.0; ++i) {
-    const double h = std::min(t, d[static_cast<std::size_t>(i)]);
-    s += v * h + a * h * h / 2.0 + jerk[i] * h * h * h / 6.0;
-    v += a * h + jerk[i] * h * h / 2.0;
-    a += jerk[i] * h;
-    t -= h;
-  }
-  return s;
-}
-
-double total(const std::array<double, 7>& d) {
-  double T = 0.0;
-  for (double x : d) T += x;
-  return T;
-}
+using pickline::testing::Law;
+using pickline::testing::durations;
+using pickline::testing::position;
+using pickline::testing::total;
 
 struct Stream {
   std::vector<FeedbackSample> samples;
