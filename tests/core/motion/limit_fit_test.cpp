@@ -151,6 +151,11 @@ TEST(LimitFit, RecoversLimitsWithinHalfAPercentFromNoisyQuantizedFeedback) {
     EXPECT_NEAR(fit.jerk.value / kLevel.J, 1.0, 0.005) << "case " << c;
     EXPECT_LT(fit.rms_residual, 0.02);
     EXPECT_GT(fit.velocity.standard_error, 0.0);
+    std::printf("case %zu: F %+.4f %% (se %.4f %%), a_max %+.4f %% (se %.4f %%), J_max %+.4f %% (se %.4f %%), rms %.4f mm\n", c,
+                100.0 * (fit.velocity.value / kLevel.F - 1.0), 100.0 * fit.velocity.standard_error / fit.velocity.value,
+                100.0 * (fit.acceleration.value / kLevel.a - 1.0),
+                100.0 * fit.acceleration.standard_error / fit.acceleration.value, 100.0 * (fit.jerk.value / kLevel.J - 1.0),
+                100.0 * fit.jerk.standard_error / fit.jerk.value, fit.rms_residual);
     if (c % 2 == 0) {  // the jumps also have vertical moves (20..80 mm: F_v = 300 not reached)
       const LimitFitResult v = fit_limits(ofAxis(seg.moves, MoveAxis::Vertical));
       ASSERT_TRUE(v.ok()) << v.error.message;
