@@ -24,8 +24,8 @@
 #include "option_values.hpp"
 #include "pickline/cell/cell_json.hpp"
 #include "pickline/common/atomic_file.hpp"
-#include "pickline/link/dobot_feedback.hpp"
 #include "pickline/motion/limit_fit.hpp"
+#include "pickline/record/feedback_samples.hpp"
 #include "pickline/record/recording.hpp"
 #include "sim_common.hpp"
 
@@ -41,42 +41,6 @@ struct FitOptions {
   std::optional<std::string> rest_tolerance_text;
   std::optional<std::string> min_moves_text;
 };
-
-// Feedback samples of the recording, split where the controller clock does not increase (a
-// restarted controller, a new connection).
-std::vector<std::vector<motion::FeedbackSample>> feedbackStreams(const record::Recording& rec, const std::string& file) {
-  const std::vector<std::string> names = rec.link_names();
-  std::optional<std::uint16_t> link;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == "dobot.feedback") link = static_cast<std::uint16_t>(i);
-  if (!link) throw CommandFailure{fmt::format("fit: '{}' holds no Dobot feedback (no link named dobot.feedback)", file)};
-  std::vector<std::vector<motion::FeedbackSample>> streams(1);
-  link::FeedbackStreamDecoder decoder;
-  std::vector<link::StreamFault> faults;
-  for (const record::Record& r : rec.records) {
-    if (r.link != *link) continue;
-    if (r.type == record::RecordType::State) {
-      decoder.reset();  // a new connection starts a new byte stream
-      continue;
-    }
-    if (r.type != record::RecordType::Received) continue;
-    decoder.feed_each(
-        r.data,
-        [&](const link::FeedbackPacket& p) {
-          const link::RobotState s = link::to_robot_state(p);
-          motion::FeedbackSample x{static_cast<double>(p.time_stamp) / 1000.0, s.tool.x, s.tool.y, s.tool.z,
-                                   s.speed_scaling};
-          auto& cur = streams.back();
-          if (!cur.empty() && !(x.t > cur.back().t)) {
-            if (x.t == cur.back().t) return;  // the same packet twice
-            streams.emplace_back();
-          }
-          streams.back().push_back(x);
-        },
-        faults);
-  }
-  return streams;
-}
 
 ordered_json limitJson(const motion::FittedLimit& f, double planned) {
   ordered_json j;
@@ -174,20 +138,16 @@ AxisReport axisReport(const std::vector<motion::MeasuredMove>& moves, const moti
   return out;
 }
 
-// The identified limits replace the cell's; the others are kept (and named on stderr).
+// The identified limits replace the cell's (motion::merge_fitted_limits); the others are named on stderr.
 motion::MotionLimits merged(const motion::MotionLimits& cell, const motion::LimitFitResult& fit, const char* where) {
-  motion::MotionLimits out = cell;
-  const auto take = [&](const motion::FittedLimit& f, double& into, const char* name) {
-    if (f.identifiability == motion::Identifiability::Identified)
-      into = f.value;
-    else
-      std::fprintf(stderr, "warning: fit: %s/%s was not reached by any move: the cell's %.9g is kept\n", where, name,
-                   into);
-  };
-  take(fit.velocity, out.max_velocity, "max_velocity");
-  take(fit.acceleration, out.max_acceleration, "max_acceleration");
-  take(fit.jerk, out.max_jerk, "max_jerk");
-  return out;
+  const motion::MergedLimits m = motion::merge_fitted_limits(cell, fit);
+  const char* names[3] = {"max_velocity", "max_acceleration", "max_jerk"};
+  const double values[3] = {cell.max_velocity, cell.max_acceleration, cell.max_jerk};
+  for (int i = 0; i < 3; ++i)
+    if (m.kept[static_cast<std::size_t>(i)])
+      std::fprintf(stderr, "warning: fit: %s/%s was not reached by any move: the cell's %.9g is kept\n", where, names[i],
+                   values[i]);
+  return m.limits;
 }
 
 const CommandRegistration kFit{[](CLI::App& root) {
@@ -224,7 +184,10 @@ const CommandRegistration kFit{[](CLI::App& root) {
         cellSource = "default";
       }
     }
-    const auto streams = feedbackStreams(rec, o->file);
+    const record::FeedbackStreams fb = record::feedback_streams(rec);
+    if (fb.status != record::FeedbackStatus::Ok)
+      throw CommandFailure{fmt::format("fit: '{}' holds no Dobot feedback (no link named dobot.feedback)", o->file)};
+    const auto& streams = fb.streams;
     std::vector<motion::MeasuredMove> level, vertical;
     std::size_t samples = 0;
     for (const auto& s : streams) {

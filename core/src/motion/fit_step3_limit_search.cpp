@@ -301,4 +301,18 @@ LimitFitResult fit_limits(const std::vector<MeasuredMove>& moves, const LimitFit
   return result;
 }
 
+MergedLimits merge_fitted_limits(const MotionLimits& current, const LimitFitResult& fit) noexcept {
+  MergedLimits m{current, {}};
+  const auto take = [&](const FittedLimit& f, double& into, std::size_t i) {
+    if (f.identifiability == Identifiability::Identified)
+      into = f.value;
+    else
+      m.kept[i] = true;
+  };
+  take(fit.velocity, m.limits.max_velocity, 0);
+  take(fit.acceleration, m.limits.max_acceleration, 1);
+  take(fit.jerk, m.limits.max_jerk, 2);
+  return m;
+}
+
 }  // namespace pickline::motion

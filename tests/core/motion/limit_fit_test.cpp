@@ -295,3 +295,19 @@ TEST(LimitFit, ThreeDimensionalMovesAreNoLevelOrVerticalMove) {
 
 }  // namespace
 }  // namespace pickline::motion
+
+namespace pickline::motion {
+namespace {
+
+TEST(LimitFit, MergeKeepsWhatWasNotReached) {
+  LimitFitResult fit;
+  fit.velocity = {Identifiability::NotReached, 300.0, 0.0, 300.0, 0};
+  fit.acceleration = {Identifiability::Identified, 800.0, 1.0, 790.0, 4};
+  fit.jerk = {Identifiability::Identified, 9000.0, 5.0, 9000.0, 4};
+  const MergedLimits m = merge_fitted_limits({450.0, 1000.0, 15000.0}, fit);
+  EXPECT_EQ(m.limits, (MotionLimits{450.0, 800.0, 9000.0}));
+  EXPECT_EQ(m.kept, (std::array<bool, 3>{true, false, false}));
+}
+
+}  // namespace
+}  // namespace pickline::motion

@@ -189,4 +189,12 @@ struct LimitFitResult {
 //! `moves` (least squares on the positions, one free start per move). Slowed moves are skipped.
 [[nodiscard]] LimitFitResult fit_limits(const std::vector<MeasuredMove>& moves, const LimitFitOptions& options = {});
 
+//! The limits to write back: the identified ones of `fit` replace those of `current`.
+struct MergedLimits {
+  MotionLimits limits;            //!< current with the identified limits replaced
+  std::array<bool, 3> kept{};     //!< F, a_max, J_max: true when the current value was kept (not reached)
+};
+//! Merges a fit into the limits in use; a NotReached limit keeps its current value (nothing invented).
+[[nodiscard]] MergedLimits merge_fitted_limits(const MotionLimits& current, const LimitFitResult& fit) noexcept;
+
 }  // namespace pickline::motion
