@@ -43,6 +43,7 @@
 #include "CellMapping.h"
 #include "ComparisonRunner.h"
 #include "HelpDialogs.h"
+#include "LimitFitDialog.h"
 #include "LiveDock.h"
 #include "ParameterCommand.h"
 #include "SimulationPage.h"
@@ -402,6 +403,23 @@ void MainWindow::Private::buildActions() {
     widgets::CalibrationDialog dialog(q);
     QObject::connect(&dialog, &widgets::CalibrationDialog::calibrationAccepted, q,
                      [this](const camera::Calibration& c) { camera->setCalibration(c); });
+    dialog.exec();
+  });
+  toolsMenu->addAction(tr("Identify &limits from recording…"), q, [this] {
+    const QString path = QFileDialog::getOpenFileName(q, tr("Recording of a run"), QString(),
+                                                      tr("Pickline recordings (*.plrec);;All files (*)"));
+    if (path.isEmpty()) return;
+    const widgets::ParameterSet before = model->parameters();
+    LimitFitDialog dialog(before.level.limits, before.effectiveVerticalLimits(), q);
+    dialog.loadRecording(path);
+    QObject::connect(&dialog, &LimitFitDialog::applyRequested, q,
+                     [this, before](const motion::MotionLimits& level, const std::optional<motion::MotionLimits>& vertical) {
+                       widgets::ParameterSet after = before;
+                       after.level.limits = level;
+                       // Vertical limits only where the cell has its own (else z uses the level ones).
+                       if (after.separateVerticalLimits && vertical) after.verticalLimits = *vertical;
+                       undo->push(new ParameterCommand(model, before, after, tr("Apply fitted limits"), -1));
+                     });
     dialog.exec();
   });
 

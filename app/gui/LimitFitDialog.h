@@ -1,0 +1,50 @@
+#pragma once
+//! \file Tools > "Identify limits from recording…" (issue 10, section 4; docs/limit-fit.md): the
+//! controller's effective F, a_max, J_max fitted to a `run --record` recording's feedback, shown
+//! against the cell's, with "Apply to cell" for the identified ones. The fit is the core's
+//! (motion/limit_fit.hpp, record/feedback_samples.hpp); the dialog only shows it.
+#include <QDialog>
+#include <optional>
+
+#include "pickline/motion/limit_fit.hpp"
+
+class QLabel;
+class QPushButton;
+class QTableWidget;
+
+namespace pickline::gui {
+
+class LimitFitDialog : public QDialog {
+  Q_OBJECT
+ public:
+  //! `level` / `vertical`: the limits in use (the plan's), shown next to the fit.
+  LimitFitDialog(const motion::MotionLimits& level, const motion::MotionLimits& vertical, QWidget* parent = nullptr);
+
+  //! Reads and fits `path`; false (with the reason shown in the dialog) when it cannot.
+  bool loadRecording(const QString& path);
+
+  //! The fitted limits merged into the ones in use (identified ones replaced), when a level fit exists.
+  [[nodiscard]] std::optional<motion::MotionLimits> mergedLevel() const;
+  [[nodiscard]] std::optional<motion::MotionLimits> mergedVertical() const;
+  [[nodiscard]] QString summaryText() const;
+
+ signals:
+  //! "Apply to cell" was pressed: the merged level limits and, when fitted, the vertical ones.
+  void applyRequested(const motion::MotionLimits& level, const std::optional<motion::MotionLimits>& vertical);
+
+ private:
+  void fill();
+
+  motion::MotionLimits m_level;
+  motion::MotionLimits m_vertical;
+  motion::LimitFitResult m_levelFit;
+  motion::LimitFitResult m_verticalFit;
+  double m_meanDifference{0.0};
+  double m_maxDifference{0.0};
+  std::size_t m_compared{0};
+  QLabel* m_summary{nullptr};
+  QTableWidget* m_table{nullptr};
+  QPushButton* m_apply{nullptr};
+};
+
+}  // namespace pickline::gui
