@@ -18,6 +18,7 @@
 #include "option_values.hpp"
 #include "pickline/common/atomic_file.hpp"
 #include "pickline/sim/line_simulation.hpp"
+#include "pickline/sim/multi_robot.hpp"
 #include "sim_common.hpp"
 
 namespace pickline::cli {
@@ -33,7 +34,17 @@ struct SimulateOptions {
   double trace_period{0.01};
   bool table4{false};
   std::string format{"text"};
+  std::optional<std::string> robots_text;  // --robots as typed
+  std::string claim;                       // --claim (empty: upstream)
+  bool zero_miss{false};                   // --zero-miss-rate
+  std::optional<std::string> rate_step_text, max_rate_text;
 };
+
+//! Range of --robots.
+constexpr std::uint64_t kMaxRobotsOption = sim::kMaxRobots;
+//! --zero-miss-rate: default grid step and top of the scan [workpieces/min].
+constexpr double kDefaultRateStep = 0.25;
+constexpr double kDefaultMaxRate = 120.0;
 
 using limits::kMaxTraceRows;
 //! Range of --trace-period [s].
@@ -44,12 +55,16 @@ constexpr double kMaxTracePeriod = 3600.0;
 // a NaN or inf is an internal error, never an empty or "nan" field).
 std::string number(double v) { return finite_text(v, "an event time or position"); }
 
-void write_events(const std::string& path, const cell::Cell& c, const std::vector<sim::WorkpieceEvent>& events) {
+void write_events(const std::string& path, const cell::Cell& c, const std::vector<sim::WorkpieceEvent>& events,
+                  const std::vector<int>* picked_by = nullptr) {
   std::string out =
       "id,kind,arrival_time,y,orientation,detected,detection_time,outcome,cause,decision_time,pick_time,"
       "pick_x,pick_y,wait_time,place_done_time,place_index,cycle_time,time_scale,iterations,pick_z,"
-      "piece_x_at_pick,piece_y_at_pick,piece_z_at_pick\n";
+      "piece_x_at_pick,piece_y_at_pick,piece_z_at_pick";
+  out += picked_by ? ",robot\n" : "\n";
   for (const auto& e : events) {
+    const std::string robot =
+        picked_by ? ((*picked_by)[e.id] >= 0 ? fmt::format(",{}", (*picked_by)[e.id]) : std::string(",")) : "";
     const bool picked = e.outcome == sim::Outcome::Picked;
     out +=
         fmt::format("{},{},{},{},{},{},{},{},{},{},", e.id, sim::shape_of(e.kind).name,
@@ -62,12 +77,12 @@ void write_events(const std::string& path, const cell::Cell& c, const std::vecto
       w.arrival_time = e.arrival_time;
       w.y = e.y;
       const path::Point3 at = sim::belt_position(c.conveyor, w, e.pick_time);
-      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", number(e.pick_time), number(e.pick_x),
+      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}{}\n", number(e.pick_time), number(e.pick_x),
                          number(e.pick_y), number(e.wait_time), number(e.place_done_time), e.place_index,
                          number(e.cycle_time), number(e.time_scale), e.prediction_iterations,
-                         number(c.conveyor.surface_z), number(at.x), number(at.y), number(at.z));
+                         number(c.conveyor.surface_z), number(at.x), number(at.y), number(at.z), robot);
     } else {
-      out += ",,,,,,,,,,,,\n";
+      out += ",,,,,,,,,,,," + robot + "\n";
     }
   }
   write_output(out, path, "--events");
@@ -206,8 +221,93 @@ void run_table4(const SimulateOptions& o, bool count_given) {
   }
 }
 
+// The robots of --robots N (or of the cell file's /line/robots), in the cell's strategy.
+std::vector<cell::Cell> line_robots(const SimulateOptions& o, const cell::Cell& c) {
+  const std::size_t listed = c.line.robots.size();
+  std::size_t n = listed > 0 ? listed : 1;
+  if (o.robots_text) n = static_cast<std::size_t>(integer_option("--robots", *o.robots_text, 1, kMaxRobotsOption));
+  const sim::LineCells cells = sim::line_cells(c, n);
+  if (!cells.error.ok()) throw UsageError{"--robots: " + cells.error.message};
+  return cells.cells;
+}
+
+nlohmann::ordered_json run_json(const cell::Cell& c, const sim::SimulationConfig& config) {
+  nlohmann::ordered_json j;
+  j["method"] = std::string(pick::to_string(c.strategy.method));
+  j["policy"] = std::string(cell::to_string(c.strategy.policy));
+  if (c.strategy.policy == cell::SchedulingPolicy::Horizon) j["horizon"] = c.strategy.horizon;
+  j["joint_limits"] = std::string(kinematics::to_string(c.strategy.joint_limit_handling));
+  j["stream"] = std::string(sim::to_string(config.stream.kind));
+  j["rate_per_min"] = config.stream.rate;
+  j["seed"] = config.seed;
+  j["cell"] = c.name;
+  return j;
+}
+
+// Several robots (--robots, --claim, a cell that lists robots) or the zero-miss scan.
+void run_line(const SimulateOptions& o, const cell::Cell& c, const sim::SimulationConfig& config) {
+  const std::vector<cell::Cell> robots = line_robots(o, c);
+  const auto claim = o.claim.empty() ? sim::ClaimStrategy::UpstreamFirst : *sim::claim_from_string(o.claim);
+  if (o.zero_miss) {
+    const double step = o.rate_step_text ? real_option("--rate-step", *o.rate_step_text, 1e-3, 1000.0, "/min")
+                                         : kDefaultRateStep;
+    const double top = o.max_rate_text ? real_option("--max-rate", *o.max_rate_text, step, 60000.0, "/min")
+                                       : std::max(kDefaultMaxRate, step);
+    if (top / step > 100000.0)
+      throw UsageError{fmt::format("--rate-step: --max-rate / --rate-step must be at most 100000 grid rates, got {:g}",
+                                   top / step)};
+    const sim::ZeroMissRate z = sim::zero_miss_rate(robots, config, claim, step, top);
+    if (!z.ok()) throw UsageError{"--cell: " + z.error.message};
+    nlohmann::ordered_json j;
+    j["zero_miss_rate_per_min"] = z.rate;
+    j["first_miss_rate_per_min"] = z.first_miss;
+    j["rate_step_per_min"] = step;
+    j["max_rate_per_min"] = top;
+    j["count"] = config.count;
+    j["runs"] = z.runs;
+    j["robots"] = robots.size();
+    j["claim"] = std::string(sim::to_string(claim));
+    nlohmann::ordered_json rest = run_json(c, config);
+    rest.erase("rate_per_min");
+    j.update(rest);
+    write_stdout(checked_dump(j, 2) + "\n");
+    return;
+  }
+  sim::SimulationConfig cfg = config;
+  const sim::LineResult r = sim::simulate_line(robots, cfg, claim);
+  if (!r.ok()) throw UsageError{"--cell: " + r.error.message};
+  nlohmann::ordered_json j = statistics_json(r.stats);
+  j.update(run_json(c, config));
+  j["robots"] = robots.size();
+  j["claim"] = std::string(sim::to_string(claim));
+  nlohmann::ordered_json per = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < r.robots.size(); ++k) {
+    const auto& s = r.robots[k];
+    per.push_back({{"robot", k},
+                   {"base_x", r.cells[k].robot.base.x},
+                   {"picked", s.picked},
+                   {"picks_per_min", s.picks_per_minute},
+                   {"utilization", s.utilization},
+                   {"cycle_mean_s", s.cycle_mean},
+                   {"handed_on", s.handed_on}});
+  }
+  j["per_robot"] = per;
+  const std::string text = checked_dump(j, 2) + "\n";
+  if (!o.events_path.empty()) write_events(o.events_path, c, r.events, &r.picked_by);
+  write_stdout(text);
+}
+
 void run_simulate(const SimulateOptions& o) {
   cell::Cell c = load_cell_option(o.sim.cell_path);
+  if (o.robots_text || !o.claim.empty() || o.zero_miss || !c.line.robots.empty()) {
+    if (!o.trace_path.empty()) throw UsageError{"--trace: not available with several robots or --zero-miss-rate"};
+    sim::SimulationConfig config;
+    apply_sim_options(o.sim, c, config);
+    config.record_events = !o.events_path.empty() && !o.zero_miss;
+    if (o.zero_miss && !o.events_path.empty()) throw UsageError{"--events: not available with --zero-miss-rate"};
+    run_line(o, c, config);
+    return;
+  }
   sim::SimulationConfig config;
   apply_sim_options(o.sim, c, config);
   config.record_events = !o.events_path.empty();
@@ -216,13 +316,7 @@ void run_simulate(const SimulateOptions& o) {
   // Every flag was checked when parsed: what simulate() refuses is the cell's.
   if (!r.ok()) throw UsageError{"--cell: " + r.error.message};
   nlohmann::ordered_json j = statistics_json(r.stats);
-  j["method"] = std::string(pick::to_string(c.strategy.method));
-  j["policy"] = std::string(cell::to_string(c.strategy.policy));
-  j["joint_limits"] = std::string(kinematics::to_string(c.strategy.joint_limit_handling));
-  j["stream"] = std::string(sim::to_string(config.stream.kind));
-  j["rate_per_min"] = config.stream.rate;
-  j["seed"] = config.seed;
-  j["cell"] = c.name;
+  j.update(run_json(c, config));
   const std::string text = checked_dump(j, 2) + "\n";  // checked before any file is written
   if (!o.events_path.empty()) write_events(o.events_path, c, r.events);
   write_stdout(text);
@@ -240,6 +334,16 @@ const CommandRegistration kSimulate{[](CLI::App& root) {
   cmd->add_flag("--table4", o->table4, "run the paper's Table 4 experiment (5 kinds x 500, sets (a)-(e))");
   cmd->add_option("--format", o->format, "--table4 output: text or json")
       ->check(CLI::IsMember({"text", "json"}));
+  add_text_option(cmd, "--robots", o->robots_text,
+                  "robots along the belt, 1 to 4 (spaced by the cell's /line/pitch, or as /line/robots lists them)");
+  cmd->add_option("--claim", o->claim, "which robot takes a workpiece: upstream (default) or balanced")
+      ->check(CLI::IsMember({"upstream", "balanced"}));
+  auto* zero = cmd->add_flag("--zero-miss-rate", o->zero_miss,
+                             "scan regular rates step, 2 step, ... and print the highest with no miss (JSON)");
+  add_text_option(cmd, "--rate-step", o->rate_step_text, "grid step of --zero-miss-rate [1/min], in [0.001, 1000] (default 0.25)")
+      ->needs(zero);
+  add_text_option(cmd, "--max-rate", o->max_rate_text, "top of the --zero-miss-rate scan [1/min] (default 120)")
+      ->needs(zero);
   cmd->callback([o] {
     o->events_path = path_option("--events", o->events_text);
     o->trace_path = path_option("--trace", o->trace_text);
@@ -247,6 +351,8 @@ const CommandRegistration kSimulate{[](CLI::App& root) {
       o->trace_period = real_option("--trace-period", *o->trace_period_text, kMinTracePeriod, kMaxTracePeriod, "s");
     if (o->table4) {
       if (!o->events_path.empty()) throw UsageError{"--events: not available with --table4"};
+      if (o->robots_text || !o->claim.empty() || o->zero_miss)
+        throw UsageError{"--robots: --robots, --claim and --zero-miss-rate are not available with --table4"};
       if (!o->trace_path.empty()) throw UsageError{"--trace: not available with --table4"};
       parse_sim_numbers(o->sim, limits::kMaxTable4Count);
       run_table4(*o, o->sim.count_text.has_value());

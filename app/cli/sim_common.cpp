@@ -26,7 +26,9 @@ void add_sim_flags(CLI::App* cmd, SimOptions& o) {
   cmd->add_option("--method", o.method, "prediction method (default: the cell's)")
       ->check(CLI::IsMember({"proposed", "ni", "exhaustive"}));
   cmd->add_option("--policy", o.policy, "scheduling policy (default: the cell's)")
-      ->check(CLI::IsMember({"fifo", "edf", "stf"}));
+      ->check(CLI::IsMember({"fifo", "edf", "stf", "horizon"}));
+  add_text_option(cmd, "--horizon", o.horizon_text,
+                  "detections the horizon policy sequences per decision, 1 to 10 (default: the cell's)");
   cmd->add_option("--stream", o.stream, "arrival process")
       ->check(CLI::IsMember({"regular", "poisson", "burst"}));
   add_text_option(cmd, "--rate", o.rate_text, "mean arrival rate [workpieces/min], in (0, 60000] (default 10)");
@@ -49,6 +51,8 @@ void parse_sim_numbers(SimOptions& o, std::uint64_t max_count) {
   if (o.burst_size_text)
     o.burst_size = static_cast<int>(integer_option("--burst-size", *o.burst_size_text, 1, limits::kMaxBurstSize));
   if (o.burst_spacing_text) o.burst_spacing = real_option("--burst-spacing", *o.burst_spacing_text, 0.0, 60.0, "s");
+  if (o.horizon_text)
+    o.horizon = static_cast<int>(integer_option("--horizon", *o.horizon_text, 1, cell::kMaxHorizon));
 }
 
 void apply_sim_options(const SimOptions& o, cell::Cell& cell, sim::SimulationConfig& config) {
@@ -58,6 +62,13 @@ void apply_sim_options(const SimOptions& o, cell::Cell& cell, sim::SimulationCon
   if (o.policy == "fifo") cell.strategy.policy = cell::SchedulingPolicy::Fifo;
   if (o.policy == "edf") cell.strategy.policy = cell::SchedulingPolicy::EarliestDeadline;
   if (o.policy == "stf") cell.strategy.policy = cell::SchedulingPolicy::ShortestTime;
+  if (o.policy == "horizon") cell.strategy.policy = cell::SchedulingPolicy::Horizon;
+  if (o.horizon > 0) {
+    if (cell.strategy.policy != cell::SchedulingPolicy::Horizon)
+      throw UsageError{fmt::format("--horizon: only used by the horizon policy (--policy horizon); the policy is '{}'",
+                                   cell::to_string(cell.strategy.policy))};
+    cell.strategy.horizon = o.horizon;
+  }
   if (o.handling == "reject") cell.strategy.joint_limit_handling = kinematics::JointLimitHandling::Reject;
   if (o.handling == "slow_down")
     cell.strategy.joint_limit_handling = kinematics::JointLimitHandling::SlowDown;

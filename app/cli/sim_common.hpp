@@ -20,7 +20,7 @@ cell::Cell load_cell_option(const std::optional<std::string>& path);
 //! checked by CLI11 (IsMember).
 struct SimOptions {
   std::optional<std::string> cell_path;
-  std::optional<std::string> count_text, seed_text, rate_text, burst_size_text, burst_spacing_text;
+  std::optional<std::string> count_text, seed_text, rate_text, burst_size_text, burst_spacing_text, horizon_text;
   std::string method;
   std::string policy;
   std::string stream{"regular"};
@@ -32,10 +32,11 @@ struct SimOptions {
   double rate{10.0};
   int burst_size{5};
   double burst_spacing{0.2};
+  int horizon{0};  // --horizon (0: the cell's /strategy/horizon)
 };
 
 //! Converts the numeric texts of `o` (--count in [1, max_count], --seed any 64-bit unsigned,
-//! --rate in (0, 60000], --burst-size in [1, 1000], --burst-spacing in [0, 60]). Throws UsageError
+//! --rate in (0, 60000], --burst-size in [1, 1000], --burst-spacing in [0, 60], --horizon in [1, 10]). Throws UsageError
 //! naming the option.
 void parse_sim_numbers(SimOptions& o, std::uint64_t max_count);
 

@@ -31,7 +31,7 @@ constexpr Range coordinate() { return closed(-kMaxCoordinate, kMaxCoordinate); }
 constexpr std::array<std::string_view, 1> kFormatNames{kCellFormatName};
 constexpr std::array<std::string_view, 2> kDirectionNames{"+x", "-x"};
 constexpr std::array<std::string_view, 3> kMethodNames{"proposed", "ni", "exhaustive"};
-constexpr std::array<std::string_view, 3> kPolicyNames{"fifo", "edf", "stf"};
+constexpr std::array<std::string_view, 4> kPolicyNames{"fifo", "edf", "stf", "horizon"};
 constexpr std::array<std::string_view, 2> kHandlingNames{"reject", "slow_down"};
 constexpr std::array<std::string_view, 3> kElbowNames{"nearest", "prefer_positive", "prefer_negative"};
 
@@ -156,6 +156,13 @@ const CellField kCellFields[] = {
     {"/strategy/release_time", "release time", "s", FieldKind::Number, closed(0.0, 10.0), {}, 1, PL_NUMBER(strategy.release_time)},
     {"/strategy/sample_period", "T_s (joint-check sample period)", "s", FieldKind::Number, closed(1e-5, 0.1), {}, 1,
      PL_NUMBER(strategy.sample_period)},
+    {"/strategy/horizon", "horizon (detections per decision)", "", FieldKind::Integer, closed(1, kMaxHorizon), {}, 3,
+     [](const Cell& c, std::size_t) { return static_cast<double>(c.strategy.horizon); },
+     [](Cell& c, std::size_t, double v) { c.strategy.horizon = static_cast<int>(v); }},
+
+    {"/line/pitch", "robot pitch along the belt", "mm", FieldKind::Number, closed(1.0, 1.0e5), {}, 3, PL_NUMBER(line.pitch)},
+    {"/line/robots/*/offset_x", "line robot offset along x", "mm", FieldKind::Number, coordinate(), {}, 3,
+     PL_NUMBER(line.robots[i].offset_x)},
 };
 // clang-format on
 
@@ -175,6 +182,9 @@ const CellGroup kCellGroups[] = {
     {"/output/place_points", "place points", CellGroup::Kind::List, 1, 1000, 1,
      [](const Cell& c) { return c.output.place_points.size(); },
      [](Cell& c, std::size_t n) { c.output.place_points.resize(n); }},
+    {"/line/robots", "line robots", CellGroup::Kind::List, 0, 4, 3,
+     [](const Cell& c) { return c.line.robots.size(); },
+     [](Cell& c, std::size_t n) { c.line.robots.resize(n); }},
 };
 
 // Version 2 named the heights after the C++ members (L_up, L_down of the paper).

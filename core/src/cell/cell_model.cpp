@@ -72,6 +72,8 @@ std::string_view to_string(SchedulingPolicy policy) noexcept {
       return "edf";
     case SchedulingPolicy::ShortestTime:
       return "stf";
+    case SchedulingPolicy::Horizon:
+      return "horizon";
   }
   return "fifo";
 }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <numeric>
 
+#include "pickline/sim/horizon_sequencing.hpp"
 #include "pickline/sim/pick_scheduler.hpp"
 #include "sim_internal.hpp"
 
@@ -75,6 +76,11 @@ std::vector<SchedulerDrop> PickScheduler::drop_all(MissCause cause, double t) {
   return out;
 }
 
+bool PickScheduler::withdraw(std::size_t id) {
+  const auto same = [id](const Entry& e) { return e.piece.id == id; };
+  return std::erase_if(queue_, same) + std::erase_if(pending_, same) > 0;
+}
+
 SchedulerStep PickScheduler::step(double t) {
   SchedulerStep out;
   if (!ok()) return out;
@@ -125,6 +131,29 @@ SchedulerStep PickScheduler::step(double t) {
       key[qi] = pr.reachable ? pr.pick_time : std::numeric_limits<double>::infinity();
     }
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  } else if (policy == cell::SchedulingPolicy::Horizon) {
+    // The next K detections (queue order = availability order) are sequenced on the time model
+    // (horizon_sequencing.hpp); candidates are tried by the best sequence that starts with them
+    // (most picks, then earliest finish), the pieces beyond the horizon after them by deadline.
+    const std::size_t k = std::min<std::size_t>(queue_.size(), static_cast<std::size_t>(cell_.strategy.horizon));
+    std::vector<Workpiece> pieces;
+    pieces.reserve(k);
+    for (std::size_t qi = 0; qi < k; ++qi) pieces.push_back(queue_[qi].piece);
+    const HorizonModel model(cell_, std::move(pieces), robot_.point, robot_.joints, robot_.next_place);
+    HorizonOptions options;
+    options.deadlines = model.deadlines();
+    const HorizonSolution sol = solve_horizon(k, t, model.function(), options);
+    std::vector<std::size_t> rank(queue_.size(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      const bool ha = a < k, hb = b < k;
+      if (ha != hb) return ha;
+      if (!ha) return queue_[a].deadline < queue_[b].deadline;
+      if (!sol.sequence.empty() && (a == sol.sequence.front()) != (b == sol.sequence.front()))
+        return a == sol.sequence.front();
+      if (sol.best_picks_from[a] != sol.best_picks_from[b]) return sol.best_picks_from[a] > sol.best_picks_from[b];
+      if (sol.best_finish_from[a] != sol.best_finish_from[b]) return sol.best_finish_from[a] < sol.best_finish_from[b];
+      return queue_[a].deadline < queue_[b].deadline;
+    });
   }
 
   std::optional<std::size_t> chosen;

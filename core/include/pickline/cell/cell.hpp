@@ -26,7 +26,7 @@ namespace pickline::cell {
 
 //! Version written by save and the newest one load accepts (load also reads older versions and
 //! migrates them: docs/cell-format.md, "Versions").
-inline constexpr int kCellFormatVersion = 2;
+inline constexpr int kCellFormatVersion = 3;
 //! Value of the "format" member that identifies a cell file.
 inline constexpr std::string_view kCellFormatName = "pickline-cell";
 
@@ -104,9 +104,15 @@ enum class SchedulingPolicy {
   Fifo,              //!< first detected first
   EarliestDeadline,  //!< the one that leaves the pick area first
   ShortestTime,      //!< the one with the shortest predicted pick time T_total
+  //! The first pick of the best sequence over the next `strategy.horizon` detections (most picks,
+  //! then the earliest finish; sim/horizon_sequencing.hpp, docs/horizon-sequencing.md)
+  Horizon,
 };
 
-//! "fifo", "edf" or "stf".
+//! Most detections a horizon decision looks at (/strategy/horizon).
+inline constexpr int kMaxHorizon = 10;
+
+//! "fifo", "edf", "stf" or "horizon".
 [[nodiscard]] std::string_view to_string(SchedulingPolicy policy) noexcept;
 
 //! Pick strategy: prediction method, scheduling policy, joint-limit handling, elbow rule, dwells.
@@ -119,7 +125,23 @@ struct PickStrategy {
   double grip_time{0.05};       //!< vacuum grip dwell at the pick point [s], in [0, 10]
   double release_time{0.05};    //!< release dwell at the place point [s], in [0, 10]
   double sample_period{0.001};  //!< T_s for the joint-feasibility sampling [s], in [1e-5, 0.1]
+  int horizon{6};  //!< detections the horizon policy sequences per decision [-], in [1, kMaxHorizon]
   bool operator==(const PickStrategy&) const = default;
+};
+
+//! One more robot on the same conveyor I (docs/multi-robot.md): a copy of this cell's robot, pick
+//! window and place points shifted along the cell's x axis. Belt, camera and strategy are shared.
+struct LineRobot {
+  double offset_x{0.0};  //!< shift of base, pick window and place points along cell x [mm], |.| <= 1e6
+  bool operator==(const LineRobot&) const = default;
+};
+
+//! Several robots along one belt (sim/multi_robot.hpp). `simulate --robots N` uses `robots` when
+//! it lists N robots, else N copies of the cell spaced `pitch` apart downstream.
+struct Line {
+  double pitch{800.0};            //!< spacing of robot copies along the belt [mm], in [1, 1e5]
+  std::vector<LineRobot> robots;  //!< robots listed in the file (0 to 4; the first is usually offset 0)
+  bool operator==(const Line&) const = default;
 };
 
 //! The whole cell. Default-constructed = the built-in default cell.
@@ -135,6 +157,7 @@ struct Cell {
   PickWindow pick_window;                //!< pick window along conveyor I
   ConveyorOut output;                    //!< conveyor II / pallet with place points
   PickStrategy strategy;                 //!< method, policy, joint-limit handling
+  Line line;                             //!< several robots on the belt (format version 3)
 
   //! Checks everything: each value against its range in the field table (cell_fields.hpp), then
   //! the rules across members. `field` is the JSON pointer of the offending value (e.g.

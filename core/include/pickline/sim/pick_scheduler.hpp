@@ -119,6 +119,9 @@ class PickScheduler {
 
   //! Gives up every undecided piece (queued or not yet available) with `cause` at time t.
   std::vector<SchedulerDrop> drop_all(MissCause cause, double t);
+  //! Forgets an undecided piece (queued or not yet available) without a decision, e.g. because
+  //! another robot of the line took it (multi_robot.hpp). False if it is not held.
+  bool withdraw(std::size_t id);
 
  private:
   struct Entry {
