@@ -1,18 +1,18 @@
 // Horizon sequencing (issue 12, section 4): solve time of one decision for a horizon of K
 // detections on the simulation's real time model (target: <= 5 ms for K = 10), and the line's
 // picks/min and misses per policy (fifo, edf, stf, horizon) on the same dense Poisson and burst
-// streams (the figures of docs/horizon-sequencing.md and README). Several robots (section 3):
-// the zero-miss rate of 1 and 2 robots.
+// streams (the figures of docs/horizon-sequencing.md and README). The zero-miss rates of several
+// robots come from `pickline-cli simulate --zero-miss-rate --robots N` (docs/multi-robot.md).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <vector>
 
 #include "pickline/cell/cell.hpp"
 #include "pickline/sim/horizon_sequencing.hpp"
 #include "pickline/sim/line_simulation.hpp"
-#include "pickline/sim/multi_robot.hpp"
 #include "pickline/sim/pick_scheduler.hpp"
 #include "pickline/sim/workpiece_stream.hpp"
 
@@ -43,6 +43,14 @@ std::vector<Instance> instances(const pc::Cell& cell, std::size_t k, std::size_t
   return out;
 }
 
+// CPU time of this thread [ms]: the worst decision is measured in CPU time, as the mean is (wall
+// time on the shared machine includes other processes' time slices).
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 void BM_HorizonDecision(benchmark::State& state) {
   const pc::Cell cell;
   const auto k = static_cast<std::size_t>(state.range(0));
@@ -54,12 +62,12 @@ void BM_HorizonDecision(benchmark::State& state) {
   std::size_t evaluations = 0, decisions = 0, inexact = 0, picks = 0;
   for (auto _ : state) {
     const Instance& in = set[i++ % set.size()];
-    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = thread_cpu_ms();
     const ps::HorizonModel model(cell, in.pieces, r.point, r.joints, r.next_place);
     ps::HorizonOptions o;
     o.deadlines = model.deadlines();
     const auto s = ps::solve_horizon(k, in.start, model.function(), o);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms = thread_cpu_ms() - c0;
     worst = std::max(worst, ms);
     evaluations += s.evaluations;
     picks += s.sequence.size();
@@ -67,7 +75,7 @@ void BM_HorizonDecision(benchmark::State& state) {
     ++decisions;
     benchmark::DoNotOptimize(s.finish);
   }
-  state.counters["worst_ms"] = worst;
+  state.counters["worst_cpu_ms"] = worst;
   state.counters["evals_per_decision"] = static_cast<double>(evaluations) / static_cast<double>(decisions);
   state.counters["seq_picks"] = static_cast<double>(picks) / static_cast<double>(decisions);
   state.counters["beam_cut_frac"] = static_cast<double>(inexact) / static_cast<double>(decisions);
@@ -102,31 +110,6 @@ void policy_args(benchmark::internal::Benchmark* b) {
   for (int k : {2, 4, 8, 10}) b->Args({3, 1, 20, k});
 }
 BENCHMARK(BM_PolicyThroughput)->Apply(policy_args)->Unit(benchmark::kMillisecond)->Iterations(1);
-
-// Zero-miss rate (grid 0.25/min, 300 workpieces, regular stream) of 1..4 robots, upstream-first
-// and balanced; Args: robots, claim (0 upstream, 1 balanced).
-void BM_ZeroMissRate(benchmark::State& state) {
-  const pc::Cell cell;
-  const auto robots = ps::line_cells(cell, static_cast<std::size_t>(state.range(0))).cells;
-  ps::SimulationConfig config;
-  config.count = 300;
-  const auto claim = state.range(1) ? ps::ClaimStrategy::Balanced : ps::ClaimStrategy::UpstreamFirst;
-  ps::ZeroMissRate z;
-  for (auto _ : state) {
-    z = ps::zero_miss_rate(robots, config, claim, 0.25, 120.0);
-    benchmark::DoNotOptimize(z.rate);
-  }
-  state.counters["zero_miss_rate"] = z.rate;
-  state.counters["runs"] = static_cast<double>(z.runs);
-}
-BENCHMARK(BM_ZeroMissRate)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({2, 1})
-    ->Args({3, 0})
-    ->Args({4, 0})
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
 
 }  // namespace
 

@@ -13,6 +13,7 @@
 #include <numeric>
 #include <queue>
 
+#include "pickline/pick/pick_area.hpp"
 #include "pickline/sim/horizon_sequencing.hpp"
 #include "pickline/sim/pick_scheduler.hpp"
 #include "sim_internal.hpp"
@@ -45,6 +46,7 @@ struct Robot {
   double busy{0.0};
   double backlog{0.0};  // balanced: estimated cycles of the pieces assigned to it, undecided [s]
   double cycle_sum{0.0};
+  double lead{0.0};  // longest pick move: a door move across the workspace, rest to rest [s]
   RobotStatistics stats;
 };
 
@@ -158,7 +160,16 @@ LineResult simulate_line(const std::vector<cell::Cell>& given, const SimulationC
     r.area = detail::pick_area(cells[k], r.frame);
     r.fed.assign(n, 0);
     r.idle = true;
+    const auto& h = cells[k].heights;
+    const double diameter = 2.0 * kinematics::workspace(cells[k].robot).r_max;
+    r.lead = path::door_times(diameter, h.up_height, h.down_height, h.arc_radius, cell::door_path_limits(cells[k])).t_total;
   }
+  // Time the piece enters robot k's pick area [s] (+inf: never).
+  auto entry_time = [&](std::size_t k, const Workpiece& w) {
+    const auto st = pick::area_stretches(robots[k].area, robots[k].frame.frame.y_to_belt(w.y));
+    if (st.empty()) return kInf;
+    return w.arrival_time + (st.items[0].x_begin - robots[k].frame.entry_x) / robots[k].frame.speed;
+  };
 
   // Detected pieces in order of availability (ties by id), as the one-robot simulation feeds them.
   std::vector<std::size_t> arrivals;
@@ -259,7 +270,11 @@ LineResult simulate_line(const std::vector<cell::Cell>& given, const SimulationC
         estimate_open[id] = 1;
         robots[best].backlog += estimate[id];
       }
-      offer_chain(id, best, t0);
+      // The assigned robot gets it at once if it is the most upstream one; a robot further down
+      // from the time it could start its longest pick move to the piece's area entry (it would
+      // otherwise commit now and hold above its area while the piece travels to it).
+      const double avail = best == 0 ? t0 : std::max(t0, entry_time(best, pieces[id]) - robots[best].lead);
+      offer_chain(id, best, std::isfinite(avail) ? avail : t0);
       continue;
     }
 

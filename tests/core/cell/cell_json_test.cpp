@@ -130,7 +130,7 @@ TEST(Cell, BadFilesNameTheJsonPath) {
       {"/strategy/method", "magic", "/strategy/method", "\"proposed\", \"ni\", \"exhaustive\""},
       {"/strategy/sample_period", 0.0, "/strategy/sample_period", "[1e-05, 0.1] s"},
       {"/version", 4, "/version", "[1, 3] (this build reads versions 1 to 3), got 4"},
-      {"/version", 2, "/strategy/horizon", "not a member of a version 2 file"},
+      {"/version", 2, "/line", "/line is not a member of /"},
       {"/strategy/horizon", 11, "/strategy/horizon", "[1, 10]"},
       {"/strategy/policy", "best", "/strategy/policy", "\"horizon\""},
       {"/line/pitch", 0.5, "/line/pitch", "[1, 100000] mm"},
@@ -386,7 +386,9 @@ TEST(CellFields, TheTableCoversTheFileExactly) {
   for (auto it = flat.begin(); it != flat.end(); ++it) in_file.insert(it.key());
   std::set<std::string> in_table;
   for (const auto& f : pc::cell_fields()) {
-    if (f.pointer.find('*') != std::string_view::npos) {
+    if (f.pointer.rfind("/line/robots/", 0) == 0) {
+      in_table.insert("/line/robots");  // an empty list in the default cell
+    } else if (f.pointer.find('*') != std::string_view::npos) {
       for (std::size_t i = 0; i < pc::default_cell().output.place_points.size(); ++i)
         in_table.insert(pc::field_pointer(f, i));
     } else if (f.pointer.rfind("/heights/vertical_limits/", 0) == 0) {
