@@ -36,7 +36,7 @@ foreach(dir IN LISTS core_area_dirs)
   endif()
   target_compile_definitions(${target} PRIVATE
     PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core;${area}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 endforeach()
 
 # Architecture rule: core/ never includes a Qt header and no core target links Qt.
@@ -146,7 +146,7 @@ if(robot_sim_tests AND TARGET pickline_robot_sim)
     target_compile_definitions(pickline_robot_sim_session_tests PRIVATE
       PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>" PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(pickline_robot_sim_session_tests pickline_robot_sim)
-    gtest_discover_tests(pickline_robot_sim_session_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "robot_sim;link" TIMEOUT 120)
+    gtest_discover_tests(pickline_robot_sim_session_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS robot_sim TIMEOUT 120)
   endif()
 endif()
 
@@ -210,7 +210,7 @@ if(live_tests AND TARGET pickline_link AND TARGET pickline_acquisition)
     PICKLINE_CAMERA_SIM="$<TARGET_FILE:pickline_camera_sim>" PICKLINE_CLI="$<TARGET_FILE:pickline_cli>")
   add_dependencies(pickline_app_live_tests pickline_camera_sim pickline_cli)
   gtest_discover_tests(pickline_app_live_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "live;acquisition" RESOURCE_LOCK gige_loopback_3956 TIMEOUT 180)
+    PROPERTIES LABELS live RESOURCE_LOCK gige_loopback_3956 TIMEOUT 180)
 endif()
 
 if(PICKLINE_BUILD_GUI)
