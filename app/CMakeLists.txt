@@ -9,6 +9,9 @@ add_subdirectory(link)
 # pickline_history: the cell's history in SQLite (Qt Core + Sql), for the CLI and the GUI.
 add_subdirectory(history)
 
+# pickline_cellrun: the closed loop (`run`) as a library, for the CLI and the GUI's Dashboard.
+add_subdirectory(cellrun)
+
 # pickline-robot-sim: the controller simulator (its own executable, on pickline_link).
 add_subdirectory(robot-sim)
 
@@ -35,7 +38,7 @@ target_compile_definitions(pickline_cli_objects PUBLIC
   PICKLINE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources" PICKLINE_VERSION="${PROJECT_VERSION}")
 # `run` (closed-loop picking) drives the live layer: pickline_link (Qt Core/Network/SerialBus, no
 # Widgets).
-target_link_libraries(pickline_cli_objects PUBLIC pickline::core pickline::link pickline::history CLI11::CLI11
+target_link_libraries(pickline_cli_objects PUBLIC pickline::core pickline::link pickline::cellrun pickline::history CLI11::CLI11
   fmt::fmt nlohmann_json::nlohmann_json PRIVATE pickline::warnings)
 
 add_executable(pickline_cli_vision ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp ${pickline_cli_vision_sources})

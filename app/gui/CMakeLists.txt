@@ -12,7 +12,7 @@ list(FILTER pickline_gui_sources EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(pickline_gui_lib STATIC ${pickline_gui_sources} ${PROJECT_SOURCE_DIR}/resources/pickline.qrc)
 target_include_directories(pickline_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(pickline_gui_lib PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(pickline_gui_lib PUBLIC pickline::widgets pickline::link Qt6::Widgets Qt6::Svg
+target_link_libraries(pickline_gui_lib PUBLIC pickline::widgets pickline::link pickline::cellrun Qt6::Widgets Qt6::Svg
   PRIVATE Qt6::Concurrent VTK::CommonCore pickline::vision pickline::acquisition pickline::warnings)
 target_compile_definitions(pickline_gui_lib PRIVATE PICKLINE_VERSION="${PROJECT_VERSION}"
   PICKLINE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")

@@ -46,6 +46,8 @@
 #include "LiveDock.h"
 #include "ParameterCommand.h"
 #include "SimulationPage.h"
+#include "ConnectionPanel.h"
+#include "DashboardPage.h"
 #include "ViewExport.h"
 #include "WorkbenchModel.h"
 #include "pickline/widgets/CalibrationDialog.h"
@@ -98,6 +100,7 @@ struct MainWindow::Private {
   // page of each View in the tab widget (nullptr: absent on this platform).
   SimulationPage* simPage{nullptr};
   CellPage* cellPage{nullptr};
+  DashboardPage* dashboard{nullptr};  // issue 10: the operator's view (DashboardPage.cpp)
   std::array<QWidget*, kViewCount> pages{};
   void buildSimulationViews();
   QComboBox* plotMode{nullptr};
@@ -218,6 +221,16 @@ void MainWindow::Private::buildViews() {
     pages[static_cast<int>(View::Door3D)] = view3d;
   }
   buildSimulationViews();
+  // issue 10: the Dashboard runs the closed loop with the Connections dock's hosts and ports.
+  dashboard = new DashboardPage([this] { return model->plan().cell; },
+                                [this] {
+                                  auto* live = q->findChild<ConnectionPanel*>();
+                                  return live ? live->editedSettings() : LiveSettings{};
+                                },
+                                tabs);
+  dashboard->setObjectName(QStringLiteral("dashboardPage"));
+  tabs->addTab(dashboard, tr("Dashboard"));
+  pages[static_cast<int>(View::Dashboard)] = dashboard;
 
   q->setCentralWidget(tabs);
 
@@ -663,6 +676,8 @@ QWidget* MainWindow::viewWidget(View view) const {
       return d->simPage;
     case View::Cell3D:
       return d->cellPage->view();
+    case View::Dashboard:
+      return d->dashboard;
   }
   return nullptr;
 }
@@ -685,6 +700,8 @@ QString MainWindow::viewName(View view) {
       return QStringLiteral("Line simulation");
     case View::Cell3D:
       return QStringLiteral("3D cell");
+    case View::Dashboard:
+      return QStringLiteral("Dashboard");
   }
   return {};
 }
@@ -708,6 +725,8 @@ bool MainWindow::exportCurrentView(const QString& fileName) {
       return renderWidgetToFile(d->simPage, fileName);
     case View::Cell3D:
       return d->cellPage->view() && d->cellPage->view()->grabFramebuffer().save(fileName);
+    case View::Dashboard:
+      return renderWidgetToFile(d->dashboard, fileName);
   }
   return false;
 }
@@ -758,6 +777,7 @@ widgets::DoorPathView3D* MainWindow::doorPathView3D() const { return d->view3d; 
 CameraPanel* MainWindow::cameraPanel() const { return d->camera; }
 CellPage* MainWindow::cellPage() const { return d->cellPage; }
 SimulationPage* MainWindow::simulationPage() const { return d->simPage; }
+DashboardPage* MainWindow::dashboardPage() const { return d->dashboard; }
 
 QString MainWindow::libraryVersions() {
   return QStringLiteral("Qt %1 (built with %2), VTK %3, OpenCV %4, Eigen %5.%6.%7")

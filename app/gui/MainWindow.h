@@ -33,6 +33,7 @@ class WorkbenchModel;
 class CameraPanel;
 class CellPage;
 class SimulationPage;
+class DashboardPage;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -43,8 +44,9 @@ class MainWindow : public QMainWindow {
   //! The views of the central tab widget, in order. Door3D and the 3D view of Cell3D exist only on
   //! an OpenGL platform (not with QT_QPA_PLATFORM=offscreen): see hasView(). Simulation is the
   //! line simulation tab, Cell3D the 3D cell with the playback (CellPage), Camera the camera tab.
-  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Camera = 3, Door3D = 4, Simulation = 5, Cell3D = 6 };
-  static constexpr int kViewCount = 7;
+  //! Dashboard is the operator's view of the live cell (DashboardPage, docs/dashboard.md).
+  enum class View { Profiles = 0, Workspace = 1, Comparison = 2, Camera = 3, Door3D = 4, Simulation = 5, Cell3D = 6, Dashboard = 7 };
+  static constexpr int kViewCount = 8;
 
   explicit MainWindow(const Options& options, QWidget* parent = nullptr);
   MainWindow() : MainWindow(Options{}) {}
@@ -94,6 +96,8 @@ class MainWindow : public QMainWindow {
   //! The 3D cell tab with the playback, and the line simulation tab.
   [[nodiscard]] CellPage* cellPage() const;
   [[nodiscard]] SimulationPage* simulationPage() const;
+  //! The operator's Dashboard (the closed loop on a worker thread, counters, alarms, line control).
+  [[nodiscard]] DashboardPage* dashboardPage() const;
 
   //! The size the window asks for on a large screen; on a smaller one it fits the screen.
   static constexpr QSize kPreferredSize{1500, 950};

@@ -4,6 +4,7 @@
 #include "CameraPanel.h"
 #include "HeadlessModes.h"
 #include "LiveCpuBench.h"
+#include "DashboardBench.h"
 #include "MainWindow.h"
 #include "PlaybackModes.h"
 #include "pickline/widgets/DoorPathView3D.h"
@@ -65,6 +66,19 @@ int main(int argc, char** argv) {
                                QStringLiteral("With --live-cpu: save the connected window per view into DIR."),
                                QStringLiteral("DIR"));
   parser.addOption(liveShots);
+  QCommandLineOption benchDashboard(QStringLiteral("bench-dashboard"),
+                                    QStringLiteral("Run the Dashboard's closed loop against --connect for S seconds, "
+                                                   "print the redraw time p50/p95/max (JSON), exit."),
+                                    QStringLiteral("S"));
+  QCommandLineOption dashboardScale(QStringLiteral("time-scale"),
+                                    QStringLiteral("With --bench-dashboard: the controller's time scale (the simulator's)."),
+                                    QStringLiteral("K"), QStringLiteral("1"));
+  QCommandLineOption dashboardShots(QStringLiteral("dashboard-shots"),
+                                    QStringLiteral("With --bench-dashboard: save the window twice into DIR."),
+                                    QStringLiteral("DIR"));
+  parser.addOption(benchDashboard);
+  parser.addOption(dashboardScale);
+  parser.addOption(dashboardShots);
   parser.addOption(connectSpec);
   parser.addOption(liveCpu);
   parser.addOption(screenshot);
@@ -76,7 +90,8 @@ int main(int argc, char** argv) {
   parser.process(app);
 
   const bool headless = parser.isSet(screenshot) || parser.isSet(bench) || parser.isSet(benchLive) ||
-                        parser.isSet(bench3d) || parser.isSet(liveCpu);
+                        parser.isSet(bench3d) || parser.isSet(liveCpu) ||
+                        parser.isSet(benchDashboard);
   pickline::gui::MainWindow::Options options;
   options.useSettings = !headless;  // headless runs are reproducible: no restored layout or last file
   pickline::gui::MainWindow window(options);
@@ -110,6 +125,18 @@ int main(int argc, char** argv) {
     const double seconds = parser.value(liveCpu).toDouble(&ok);
     return pickline::gui::runLiveCpuBench(window, parser.value(connectSpec), ok && seconds > 0 ? seconds : 30.0,
                                            parser.value(liveShots));
+  }
+  if (parser.isSet(benchDashboard)) {
+    bool ok = false, okK = false;
+    const double seconds = parser.value(benchDashboard).toDouble(&ok);
+    const double k = parser.value(dashboardScale).toDouble(&okK);
+    if (!ok || !(seconds > 0.0 && seconds <= 3600.0)) {
+      std::fprintf(stderr, "error: --bench-dashboard: seconds must be in (0, 3600], got '%s'\n",
+                   qPrintable(parser.value(benchDashboard)));
+      return 2;
+    }
+    return pickline::gui::runDashboardBench(window, parser.value(connectSpec), seconds, okK ? k : -1.0,
+                                            parser.value(dashboardShots));
   }
   if (parser.isSet(screenshot)) {
     const QStringList wh = parser.value(shotSize).split(QLatin1Char('x'));

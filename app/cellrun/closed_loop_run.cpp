@@ -14,9 +14,11 @@
 #include <fmt/format.h>
 
 #include <QCoreApplication>
+#include <QEventLoop>
 #include <QObject>
 #include <QTimer>
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -36,9 +38,10 @@
 #include "LinkManager.h"
 #include "pickline/link/clock_sync.hpp"
 #include "pickline/sim/pick_scheduler.hpp"
+#include "run_control.hpp"
 #include "run_hooks.hpp"
 
-namespace pickline::cli {
+namespace pickline::cellrun {
 
 namespace {
 
@@ -175,6 +178,12 @@ class ClosedLoop {
   [[nodiscard]] path::DoorPath homePath(const path::Point3& from, std::size_t place) const;
   void event(const std::string& json);
   void warn(const std::string& text);
+  // The GUI's Dashboard (docs/dashboard.md): operator requests, the alarm hold, the status.
+  void takeRequests();
+  void abortCycles(sim::RunMissCause cause, const std::string& why);
+  void restartLine(const std::string& why);
+  void sendStatus(double wall);
+  [[nodiscard]] LineState lineState() const;
 
   const RunConfig m_config;
   const cell::Cell& m_cell;
@@ -184,6 +193,7 @@ class ClosedLoop {
   std::unique_ptr<comms::EncoderSession> m_encoder;
   std::unique_ptr<comms::DetectionsSession> m_detections;
   QObject m_ctx;
+  QEventLoop m_loop;
   QTimer m_timer;
   QTimer m_sendTimer;  // send timing: fires at the instant a timed command must leave
   std::FILE* m_events{nullptr};
@@ -247,6 +257,9 @@ class ClosedLoop {
 
   sim::RunContext m_context;
   int m_linkMask{-1};  // issue 10: last links state reported by the "links" event
+  bool m_paused{false};     // line pause (RunRequest::Pause)
+  bool m_alarmHeld{false};  // holdOnAlarm: the line waits for the alarm to be cleared
+  double m_lastStatusWall{-1e300};
   RunOutcome m_outcome;
   bool m_finished{false};
 };
@@ -560,7 +573,7 @@ void ClosedLoop::onAlarms(const std::vector<link::DobotAlarm>& alarms) {
     warn(fmt::format("alarm {}: {}", a.id, a.text));
     event(fmt::format(R"({{"event":"alarm","id":{},"text":{}}})", a.id, quoted(a.text)));
   }
-  if (!alarms.empty() && m_alarmStop) finish("alarm", 1, "line stopped by an alarm: " + alarms.front().text);
+  if (!alarms.empty() && m_alarmStop && !m_config.holdOnAlarm) finish("alarm", 1, "line stopped by an alarm: " + alarms.front().text);
 }
 
 void ClosedLoop::onConnectionChange() {
@@ -730,17 +743,135 @@ void ClosedLoop::finish(const std::string& end, int exitCode, const std::string&
   m_outcome.exitCode = exitCode;
   m_outcome.error = error;
   event(fmt::format(R"({{"event":"end","end":{}}})", quoted(end)));
-  if (m_config.hooks) m_config.hooks->finished(m_outcome);  // issue 10 hook
-  QCoreApplication::exit(exitCode);
+  if (m_config.hooks) {
+    sendStatus(wallNow());
+    m_config.hooks->finished(m_outcome);  // issue 10 hook
+  }
+  m_loop.exit(exitCode);
+}
+
+// ---- the Dashboard's control (docs/dashboard.md) ---------------------------------------------
+
+void ClosedLoop::takeRequests() {
+  for (const RunRequest r : m_config.control->take()) {
+    event(fmt::format(R"({{"event":"request","request":"{}"}})", requestName(r)));
+    switch (r) {
+      case RunRequest::Stop:
+        finish("stopped", 0, "");
+        return;
+      case RunRequest::Pause:
+        if (!m_paused) event(R"({"event":"paused"})");
+        m_paused = true;
+        break;
+      case RunRequest::Continue:
+        if (m_paused) event(R"({"event":"resumed"})");
+        m_paused = false;
+        break;
+      case RunRequest::ClearError:
+        if (m_robot->isConnected()) (void)m_robot->clearError();
+        break;
+      case RunRequest::ResetRobot:
+        if (!m_robot->isConnected()) break;
+        (void)m_robot->resetRobot();
+        // The controller drops its queue: the cycles in it cannot complete.
+        if (m_state == State::Running || m_state == State::Homing) {
+          abortCycles(sim::RunMissCause::Alarm, "operator reset");
+          restartLine("operator reset");
+        }
+        break;
+    }
+  }
+}
+
+void ClosedLoop::abortCycles(sim::RunMissCause cause, const std::string& why) {
+  for (LiveCycle& c : m_cycles)
+    if (!c.resolved) {
+      if (c.released)
+        resolve(c, true, sim::RunMissCause::Unfinished, "");  // the feedback already showed it placed
+      else
+        resolve(c, false, cause, why);
+    }
+  m_chain.clear();
+  m_vacuumOrder.clear();
+  m_vacuumCycle = -1;
+  m_prevVacuum = false;
+  m_pendingRequest = 0;
+}
+
+void ClosedLoop::restartLine(const std::string& why) {
+  warn(why + ": restarting the line");
+  m_enableAttempts = 0;
+  m_state = State::Preparing;
+  m_stateSince = wallNow();
+}
+
+LineState ClosedLoop::lineState() const {
+  if (m_finished) return LineState::Done;
+  if (m_alarmStop) return LineState::Alarm;
+  switch (m_state) {
+    case State::Connecting: return LineState::Connecting;
+    case State::Reconnecting: return LineState::Reconnecting;
+    case State::Preparing:
+    case State::Enabling:
+    case State::Homing: return LineState::Preparing;
+    case State::Running: return m_paused ? LineState::Paused : LineState::Running;
+    case State::Done: return LineState::Done;
+  }
+  return LineState::Done;
+}
+
+void ClosedLoop::sendStatus(double wall) {
+  m_lastStatusWall = wall;
+  RunStatus st;
+  st.wallS = wall;
+  st.timeValid = timeValid();
+  st.controllerS = m_clock.valid() ? ctrlNow() : 0.0;
+  st.line = lineState();
+  st.robotMode = m_robot->hasFeedback() ? m_mode : 0;
+  const auto mode = static_cast<link::RobotMode>(st.robotMode);
+  st.robotEnabled = mode == link::RobotMode::Enable || mode == link::RobotMode::Running || mode == link::RobotMode::Pause;
+  const qint64 now = monotonicNs();
+  auto health = [now](comms::LinkInterface* l) {
+    LinkHealth h;
+    if (!l) return h;
+    const comms::LinkStatistics s = l->statistics();
+    h.connected = l->isConnected();
+    h.lastMessageAgeMs = s.lastMessageAgeMs(now);
+    h.messages = s.chunksReceived;
+    return h;
+  };
+  // The robot's feedback streams every 8 ms; the dashboard and motion ports only answer requests:
+  // their age says nothing about health. The robot's age is the feedback's, connected all three.
+  st.robot = health(m_robot->feedbackLink());
+  st.robot.connected = m_robot->isConnected();
+  st.encoder = health(m_encoder->link());
+  st.detections = health(m_detections->link());
+  st.beltSpeed = m_belt.samples() >= 8 ? m_belt.measured_speed() : 0.0;
+  st.detectionsWaiting = m_scheduler.queued() + m_waitingDetections.size();
+  st.cyclesOpen = m_cycles.size() - m_firstOpen;
+  for (const auto& a : m_robot->alarms()) {
+    st.alarms.push_back({a.id, a.servo, a.text});
+    std::string lower = a.text;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (a.id == 1000 || lower.find("emergency") != std::string::npos) st.emergencyStop = true;
+  }
+  m_config.hooks->status(st);
 }
 
 void ClosedLoop::tick() {
   if (m_finished) return;
   const double wall = wallNow();
-  if (const int sig = m_config.hooks ? m_config.hooks->stopSignal(g_signal.load()) : g_signal.load(); sig != 0) {
+  const int live = m_config.installSignalHandlers ? g_signal.load() : 0;
+  if (const int sig = m_config.hooks ? m_config.hooks->stopSignal(live) : live; sig != 0) {
     finish("stopped", 0, "");
     return;
   }
+  if (m_config.control) {
+    takeRequests();
+    if (m_finished) return;
+  }
+  if (m_config.hooks && m_config.statusPeriodMs > 0.0 && (wall - m_lastStatusWall) * 1e3 >= m_config.statusPeriodMs)
+    sendStatus(wall);
   if (m_config.timeoutS > 0.0 && wall - m_startWall > m_config.timeoutS) {
     finish("timeout", 1, fmt::format("--timeout: the run did not complete within {:g} s", m_config.timeoutS));
     return;
@@ -758,6 +889,22 @@ void ClosedLoop::tick() {
     finish("link_failed", 1,
            fmt::format("link failed for good: {} down for more than {:g} s (--link-timeout)", down,
                        m_config.linkTimeoutS));
+    return;
+  }
+  if (m_alarmStop && m_config.holdOnAlarm) {
+    // The Dashboard's alarm hold: what was in the controller's queue is gone (an alarm clears it);
+    // the line waits until the alarm is cleared (ClearError from the Dashboard or the pendant).
+    if (!m_alarmHeld) {
+      m_alarmHeld = true;
+      abortCycles(sim::RunMissCause::Alarm, "line stopped by an alarm");
+      event(R"({"event":"alarm_hold"})");
+    }
+    if (m_mode != static_cast<std::int64_t>(link::RobotMode::Error) && wall - m_alarmSeenWall > 0.05) {
+      m_alarmStop = false;
+      m_alarmHeld = false;
+      event(R"({"event":"alarm_cleared"})");
+      restartLine("alarm cleared");
+    }
     return;
   }
   if (m_alarmStop) {
@@ -940,6 +1087,10 @@ void ClosedLoop::decide() {
   // The queue must not have run dry: a command that reaches an idle controller starts when it
   // arrives, not at the end of the chain.
   const double earliest = now + sendLead();
+  if (m_paused) {
+    // Line pause: nothing new is committed; whatever is waiting passes unpicked.
+    dropScheduler(m_scheduler.drop_all(sim::MissCause::LeftWhileBusy, now), std::nullopt, "line paused");
+  }
   for (int guard = 0; guard < 64 && m_chainEnd - now <= lead; ++guard) {
     if (m_chainEnd < earliest) m_chainEnd = earliest;
     sim::SchedulerStep step = m_scheduler.step(m_chainEnd);
@@ -1162,8 +1313,10 @@ RunOutcome ClosedLoop::run() {
   m_timing = m_config.timing;
   m_startWall = wallNow();
   m_linksDownSince = m_startWall;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  if (m_config.installSignalHandlers) {
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+  }
   m_robot->connectSession();
   m_encoder->connectSession();
   m_detections->connectSession();
@@ -1179,8 +1332,8 @@ RunOutcome ClosedLoop::run() {
       }
     });
     if (!m_finished) finish("recording_ended", 1, "the recording ends before the run did (orphaned by a crash?)");
-  } else {
-    QCoreApplication::exec();
+  } else if (!m_finished) {
+    (void)m_loop.exec();
   }
   m_timer.stop();
   if (m_events) std::fclose(m_events);
@@ -1194,4 +1347,4 @@ RunOutcome runClosedLoop(const RunConfig& config) {
   return loop.run();
 }
 
-}  // namespace pickline::cli
+}  // namespace pickline::cellrun

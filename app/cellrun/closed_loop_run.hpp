@@ -12,8 +12,9 @@
 
 #include "pickline/cell/cell.hpp"
 #include "pickline/sim/closed_loop.hpp"
+#include "run_control.hpp"
 
-namespace pickline::cli {
+namespace pickline::cellrun {
 
 class RunHooks;
 
@@ -47,6 +48,11 @@ struct RunConfig {
   double countsPerMm{100.0};    //!< --counts-per-mm of the encoder
   std::string eventsPath;       //!< --events FILE: one JSON line per event (flushed)
   std::shared_ptr<RunHooks> hooks;  //!< issue 10: --history, --record, replay (run_hooks.hpp); may be null
+  // The GUI's Dashboard (docs/dashboard.md); the CLI keeps the defaults.
+  std::shared_ptr<RunControl> control;  //!< operator requests (Stop, Pause, ...); may be null
+  bool holdOnAlarm{false};      //!< an alarm holds the line until ClearError instead of ending the run
+  bool installSignalHandlers{true};  //!< SIGINT/SIGTERM end the run (the CLI); false on a GUI thread
+  double statusPeriodMs{0.0};   //!< hooks' status() period [ms, wall]; 0 = never
 };
 
 //! Result of a run: the summary and the exit code (0 completed, 1 link failed / alarm / timeout).
@@ -56,7 +62,15 @@ struct RunOutcome {
   std::string error;  //!< the `error:` line for exit 1
 };
 
-//! Runs the closed loop to its end in a Qt event loop (a QCoreApplication must exist).
+//! Runs the closed loop to its end in its own Qt event loop on the calling thread (a
+//! QCoreApplication must exist; any thread with no other event loop running on it).
 [[nodiscard]] RunOutcome runClosedLoop(const RunConfig& config);
 
+}  // namespace pickline::cellrun
+
+namespace pickline::cli {
+using cellrun::RunConfig;
+using cellrun::runClosedLoop;
+using cellrun::RunOutcome;
+using cellrun::RunTiming;
 }  // namespace pickline::cli

@@ -8,11 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "run_control.hpp"
+
 namespace pickline::comms {
 class LinkManager;
 }
 
-namespace pickline::cli {
+namespace pickline::cellrun {
 
 struct RunOutcome;
 
@@ -40,6 +42,8 @@ class RunHooks {
   }
   //! The run ended: its summary and exit code are final.
   virtual void finished(const RunOutcome& outcome) { (void)outcome; }
+  //! The loop's state, every RunConfig::statusPeriodMs of wall time (and once at the end).
+  virtual void status(const RunStatus& status) { (void)status; }
 };
 
 //! Several hooks in order (the first that drives the loop drives it).
@@ -72,9 +76,17 @@ class RunHookList : public RunHooks {
   void finished(const RunOutcome& o) override {
     for (auto& h : m_hooks) h->finished(o);
   }
+  void status(const RunStatus& s) override {
+    for (auto& h : m_hooks) h->status(s);
+  }
 
  private:
   std::vector<std::shared_ptr<RunHooks>> m_hooks;
 };
 
+}  // namespace pickline::cellrun
+
+namespace pickline::cli {  // the CLI's names for them (the loop lived in app/cli before issue 10)
+using cellrun::RunHookList;
+using cellrun::RunHooks;
 }  // namespace pickline::cli

@@ -18,7 +18,7 @@
 #include "pickline/cell/cell_json.hpp"
 #include "pickline/sim/closed_loop.hpp"
 
-namespace pickline::cli {
+namespace pickline::cellrun {
 
 using record::Record;
 using record::RecordType;
@@ -368,4 +368,4 @@ void RunReplayer::drive(const std::function<void(int)>& fire) {
     if (recs[i].type == RecordType::Sent) (void)applyAsync(recs[i]);
 }
 
-}  // namespace pickline::cli
+}  // namespace pickline::cellrun

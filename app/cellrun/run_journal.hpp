@@ -24,7 +24,7 @@ namespace pickline::comms {
 class ReplayLink;
 }
 
-namespace pickline::cli {
+namespace pickline::cellrun {
 
 //! The run's settings as the recording's header stores them (hosts and ports are not needed).
 [[nodiscard]] nlohmann::json runConfigJson(const RunConfig& config);
@@ -107,4 +107,13 @@ class RunReplayer : public RunHooks, public comms::ClockHook {
   ReplayCheck m_check;
 };
 
+}  // namespace pickline::cellrun
+
+namespace pickline::cli {
+using cellrun::ReplayCheck;
+using cellrun::RunAnchor;
+using cellrun::RunRecorder;
+using cellrun::RunReplayer;
+using cellrun::runConfigFromJson;
+using cellrun::runConfigJson;
 }  // namespace pickline::cli

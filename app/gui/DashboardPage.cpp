@@ -1,0 +1,582 @@
+#include "DashboardPage.h"
+
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QFileDialog>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+
+#include "CellRunner.h"
+#include "LiveConnections.h"
+#include "pickline/link/dobot_status.hpp"
+#include "pickline/widgets/TrendChart.h"
+
+namespace pickline::gui {
+
+namespace {
+
+using cellrun::LineState;
+
+// A stream that should never be quiet this long while connected: the robot's 8 ms feedback and
+// the encoder's 5 ms poll. (The detections link is quiet whenever the belt is empty: only its
+// connection counts.) [ms, wall]
+constexpr double kSilentMs = 500.0;
+
+QString clock(double utc) {
+  if (!(utc > 0.0)) return QStringLiteral("—");
+  return QDateTime::fromMSecsSinceEpoch(static_cast<qint64>(utc * 1e3)).toString(QStringLiteral("HH:mm:ss"));
+}
+
+double utcNow() { return static_cast<double>(QDateTime::currentMSecsSinceEpoch()) * 1e-3; }
+
+QString causeLabel(std::size_t i) {
+  QString s = QString::fromUtf8(sim::to_string(static_cast<sim::RunMissCause>(i)).data());
+  s.replace(QLatin1Char('_'), QLatin1Char(' '));
+  return QStringLiteral("  missed: %1").arg(s);
+}
+
+struct ModeText {
+  QString text;
+  QString color;
+};
+
+ModeText modeText(const cellrun::RunStatus& s, bool hasStatus) {
+  if (!hasStatus || s.robotMode == 0) return {DashboardPage::tr("no feedback"), QStringLiteral("#777777")};
+  if (s.emergencyStop) return {DashboardPage::tr("E-STOP"), QStringLiteral("#8b0000")};
+  switch (static_cast<link::RobotMode>(s.robotMode)) {
+    case link::RobotMode::Init: return {DashboardPage::tr("initialising"), QStringLiteral("#777777")};
+    case link::RobotMode::BrakeOpen: return {DashboardPage::tr("brake open"), QStringLiteral("#b8860b")};
+    case link::RobotMode::Disabled: return {DashboardPage::tr("disabled"), QStringLiteral("#777777")};
+    case link::RobotMode::Enable: return {DashboardPage::tr("enabled (idle)"), QStringLiteral("#1f5fa8")};
+    case link::RobotMode::Backdrive: return {DashboardPage::tr("backdrive"), QStringLiteral("#b8860b")};
+    case link::RobotMode::Running: return {DashboardPage::tr("running"), QStringLiteral("#1e8c3a")};
+    case link::RobotMode::Recording: return {DashboardPage::tr("recording"), QStringLiteral("#b8860b")};
+    case link::RobotMode::Error: return {DashboardPage::tr("ALARM"), QStringLiteral("#c0392b")};
+    case link::RobotMode::Pause: return {DashboardPage::tr("paused"), QStringLiteral("#d68910")};
+    case link::RobotMode::Jog: return {DashboardPage::tr("jog"), QStringLiteral("#b8860b")};
+    default: break;
+  }
+  return {DashboardPage::tr("mode %1").arg(s.robotMode), QStringLiteral("#777777")};
+}
+
+QString lineText(LineState s) {
+  switch (s) {
+    case LineState::Connecting: return DashboardPage::tr("connecting");
+    case LineState::Preparing: return DashboardPage::tr("preparing (enable, home)");
+    case LineState::Running: return DashboardPage::tr("running");
+    case LineState::Paused: return DashboardPage::tr("paused");
+    case LineState::Alarm: return DashboardPage::tr("stopped by an alarm");
+    case LineState::Reconnecting: return DashboardPage::tr("reconnecting");
+    case LineState::Done: return DashboardPage::tr("stopped");
+  }
+  return {};
+}
+
+QTableWidget* makeTable(int rows, const QStringList& headers, QWidget* parent) {
+  auto* t = new QTableWidget(rows, static_cast<int>(headers.size()), parent);
+  t->setHorizontalHeaderLabels(headers);
+  t->verticalHeader()->setVisible(false);
+  t->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  t->setSelectionMode(QAbstractItemView::NoSelection);
+  t->setFocusPolicy(Qt::NoFocus);
+  t->horizontalHeader()->setStretchLastSection(true);
+  t->verticalHeader()->setDefaultSectionSize(t->fontMetrics().height() + 6);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < t->columnCount(); ++c) t->setItem(r, c, new QTableWidgetItem);
+  return t;
+}
+
+void setCell(QTableWidget* t, int r, int c, const QString& text, const QColor& fg = QColor()) {
+  QTableWidgetItem* it = t->item(r, c);
+  if (!it) {
+    it = new QTableWidgetItem;
+    t->setItem(r, c, it);
+  }
+  if (it->text() != text) it->setText(text);
+  if (fg.isValid() && it->foreground().color() != fg) it->setForeground(fg);
+}
+
+std::vector<widgets::TrendChart::Point> points(const std::deque<cellrun::TrendPoint>& trend) {
+  std::vector<widgets::TrendChart::Point> out;
+  out.reserve(trend.size());
+  for (const auto& p : trend) out.push_back({p.t, p.value});
+  return out;
+}
+
+// Rows of the counters table.
+constexpr int kRowPicked = 0;
+constexpr int kRowMissed = 1;
+constexpr int kRowCause0 = 2;
+constexpr int kRowRate = kRowCause0 + static_cast<int>(sim::kRunMissCauseCount);
+constexpr int kCountRows = kRowRate + 1;
+
+}  // namespace
+
+DashboardPage::DashboardPage(std::function<cell::Cell()> cell, std::function<LiveSettings()> settings, QWidget* parent)
+    : QWidget(parent), m_cell(std::move(cell)), m_settings(std::move(settings)) {
+  m_runner = new CellRunner(this);
+  build();
+  connect(m_runner, &CellRunner::eventLine, this, &DashboardPage::onEvent);
+  connect(m_runner, &CellRunner::statusChanged, this, &DashboardPage::onStatus);
+  connect(m_runner, &CellRunner::runFinished, this, &DashboardPage::onFinished);
+  m_refresh = new QTimer(this);
+  m_refresh->setInterval(50);
+  connect(m_refresh, &QTimer::timeout, this, [this] {
+    if (m_dirty && isVisible()) (void)redraw();
+  });
+  m_refresh->start();
+  refreshTexts();
+  refreshButtons();
+}
+
+DashboardPage::~DashboardPage() {
+  m_runner->stopAndWait();
+}
+
+void DashboardPage::build() {
+  auto* root = new QVBoxLayout(this);
+  m_banner = new QLabel(this);
+  m_banner->setObjectName(QStringLiteral("dashboardBanner"));
+  m_banner->setStyleSheet(QStringLiteral(
+      "QLabel { background: #c0392b; color: white; font-weight: bold; font-size: 16px; padding: 8px; }"));
+  m_banner->setAlignment(Qt::AlignCenter);
+  m_banner->hide();
+  root->addWidget(m_banner);
+
+  // Row 1: state, links, line control.
+  auto* top = new QHBoxLayout;
+  auto* stateBox = new QGroupBox(tr("Cell state"), this);
+  auto* sl = new QGridLayout(stateBox);
+  m_robotMode = new QLabel(stateBox);
+  m_robotMode->setObjectName(QStringLiteral("robotMode"));
+  m_robotMode->setMinimumWidth(180);
+  m_robotMode->setAlignment(Qt::AlignCenter);
+  m_lineState = new QLabel(stateBox);
+  m_lineState->setObjectName(QStringLiteral("lineState"));
+  m_source = new QLabel(stateBox);
+  sl->addWidget(new QLabel(tr("Robot"), stateBox), 0, 0);
+  sl->addWidget(m_robotMode, 0, 1);
+  sl->addWidget(new QLabel(tr("Line"), stateBox), 1, 0);
+  sl->addWidget(m_lineState, 1, 1);
+  sl->addWidget(new QLabel(tr("Source"), stateBox), 2, 0);
+  sl->addWidget(m_source, 2, 1);
+  top->addWidget(stateBox, 2);
+
+  auto* linkBox = new QGroupBox(tr("Links"), this);
+  auto* ll = new QVBoxLayout(linkBox);
+  m_links = makeTable(3, {tr("Source"), tr("State"), tr("Last message")}, linkBox);
+  m_links->setObjectName(QStringLiteral("linkTable"));
+  setCell(m_links, 0, 0, tr("Robot (feedback)"));
+  setCell(m_links, 1, 0, tr("Encoder"));
+  setCell(m_links, 2, 0, tr("Detections"));
+  m_links->setColumnWidth(0, 140);
+  m_links->setColumnWidth(1, 110);
+  m_links->setFixedHeight(m_links->horizontalHeader()->sizeHint().height() + 3 * m_links->verticalHeader()->defaultSectionSize() + 4);
+  ll->addWidget(m_links);
+  top->addWidget(linkBox, 3);
+
+  auto* controlBox = new QGroupBox(tr("Line control"), this);
+  auto* cl = new QGridLayout(controlBox);
+  m_start = new QPushButton(tr("Start"), controlBox);
+  m_stop = new QPushButton(tr("Stop"), controlBox);
+  m_pause = new QPushButton(tr("Pause"), controlBox);
+  m_continue = new QPushButton(tr("Continue"), controlBox);
+  m_start->setObjectName(QStringLiteral("startButton"));
+  m_stop->setObjectName(QStringLiteral("stopButton"));
+  m_pause->setObjectName(QStringLiteral("pauseButton"));
+  m_continue->setObjectName(QStringLiteral("continueButton"));
+  m_start->setToolTip(tr("Start the closed loop with the Connections dock's hosts and ports"));
+  m_pause->setToolTip(tr("Line pause: no new pick is committed; the cycle in progress completes"));
+  cl->addWidget(m_start, 0, 0);
+  cl->addWidget(m_stop, 0, 1);
+  cl->addWidget(m_pause, 0, 2);
+  cl->addWidget(m_continue, 0, 3);
+  m_timeScale = new QDoubleSpinBox(controlBox);
+  m_timeScale->setObjectName(QStringLiteral("timeScale"));
+  m_timeScale->setRange(0.01, 1000.0);
+  m_timeScale->setDecimals(2);
+  m_timeScale->setValue(1.0);
+  m_timeScale->setToolTip(tr("The controller's clock against the wall clock (1 for a real cell; the simulator's --time-scale)"));
+  m_count = new QSpinBox(controlBox);
+  m_count->setObjectName(QStringLiteral("countLimit"));
+  m_count->setRange(0, 10'000'000);
+  m_count->setSpecialValueText(tr("no limit"));
+  m_count->setToolTip(tr("Complete the run once this many workpieces are accounted for (0: until Stop)"));
+  cl->addWidget(new QLabel(tr("Time scale"), controlBox), 1, 0);
+  cl->addWidget(m_timeScale, 1, 1);
+  cl->addWidget(new QLabel(tr("Count"), controlBox), 1, 2);
+  cl->addWidget(m_count, 1, 3);
+  m_replay = new QPushButton(tr("Replay recording…"), controlBox);
+  m_replay->setObjectName(QStringLiteral("replayButton"));
+  m_newShift = new QPushButton(tr("New shift"), controlBox);
+  m_newShift->setObjectName(QStringLiteral("newShiftButton"));
+  cl->addWidget(m_replay, 2, 0, 1, 2);
+  cl->addWidget(m_newShift, 2, 2, 1, 2);
+  top->addWidget(controlBox, 3);
+  root->addLayout(top);
+
+  // Row 2: counters, now, trends.
+  auto* mid = new QHBoxLayout;
+  auto* countBox = new QGroupBox(tr("Counters"), this);
+  auto* col = new QVBoxLayout(countBox);
+  m_countTable = makeTable(kCountRows + 6, {tr(""), tr("Shift"), tr("Last 5 min")}, countBox);
+  m_countTable->setObjectName(QStringLiteral("countTable"));
+  m_countTable->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  m_countTable->horizontalHeader()->setStretchLastSection(false);
+  m_countTable->setColumnWidth(1, 80);
+  m_countTable->setColumnWidth(2, 90);
+  setCell(m_countTable, kRowPicked, 0, tr("Picked"));
+  setCell(m_countTable, kRowMissed, 0, tr("Missed (all causes)"));
+  for (std::size_t i = 0; i < sim::kRunMissCauseCount; ++i)
+    setCell(m_countTable, kRowCause0 + static_cast<int>(i), 0, causeLabel(i));
+  setCell(m_countTable, kRowRate, 0, tr("Picks per minute"));
+  const QStringList now = {tr("Cycle time, last [s]"), tr("Belt speed, encoder [mm/s]"), tr("Detections waiting"),
+                           tr("Left the window unpicked"), tr("Picks in progress"), tr("Line time [s]")};
+  for (int i = 0; i < now.size(); ++i) setCell(m_countTable, kCountRows + i, 0, now[i]);
+  col->addWidget(m_countTable);
+  mid->addWidget(countBox, 2);
+
+  auto* trendBox = new QGroupBox(tr("Trends (last 5 min of line time)"), this);
+  auto* tl = new QVBoxLayout(trendBox);
+  m_cycleChart = new widgets::TrendChart(trendBox);
+  m_cycleChart->setObjectName(QStringLiteral("cycleChart"));
+  m_cycleChart->setTitle(tr("Cycle time (pick to pick)"), QStringLiteral("s"));
+  m_timingChart = new widgets::TrendChart(trendBox);
+  m_timingChart->setObjectName(QStringLiteral("timingChart"));
+  m_timingChart->setTitle(tr("Pick timing error (measured - planned)"), QStringLiteral("ms"));
+  m_timingChart->setSymmetric(true);
+  m_timingChart->setColor(QColor(0xd6, 0x89, 0x10));
+  m_positionChart = new widgets::TrendChart(trendBox);
+  m_positionChart->setObjectName(QStringLiteral("positionChart"));
+  m_positionChart->setTitle(tr("Pick position error |tool - workpiece|"), QStringLiteral("mm"));
+  m_positionChart->setColor(QColor(0x1e, 0x8c, 0x3a));
+  for (auto* c : {m_cycleChart, m_timingChart, m_positionChart}) {
+    c->setSpan(m_counters.windowS());
+    tl->addWidget(c);
+  }
+  mid->addWidget(trendBox, 3);
+  root->addLayout(mid, 3);
+
+  // Row 3: alarms.
+  auto* alarmBox = new QGroupBox(tr("Alarms"), this);
+  auto* al = new QHBoxLayout(alarmBox);
+  m_alarms = makeTable(0, {tr("Code"), tr("Text"), tr("Raised"), tr("Acknowledged"), tr("Cleared")}, alarmBox);
+  m_alarms->setObjectName(QStringLiteral("alarmTable"));
+  m_alarms->setSelectionMode(QAbstractItemView::SingleSelection);
+  m_alarms->setSelectionBehavior(QAbstractItemView::SelectRows);
+  m_alarms->setFocusPolicy(Qt::StrongFocus);
+  m_alarms->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
+  m_alarms->horizontalHeader()->setStretchLastSection(false);
+  m_alarms->setColumnWidth(0, 110);
+  m_alarms->setColumnWidth(2, 90);
+  m_alarms->setColumnWidth(3, 110);
+  m_alarms->setColumnWidth(4, 90);
+  al->addWidget(m_alarms, 1);
+  auto* ab = new QVBoxLayout;
+  m_ack = new QPushButton(tr("Acknowledge"), alarmBox);
+  m_clear = new QPushButton(tr("Clear error…"), alarmBox);
+  m_reset = new QPushButton(tr("Reset robot…"), alarmBox);
+  m_ack->setObjectName(QStringLiteral("ackButton"));
+  m_clear->setObjectName(QStringLiteral("clearErrorButton"));
+  m_reset->setObjectName(QStringLiteral("resetButton"));
+  m_ack->setToolTip(tr("Acknowledge the selected alarm (or the oldest unacknowledged one)"));
+  m_clear->setToolTip(tr("ClearError() on the controller: the line restarts (enable, home) once the alarm is gone"));
+  m_reset->setToolTip(tr("ResetRobot() on the controller: its queue is dropped, the line re-enables and homes"));
+  ab->addWidget(m_ack);
+  ab->addWidget(m_clear);
+  ab->addWidget(m_reset);
+  ab->addStretch(1);
+  al->addLayout(ab);
+  root->addWidget(alarmBox, 2);
+
+  m_status = new QLabel(this);
+  m_status->setObjectName(QStringLiteral("dashboardStatus"));
+  m_status->setWordWrap(true);
+  root->addWidget(m_status);
+
+  connect(m_start, &QPushButton::clicked, this, [this] { (void)startLive(); });
+  connect(m_stop, &QPushButton::clicked, this, &DashboardPage::stopRun);
+  connect(m_pause, &QPushButton::clicked, this, &DashboardPage::pauseLine);
+  connect(m_continue, &QPushButton::clicked, this, &DashboardPage::continueLine);
+  connect(m_ack, &QPushButton::clicked, this, &DashboardPage::acknowledgeAlarm);
+  connect(m_clear, &QPushButton::clicked, this, &DashboardPage::clearError);
+  connect(m_reset, &QPushButton::clicked, this, &DashboardPage::resetRobot);
+  connect(m_newShift, &QPushButton::clicked, this, &DashboardPage::resetShift);
+  connect(m_replay, &QPushButton::clicked, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Replay a recording"), {},
+                                                      tr("Pickline recordings (*.plrec *.rec);;All files (*)"));
+    if (!path.isEmpty()) (void)startReplay(path, 1.0);
+  });
+  connect(m_alarms, &QTableWidget::itemSelectionChanged, this, &DashboardPage::refreshButtons);
+}
+
+void DashboardPage::setConfirmHandler(std::function<bool(const QString&)> confirm) { m_confirm = std::move(confirm); }
+
+bool DashboardPage::confirm(const QString& question) {
+  if (m_confirm) return m_confirm(question);
+  return QMessageBox::question(this, tr("Confirm"), question, QMessageBox::Yes | QMessageBox::No, QMessageBox::No) ==
+         QMessageBox::Yes;
+}
+
+void DashboardPage::setTimeScale(double k) { m_timeScale->setValue(k); }
+void DashboardPage::setCount(int count) { m_count->setValue(count); }
+void DashboardPage::setRedrawPeriodMs(int ms) { m_refresh->setInterval(std::max(ms, 1)); }
+bool DashboardPage::isRunning() const { return m_runner->isRunning(); }
+
+void DashboardPage::prepareCounters(const cell::Cell& c) {
+  // Where the simulator (and a real belt) lets a workpiece go: the downstream end of the pick
+  // window, from the belt entry along the belt direction.
+  const double dir = c.conveyor.direction == cell::BeltDirection::PositiveX ? 1.0 : -1.0;
+  const double windowEnd = std::max(dir * c.pick_window.x_min, dir * c.pick_window.x_max);
+  m_counters.setWindowExit(windowEnd - dir * c.conveyor.entry_x, c.conveyor.speed);
+  m_counters.beginRun();
+  m_everConnected[0] = m_everConnected[1] = m_everConnected[2] = false;
+  m_lastSummary.clear();
+  m_lastExit = -1;
+}
+
+bool DashboardPage::startLive() {
+  if (isRunning()) return false;
+  cellrun::RunConfig config;
+  const LiveSettings s = m_settings ? m_settings() : LiveSettings{};
+  config.robotHost = s.robotHost;
+  config.dashboardPort = s.dashboardPort;
+  config.motionPort = s.motionPort;
+  config.feedbackPort = s.feedbackPort;
+  config.encoderHost = s.encoderHost;
+  config.encoderPort = s.encoderPort;
+  config.countsPerMm = s.countsPerMm;
+  config.detectionsHost = s.detectionsHost;
+  config.detectionsPort = s.detectionsPort;
+  if (m_cell) config.cell = m_cell();
+  config.timeScale = m_timeScale->value();
+  config.count = static_cast<std::uint64_t>(m_count->value());
+  return startRun(std::move(config));
+}
+
+bool DashboardPage::startRun(cellrun::RunConfig config) {
+  if (isRunning()) return false;
+  prepareCounters(config.cell);
+  m_source->setText(tr("%1:%2 (x%3)").arg(config.robotHost).arg(config.dashboardPort).arg(config.timeScale));
+  if (!m_runner->start(std::move(config))) return false;
+  m_message = tr("Run started.");
+  m_dirty = true;
+  refreshButtons();
+  emit runStarted();
+  return true;
+}
+
+bool DashboardPage::startReplay(const QString& path, double speed) {
+  if (isRunning()) return false;
+  const cell::Cell c = m_cell ? m_cell() : cell::Cell{};
+  prepareCounters(c);
+  QString error;
+  if (!m_runner->startReplay(path, speed, &error)) {
+    m_message = tr("Replay failed: %1").arg(error);
+    m_dirty = true;
+    (void)redraw();
+    return false;
+  }
+  m_source->setText(tr("replay of %1 (x%2)").arg(path).arg(speed));
+  m_message = tr("Replaying %1.").arg(path);
+  m_dirty = true;
+  refreshButtons();
+  emit runStarted();
+  return true;
+}
+
+void DashboardPage::stopRun() { m_runner->request(cellrun::RunRequest::Stop); }
+void DashboardPage::pauseLine() { m_runner->request(cellrun::RunRequest::Pause); }
+void DashboardPage::continueLine() { m_runner->request(cellrun::RunRequest::Continue); }
+
+void DashboardPage::acknowledgeAlarm() {
+  const auto& alarms = m_counters.alarms();
+  std::size_t index = alarms.size();
+  const int row = m_alarms->currentRow();
+  if (row >= 0 && m_alarms->selectionModel()->hasSelection() && static_cast<std::size_t>(row) < alarms.size() &&
+      !alarms[static_cast<std::size_t>(row)].acknowledged())
+    index = static_cast<std::size_t>(row);
+  for (std::size_t i = 0; i < alarms.size() && index == alarms.size(); ++i)
+    if (!alarms[i].acknowledged()) index = i;
+  if (index < alarms.size() && m_counters.acknowledge(index, utcNow())) {
+    m_dirty = true;
+    (void)redraw();
+  }
+}
+
+void DashboardPage::clearError() {
+  if (!isRunning()) return;
+  if (!confirm(tr("Clear the controller's error (ClearError)?\nThe line re-enables the robot and homes it once the "
+                  "alarm is gone. Make sure its cause has been removed.")))
+    return;
+  m_runner->request(cellrun::RunRequest::ClearError);
+}
+
+void DashboardPage::resetRobot() {
+  if (!isRunning()) return;
+  if (!confirm(tr("Reset the robot (ResetRobot)?\nThe controller drops its motion queue: the picks in progress are "
+                  "lost; the line re-enables and homes.")))
+    return;
+  m_runner->request(cellrun::RunRequest::ResetRobot);
+}
+
+void DashboardPage::resetShift() {
+  m_counters.resetShift();
+  m_dirty = true;
+  (void)redraw();
+}
+
+void DashboardPage::onEvent(const QByteArray& json) {
+  (void)m_counters.addEvent(std::string_view(json.constData(), static_cast<std::size_t>(json.size())));
+  m_dirty = true;
+}
+
+void DashboardPage::onStatus(const cellrun::RunStatus& status) {
+  m_counters.addStatus(status, utcNow());
+  if (status.robot.connected) m_everConnected[0] = true;
+  if (status.encoder.connected) m_everConnected[1] = true;
+  if (status.detections.connected) m_everConnected[2] = true;
+  m_dirty = true;
+}
+
+void DashboardPage::onFinished(const QString& summary, int exitCode, const QString& error) {
+  m_lastSummary = summary;
+  m_lastExit = exitCode;
+  const QString end = QString::fromStdString(m_counters.end());
+  m_message = error.isEmpty() ? tr("Run ended (%1), exit %2.").arg(end.isEmpty() ? tr("no end event") : end).arg(exitCode)
+                              : tr("Run ended (%1): %2").arg(end, error);
+  m_dirty = true;
+  (void)redraw();
+  emit runFinished(exitCode);
+}
+
+QString DashboardPage::bannerText() const { return m_banner->isHidden() ? QString() : m_banner->text(); }
+
+void DashboardPage::refreshTexts() {
+  const auto& c = m_counters;
+  const auto& s = c.status();
+  const bool running = isRunning();
+  const bool has = c.hasStatus();
+  const ModeText mode = modeText(s, has);
+  m_robotMode->setText(mode.text);
+  m_robotMode->setStyleSheet(QStringLiteral("QLabel { background: %1; color: white; font-weight: bold; font-size: 15px; "
+                                            "padding: 4px 10px; border-radius: 3px; }")
+                                 .arg(mode.color));
+  m_lineState->setText(running ? (has ? lineText(s.line) : tr("starting")) : tr("no run"));
+  if (!running && m_source->text().isEmpty()) m_source->setText(tr("the Connections dock's hosts and ports"));
+
+  // Links and the banner.
+  QStringList lost;
+  const cellrun::LinkHealth* health[3] = {&s.robot, &s.encoder, &s.detections};
+  const QString names[3] = {tr("robot"), tr("encoder"), tr("detections")};
+  for (int i = 0; i < 3; ++i) {
+    const auto& h = *health[i];
+    const bool silent = i < 2 && h.connected && h.lastMessageAgeMs > kSilentMs;
+    QString state = !has ? tr("—") : h.connected ? (silent ? tr("silent") : tr("up")) : tr("down");
+    const QColor color = !has ? QColor(0x77, 0x77, 0x77)
+                         : h.connected && !silent ? QColor(0x1e, 0x8c, 0x3a)
+                                                  : QColor(0xc0, 0x39, 0x2b);
+    setCell(m_links, i, 1, state, color);
+    setCell(m_links, i, 2,
+            !has || h.lastMessageAgeMs < 0.0 ? tr("never")
+            : h.lastMessageAgeMs < 1000.0    ? tr("%1 ms ago").arg(h.lastMessageAgeMs, 0, 'f', 0)
+                                             : tr("%1 s ago").arg(h.lastMessageAgeMs * 1e-3, 0, 'f', 1));
+    if (running && has && m_everConnected[i] && (!h.connected || silent))
+      lost << (h.connected ? tr("%1 silent for %2 s").arg(names[i]).arg(h.lastMessageAgeMs * 1e-3, 0, 'f', 1)
+                           : tr("%1 down").arg(names[i]));
+  }
+  if (!running && c.end() == "link_failed") lost << tr("a link failed for good: the run ended");
+  const QString banner = lost.isEmpty() ? QString() : tr("LINK LOST: %1").arg(lost.join(QStringLiteral(", ")));
+  if (m_banner->text() != banner) m_banner->setText(banner);
+  m_banner->setVisible(!banner.isEmpty());
+
+  // Counters.
+  const cellrun::PickCounts shift = c.shift();
+  const cellrun::PickCounts win = c.window();
+  auto put = [&](int row, const QString& a, const QString& b) {
+    setCell(m_countTable, row, 1, a);
+    setCell(m_countTable, row, 2, b);
+  };
+  put(kRowPicked, QString::number(shift.picked), QString::number(win.picked));
+  put(kRowMissed, QString::number(shift.missed), QString::number(win.missed));
+  for (std::size_t i = 0; i < sim::kRunMissCauseCount; ++i)
+    put(kRowCause0 + static_cast<int>(i), QString::number(shift.missCauses[i]), QString::number(win.missCauses[i]));
+  put(kRowRate, QString::number(shift.picksPerMinute, 'f', 1), QString::number(win.picksPerMinute, 'f', 1));
+  const QString dash = QStringLiteral("—");
+  put(kCountRows + 0, c.cycleTimes().empty() ? dash : QString::number(c.lastCycleTime(), 'f', 3), QString());
+  put(kCountRows + 1, has && s.beltSpeed > 0.0 ? QString::number(s.beltSpeed, 'f', 1) : dash, QString());
+  put(kCountRows + 2, has ? QString::number(s.detectionsWaiting) : dash, QString());
+  put(kCountRows + 3, QString::number(c.leftUnpicked()), QString());
+  put(kCountRows + 4, has ? QString::number(s.cyclesOpen) : dash, QString());
+  put(kCountRows + 5, has && s.timeValid ? QString::number(c.lineTime(), 'f', 1) : dash, QString());
+
+  m_cycleChart->setPoints(points(c.cycleTimes()));
+  m_timingChart->setPoints(points(c.timingErrors()));
+  m_positionChart->setPoints(points(c.positionErrors()));
+  if (m_status->text() != m_message) m_status->setText(m_message);
+}
+
+void DashboardPage::refreshAlarms() {
+  const auto& alarms = m_counters.alarms();
+  if (static_cast<std::size_t>(m_alarms->rowCount()) != alarms.size()) m_alarms->setRowCount(static_cast<int>(alarms.size()));
+  for (std::size_t i = 0; i < alarms.size(); ++i) {
+    const auto& a = alarms[i];
+    const int r = static_cast<int>(i);
+    const QColor fg = a.cleared() ? QColor(0x55, 0x55, 0x55) : QColor(0xc0, 0x39, 0x2b);
+    setCell(m_alarms, r, 0, a.servo > 0 ? tr("servo %1: %2").arg(a.servo).arg(a.id) : QString::number(a.id), fg);
+    setCell(m_alarms, r, 1, QString::fromStdString(a.text), fg);
+    setCell(m_alarms, r, 2, clock(a.raisedUtc), fg);
+    setCell(m_alarms, r, 3, a.acknowledged() ? clock(a.acknowledgedUtc) : tr("not yet"), fg);
+    setCell(m_alarms, r, 4, a.cleared() ? clock(a.clearedUtc) : tr("active"), fg);
+  }
+}
+
+void DashboardPage::refreshButtons() {
+  const bool running = isRunning();
+  const bool replay = running && m_runner->isReplay();
+  const bool has = m_counters.hasStatus();
+  const auto& s = m_counters.status();
+  const LineState line = has ? s.line : LineState::Connecting;
+  m_start->setEnabled(!running);
+  m_replay->setEnabled(!running);
+  m_stop->setEnabled(running);
+  // Pause / Continue only where they mean something; a replay takes only Stop.
+  m_pause->setEnabled(running && !replay && has && line == LineState::Running);
+  m_continue->setEnabled(running && !replay && has && line == LineState::Paused);
+  const bool robotUp = running && has && s.robot.connected;
+  const bool inError = has && (line == LineState::Alarm || s.robotMode == static_cast<std::int64_t>(link::RobotMode::Error));
+  m_clear->setEnabled(robotUp && !replay && inError);
+  m_reset->setEnabled(robotUp && !replay && line != LineState::Done);
+  bool unacknowledged = false;
+  for (const auto& a : m_counters.alarms()) unacknowledged = unacknowledged || !a.acknowledged();
+  m_ack->setEnabled(unacknowledged);
+  m_timeScale->setEnabled(!running);
+  m_count->setEnabled(!running);
+}
+
+double DashboardPage::redraw() {
+  QElapsedTimer t;
+  t.start();
+  refreshTexts();
+  refreshAlarms();
+  refreshButtons();
+  if (isVisible()) repaint();
+  m_dirty = false;
+  const double ms = static_cast<double>(t.nsecsElapsed()) * 1e-6;
+  m_redrawMs.push_back(ms);
+  emit updated();
+  return ms;
+}
+
+}  // namespace pickline::gui
