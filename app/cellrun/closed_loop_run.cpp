@@ -260,6 +260,7 @@ class ClosedLoop {
   bool m_paused{false};     // line pause (RunRequest::Pause)
   bool m_alarmHeld{false};  // holdOnAlarm: the line waits for the alarm to be cleared
   double m_lastStatusWall{-1e300};
+  double m_lastTickWall{0.0};
   RunOutcome m_outcome;
   bool m_finished{false};
 };
@@ -744,7 +745,8 @@ void ClosedLoop::finish(const std::string& end, int exitCode, const std::string&
   m_outcome.error = error;
   event(fmt::format(R"({{"event":"end","end":{}}})", quoted(end)));
   if (m_config.hooks) {
-    sendStatus(wallNow());
+    // The last tick's clock: no extra clock read (a replay must read the clock where the recording did).
+    if (m_config.statusPeriodMs > 0.0) sendStatus(m_lastTickWall);
     m_config.hooks->finished(m_outcome);  // issue 10 hook
   }
   m_loop.exit(exitCode);
@@ -821,16 +823,18 @@ LineState ClosedLoop::lineState() const {
 }
 
 void ClosedLoop::sendStatus(double wall) {
+  // Reads no clock of its own: `wall` is the tick's (a replay answers every clock read of the
+  // loop's thread from the recording, and the recording has no read here).
   m_lastStatusWall = wall;
   RunStatus st;
   st.wallS = wall;
   st.timeValid = timeValid();
-  st.controllerS = m_clock.valid() ? ctrlNow() : 0.0;
+  st.controllerS = m_clock.valid() ? m_clock.remote_at(wall) : 0.0;
   st.line = lineState();
   st.robotMode = m_robot->hasFeedback() ? m_mode : 0;
   const auto mode = static_cast<link::RobotMode>(st.robotMode);
   st.robotEnabled = mode == link::RobotMode::Enable || mode == link::RobotMode::Running || mode == link::RobotMode::Pause;
-  const qint64 now = monotonicNs();
+  const auto now = static_cast<qint64>(wall * 1e9);
   auto health = [now](comms::LinkInterface* l) {
     LinkHealth h;
     if (!l) return h;
@@ -847,7 +851,7 @@ void ClosedLoop::sendStatus(double wall) {
   st.encoder = health(m_encoder->link());
   st.detections = health(m_detections->link());
   st.beltSpeed = m_belt.samples() >= 8 ? m_belt.measured_speed() : 0.0;
-  st.detectionsWaiting = m_scheduler.queued() + m_waitingDetections.size();
+  st.detectionsWaiting = m_scheduler.undecided() + m_waitingDetections.size();
   st.cyclesOpen = m_cycles.size() - m_firstOpen;
   for (const auto& a : m_robot->alarms()) {
     st.alarms.push_back({a.id, a.servo, a.text});
@@ -861,6 +865,7 @@ void ClosedLoop::sendStatus(double wall) {
 void ClosedLoop::tick() {
   if (m_finished) return;
   const double wall = wallNow();
+  m_lastTickWall = wall;
   const int live = m_config.installSignalHandlers ? g_signal.load() : 0;
   if (const int sig = m_config.hooks ? m_config.hooks->stopSignal(live) : live; sig != 0) {
     finish("stopped", 0, "");

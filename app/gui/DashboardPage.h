@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "pickline/cell/cell.hpp"
+#include "closed_loop_run.hpp"
 #include "run_counters.hpp"
 
 class QDoubleSpinBox;

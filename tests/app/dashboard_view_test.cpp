@@ -104,10 +104,12 @@ class DashboardViewTest : public QObject {
     const std::size_t gripMisses = idsWhere(log, "pick", "miss").size();
     const std::size_t left = idsWhere(log, "left").size();
     const auto& c = page->counters();
-    qInfo("dashboard: picked %zu missed %zu (grip %zu); simulator: placed %zu, pick misses %zu, left %zu",
-          c.shift().picked, c.shift().missed,
-          c.shift().missCauses[static_cast<std::size_t>(pickline::sim::RunMissCause::GripMissed)], placed, gripMisses,
-          left);
+    QString causes;
+    for (std::size_t i = 0; i < pickline::sim::kRunMissCauseCount; ++i)
+      if (c.shift().missCauses[i] > 0)
+        causes += QStringLiteral(" %1=%2").arg(QString::fromUtf8(pickline::sim::to_string(static_cast<pickline::sim::RunMissCause>(i)).data())).arg(c.shift().missCauses[i]);
+    qInfo("dashboard: picked %zu missed %zu (%s); simulator: placed %zu, pick misses %zu, left %zu; left unpicked %zu",
+          c.shift().picked, c.shift().missed, qPrintable(causes), placed, gripMisses, left, c.leftUnpicked());
     QCOMPARE(c.detected(), std::size_t{500});
     QCOMPARE(c.shift().picked + c.shift().missed, std::size_t{500});
     QCOMPARE(c.shift().picked, placed);
