@@ -4,7 +4,7 @@
 # runs `pickline --connect ... --bench-dashboard S --time-scale K` under Xvfb (xcb, the real
 # window), prints its JSON line and stops the simulator. With PICKLINE_DASHBOARD_SHOTS=DIR the
 # window is saved twice; with PICKLINE_DASHBOARD_FAULTS=1 the simulator gets an alarm (SimFault
-# alarm,22) at 60 % of the run and loses the encoder (down,encoder,600) at 80 %, so that the second
+# alarm,-2: a collision, a built-in text) at 50 % of the run and loses the encoder (down,encoder,600) at 75 %, so that the second
 # picture shows the alarm, the held line and the banner.
 # Usage: scripts/bench-dashboard.sh [SECONDS=20] [K=10]   (PICKLINE_BUILD_DIR as for scripts/build.sh)
 set -euo pipefail
@@ -28,8 +28,8 @@ import socket,time,sys
 time.sleep(float(sys.argv[1]))
 s=socket.create_connection(('127.0.0.1',$dash)); s.sendall(sys.argv[2].encode()); s.recv(100)" "$1" "$2"; }
   # The line needs a few seconds to start (connect, enable, home): faults after that.
-  (fault "$(python3 -c "print(5 + 0.6 * $seconds)")" "SimFault(alarm,22)" &
-   fault "$(python3 -c "print(5 + 0.8 * $seconds)")" "SimFault(down,encoder,600)" &
+  (fault "$(python3 -c "print(4 + 0.5 * $seconds)")" "SimFault(alarm,-2)" &
+   fault "$(python3 -c "print(4 + 0.75 * $seconds)")" "SimFault(down,encoder,600)" &
    wait) &
 fi
 QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1600x1000x24" "$build_dir/bin/pickline" --connect "$spec" \

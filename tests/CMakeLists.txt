@@ -159,6 +159,14 @@ if(history_tests AND TARGET pickline_history)
   gtest_discover_tests(pickline_app_history_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "history" TIMEOUT 120)
 endif()
 
+# The closed loop's library (app/cellrun): the Dashboard's counters from hand-written event lines.
+file(GLOB cellrun_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cellrun/*_test.cpp)
+if(cellrun_tests AND TARGET pickline_cellrun)
+  add_executable(pickline_app_cellrun_tests ${cellrun_tests})
+  target_link_libraries(pickline_app_cellrun_tests PRIVATE pickline::cellrun GTest::gtest GTest::gtest_main pickline::warnings)
+  gtest_discover_tests(pickline_app_cellrun_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "app" TIMEOUT 60)
+endif()
+
 # Closed loop end to end (issue 9, sections 4 and 6): the real pickline-cli `run` against the real
 # pickline-robot-sim, both child processes on loopback TCP. Serial: they run in (scaled) real time.
 file(GLOB closed_loop_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop/*_test.cpp)

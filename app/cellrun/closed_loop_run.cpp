@@ -282,6 +282,7 @@ ClosedLoop::ClosedLoop(const RunConfig& config)
   rc.feedbackPort = m_config.feedbackPort;
   rc.backoff.max_delay = 1.0;
   m_robot = std::make_unique<comms::DobotSession>(m_manager, rc);
+  m_robot->setAlarmTable(m_config.alarmTable);
 
   comms::EncoderSessionConfig ec;
   ec.link.host = m_config.encoderHost;

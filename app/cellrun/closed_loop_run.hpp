@@ -11,6 +11,7 @@
 #include <string>
 
 #include "pickline/cell/cell.hpp"
+#include "pickline/link/dobot_status.hpp"
 #include "pickline/sim/closed_loop.hpp"
 #include "run_control.hpp"
 
@@ -53,6 +54,7 @@ struct RunConfig {
   bool holdOnAlarm{false};      //!< an alarm holds the line until ClearError instead of ending the run
   bool installSignalHandlers{true};  //!< SIGINT/SIGTERM end the run (the CLI); false on a GUI thread
   double statusPeriodMs{0.0};   //!< hooks' status() period [ms, wall]; 0 = never
+  link::DobotAlarmTable alarmTable;  //!< alarm texts (the built-in ones plus the vendor files the user loaded)
 };
 
 //! Result of a run: the summary and the exit code (0 completed, 1 link failed / alarm / timeout).

@@ -2,6 +2,8 @@
 
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QFile>
+#include <QFileInfo>
 #include <QFileDialog>
 #include <QGridLayout>
 #include <QGroupBox>
@@ -91,7 +93,7 @@ QTableWidget* makeTable(int rows, const QStringList& headers, QWidget* parent) {
   t->setSelectionMode(QAbstractItemView::NoSelection);
   t->setFocusPolicy(Qt::NoFocus);
   t->horizontalHeader()->setStretchLastSection(true);
-  t->verticalHeader()->setDefaultSectionSize(t->fontMetrics().height() + 6);
+  t->verticalHeader()->setDefaultSectionSize(t->fontMetrics().height() + 3);
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < t->columnCount(); ++c) t->setItem(r, c, new QTableWidgetItem);
   return t;
@@ -221,8 +223,12 @@ void DashboardPage::build() {
   m_replay->setObjectName(QStringLiteral("replayButton"));
   m_newShift = new QPushButton(tr("New shift"), controlBox);
   m_newShift->setObjectName(QStringLiteral("newShiftButton"));
+  m_tables = new QPushButton(tr("Alarm texts…"), controlBox);
+  m_tables->setObjectName(QStringLiteral("alarmTablesButton"));
+  m_tables->setToolTip(tr("Load Dobot's alarm_controller.json / alarm_servo.json (not shipped: no license)"));
   cl->addWidget(m_replay, 2, 0, 1, 2);
-  cl->addWidget(m_newShift, 2, 2, 1, 2);
+  cl->addWidget(m_tables, 2, 2);
+  cl->addWidget(m_newShift, 2, 3);
   top->addWidget(controlBox, 3);
   root->addLayout(top);
 
@@ -244,6 +250,10 @@ void DashboardPage::build() {
   const QStringList now = {tr("Cycle time, last [s]"), tr("Belt speed, encoder [mm/s]"), tr("Detections waiting"),
                            tr("Left the window unpicked"), tr("Picks in progress"), tr("Line time [s]")};
   for (int i = 0; i < now.size(); ++i) setCell(m_countTable, kCountRows + i, 0, now[i]);
+  // Every row visible: the table asks for its full height.
+  m_countTable->setMinimumHeight(m_countTable->horizontalHeader()->sizeHint().height() +
+                                 m_countTable->rowCount() * m_countTable->verticalHeader()->defaultSectionSize() + 4);
+  m_countTable->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   col->addWidget(m_countTable);
   mid->addWidget(countBox, 2);
 
@@ -298,7 +308,9 @@ void DashboardPage::build() {
   ab->addWidget(m_reset);
   ab->addStretch(1);
   al->addLayout(ab);
-  root->addWidget(alarmBox, 2);
+  m_alarms->setMinimumHeight(90);
+  alarmBox->setMaximumHeight(190);
+  root->addWidget(alarmBox, 1);
 
   m_status = new QLabel(this);
   m_status->setObjectName(QStringLiteral("dashboardStatus"));
@@ -318,6 +330,14 @@ void DashboardPage::build() {
                                                       tr("Pickline recordings (*.plrec *.rec);;All files (*)"));
     if (!path.isEmpty()) (void)startReplay(path, 1.0);
   });
+  connect(m_tables, &QPushButton::clicked, this, [this] {
+    const QStringList files = QFileDialog::getOpenFileNames(this, tr("Alarm text tables"), {}, tr("JSON (*.json)"));
+    if (files.isEmpty()) return;
+    const QString error = loadAlarmTables(files);
+    m_message = error.isEmpty() ? tr("Alarm texts loaded from %1 (for the next run).").arg(files.join(QStringLiteral(", ")))
+                                : error;
+    m_dirty = true;
+  });
   connect(m_alarms, &QTableWidget::itemSelectionChanged, this, &DashboardPage::refreshButtons);
 }
 
@@ -327,6 +347,22 @@ bool DashboardPage::confirm(const QString& question) {
   if (m_confirm) return m_confirm(question);
   return QMessageBox::question(this, tr("Confirm"), question, QMessageBox::Yes | QMessageBox::No, QMessageBox::No) ==
          QMessageBox::Yes;
+}
+
+QString DashboardPage::loadAlarmTables(const QStringList& files) {
+  link::DobotAlarmTable table;
+  for (const QString& f : files) {
+    QFile file(f);
+    if (!file.open(QIODevice::ReadOnly)) return tr("alarm texts: cannot read '%1'").arg(f);
+    const QByteArray text = file.readAll();
+    const bool servo = QFileInfo(f).fileName().contains(QStringLiteral("servo"), Qt::CaseInsensitive);
+    const std::string error = table.load_json(servo ? link::AlarmSource::Servo : link::AlarmSource::Controller,
+                                              std::string_view(text.constData(), static_cast<std::size_t>(text.size())));
+    if (!error.empty()) return tr("alarm texts: '%1': %2").arg(f, QString::fromStdString(error));
+  }
+  m_alarmTable = std::move(table);
+  m_alarmFiles = files;
+  return {};
 }
 
 void DashboardPage::setTimeScale(double k) { m_timeScale->setValue(k); }
@@ -362,6 +398,7 @@ bool DashboardPage::startLive() {
   if (m_cell) config.cell = m_cell();
   config.timeScale = m_timeScale->value();
   config.count = static_cast<std::uint64_t>(m_count->value());
+  config.alarmTable = m_alarmTable;
   return startRun(std::move(config));
 }
 

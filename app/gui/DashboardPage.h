@@ -61,6 +61,9 @@ class DashboardPage : public QWidget {
   void setConfirmHandler(std::function<bool(const QString& question)> confirm);
   //! A new shift: the counters restart.
   void resetShift();
+  //! Loads vendor alarm texts (Dobot's alarm_controller.json / alarm_servo.json: a name with
+  //! "servo" is the servo table) for the next runs; "" or an error naming the file.
+  QString loadAlarmTables(const QStringList& files);
 
   [[nodiscard]] bool isRunning() const;
   [[nodiscard]] const cellrun::RunCounters& counters() const { return m_counters; }
@@ -111,6 +114,8 @@ class DashboardPage : public QWidget {
   QString m_message;
   std::vector<double> m_redrawMs;
   std::size_t m_alarmRows{0};
+  link::DobotAlarmTable m_alarmTable;
+  QStringList m_alarmFiles;
 
   QLabel* m_banner{nullptr};
   QLabel* m_robotMode{nullptr};
@@ -131,6 +136,7 @@ class DashboardPage : public QWidget {
   QPushButton* m_clear{nullptr};
   QPushButton* m_reset{nullptr};
   QPushButton* m_newShift{nullptr};
+  QPushButton* m_tables{nullptr};
   QDoubleSpinBox* m_timeScale{nullptr};
   QSpinBox* m_count{nullptr};
   QLabel* m_status{nullptr};

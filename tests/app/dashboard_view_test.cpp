@@ -212,7 +212,7 @@ class DashboardViewTest : public QObject {
     QVERIFY(finished.wait(10000));
   }
 
-  // SimFault(alarm,ID): the alarm shows with the vendor table's text (as the simulator logged it),
+  // SimFault(alarm,-2) (the spec's collision alarm, a built-in text): the alarm shows with the vendor table's text (as the simulator logged it),
   // the line holds; Acknowledge stamps it; Clear error asks first (No: nothing is sent), then Yes:
   // ClearError() reaches the controller (its log), the alarm is cleared and the line runs again.
   void alarmRaiseAcknowledgeClear() {
@@ -230,17 +230,19 @@ class DashboardViewTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(lineOf(*page) == LineState::Running, 20000);
     QVERIFY(!button(*page, "ackButton")->isEnabled());
     TcpClient dash(sim.port("dashboard_port"));
-    QCOMPARE(dash.request("SimFault(alarm,22)").error_id, 0);
+    QCOMPARE(dash.request("SimFault(alarm,-2)").error_id, 0);
     QTRY_VERIFY_WITH_TIMEOUT(page->counters().alarms().size() == 1, 5000);
     QTRY_VERIFY_WITH_TIMEOUT(lineOf(*page) == LineState::Alarm, 5000);
     const auto alarm = page->counters().alarms().front();
-    QCOMPARE(alarm.id, 22);
+    QCOMPARE(alarm.id, -2);
     QVERIFY(!alarm.acknowledged() && !alarm.cleared());
     std::string loggedText;
     for (const json& e : sim.events("alarm")) loggedText = e.value("text", "");
     QVERIFY(!loggedText.empty());
     QCOMPARE(QString::fromStdString(alarm.text), QString::fromStdString(loggedText));
-    QTRY_COMPARE(tableText(*page, "alarmTable", 0, 0), QStringLiteral("22"));
+    // -2 has a built-in text (spec 3.47), not the "no alarm text table loaded" fallback.
+    QVERIFY2(alarm.text.find("no alarm text") == std::string::npos, alarm.text.c_str());
+    QTRY_COMPARE(tableText(*page, "alarmTable", 0, 0), QStringLiteral("-2"));
     QCOMPARE(tableText(*page, "alarmTable", 0, 3), QStringLiteral("not yet"));
     QCOMPARE(tableText(*page, "alarmTable", 0, 4), QStringLiteral("active"));
     QTRY_VERIFY(button(*page, "clearErrorButton")->isEnabled());
