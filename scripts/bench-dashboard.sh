@@ -4,7 +4,7 @@
 # runs `pickline --connect ... --bench-dashboard S --time-scale K` under Xvfb (xcb, the real
 # window), prints its JSON line and stops the simulator. With PICKLINE_DASHBOARD_SHOTS=DIR the
 # window is saved twice; with PICKLINE_DASHBOARD_FAULTS=1 the simulator gets an alarm (SimFault
-# alarm,-2: a collision, a built-in text) at 50 % of the run and loses the encoder (down,encoder,600) at 75 %, so that the second
+# alarm,-2: a collision, a built-in text) at 50 % of the run and loses the encoder (down,encoder,600) at 70 %, so that the second
 # picture shows the alarm, the held line and the banner.
 # Usage: scripts/bench-dashboard.sh [SECONDS=20] [K=10]   (PICKLINE_BUILD_DIR as for scripts/build.sh)
 set -euo pipefail
@@ -22,15 +22,19 @@ port() { python3 -c "import json,sys; print(json.loads(open('$out').readline())[
 spec="host=127.0.0.1,dashboard=$(port dashboard_port),motion=$(port motion_port),feedback=$(port feedback_port)"
 spec="$spec,encoder=$(port encoder_port),detections=$(port detections_port)"
 if [[ -n "${PICKLINE_DASHBOARD_FAULTS:-}" ]]; then
-  dash=$(port dashboard_port)
-  fault() { python3 -c "
-import socket,time,sys
-time.sleep(float(sys.argv[1]))
-s=socket.create_connection(('127.0.0.1',$dash)); s.sendall(sys.argv[2].encode()); s.recv(100)" "$1" "$2"; }
-  # The line needs a few seconds to start (connect, enable, home): faults after that.
-  (fault "$(python3 -c "print(4 + 0.5 * $seconds)")" "SimFault(alarm,-2)" &
-   fault "$(python3 -c "print(4 + 0.75 * $seconds)")" "SimFault(down,encoder,600)" &
-   wait) &
+  # The line needs a few seconds to start (GUI, connect, enable, home): faults after that, on one
+  # connection to the simulator's dashboard port.
+  python3 - "$(port dashboard_port)" "$seconds" <<'PY' &
+import socket, sys, time
+port, seconds = int(sys.argv[1]), float(sys.argv[2])
+t0 = time.time()
+s = None
+for spec, at in (("SimFault(alarm,-2)", 4 + 0.5 * seconds), ("SimFault(down,encoder,600)", 4 + 0.7 * seconds)):
+    time.sleep(max(0.0, t0 + at - time.time()))
+    s = s or socket.create_connection(("127.0.0.1", port))
+    s.sendall(spec.encode())
+    print("fault:", spec, s.recv(100).decode(errors="replace"), file=sys.stderr)
+PY
 fi
 QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1600x1000x24" "$build_dir/bin/pickline" --connect "$spec" \
   --bench-dashboard "$seconds" --time-scale "$k" ${PICKLINE_DASHBOARD_SHOTS:+--dashboard-shots "$PICKLINE_DASHBOARD_SHOTS"}

@@ -73,12 +73,16 @@ int runDashboardBench(MainWindow& window, const QString& spec, double seconds, d
   if (!shotDir.isEmpty()) window.grab().save(QDir(shotDir).filePath(QStringLiteral("dashboard-2.png")));
   const std::vector<double> all = page->redrawTimesMs();
   const std::vector<double> times(all.begin() + static_cast<std::ptrdiff_t>(first), all.end());
+  const std::vector<double> allCpu = page->redrawCpuMs();
+  const std::vector<double> cpu(allCpu.begin() + static_cast<std::ptrdiff_t>(first), allCpu.end());
   const auto& c = page->counters();
   std::printf(
       "{\"bench\":\"dashboard_redraw\",\"seconds\":%g,\"time_scale\":%g,\"redraws\":%zu,\"p50_ms\":%.3f,"
-      "\"p95_ms\":%.3f,\"max_ms\":%.3f,\"events\":%llu,\"picked\":%zu,\"missed\":%zu}\n",
+      "\"p95_ms\":%.3f,\"max_ms\":%.3f,\"cpu_p50_ms\":%.3f,\"cpu_p95_ms\":%.3f,\"cpu_max_ms\":%.3f,"
+      "\"events\":%llu,\"picked\":%zu,\"missed\":%zu}\n",
       seconds, timeScale, times.size(), nearestRank(times, 0.5), nearestRank(times, 0.95),
-      times.empty() ? 0.0 : *std::max_element(times.begin(), times.end()),
+      times.empty() ? 0.0 : *std::max_element(times.begin(), times.end()), nearestRank(cpu, 0.5),
+      nearestRank(cpu, 0.95), cpu.empty() ? 0.0 : *std::max_element(cpu.begin(), cpu.end()),
       static_cast<unsigned long long>(c.events()), c.shift().picked, c.shift().missed);
   std::fflush(stdout);
   page->stopRun();

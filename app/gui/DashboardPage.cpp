@@ -16,6 +16,9 @@
 #include <QTableWidget>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <time.h>
+
+#include <QCoreApplication>
 #include <algorithm>
 #include <cmath>
 
@@ -506,11 +509,16 @@ void DashboardPage::refreshTexts() {
   const bool running = isRunning();
   const bool has = c.hasStatus();
   const ModeText mode = modeText(s, has);
-  m_robotMode->setText(mode.text);
-  m_robotMode->setStyleSheet(QStringLiteral("QLabel { background: %1; color: white; font-weight: bold; font-size: 15px; "
-                                            "padding: 4px 10px; border-radius: 3px; }")
-                                 .arg(mode.color));
-  m_lineState->setText(running ? (has ? lineText(s.line) : tr("starting")) : tr("no run"));
+  // Only what changed: a style sheet or a label text set again costs a re-polish / relayout.
+  if (m_robotMode->text() != mode.text) m_robotMode->setText(mode.text);
+  if (m_modeColor != mode.color) {
+    m_modeColor = mode.color;
+    m_robotMode->setStyleSheet(QStringLiteral("QLabel { background: %1; color: white; font-weight: bold; font-size: 15px; "
+                                              "padding: 4px 10px; border-radius: 3px; }")
+                                   .arg(mode.color));
+  }
+  const QString lineShown = running ? (has ? lineText(s.line) : tr("starting")) : tr("no run");
+  if (m_lineState->text() != lineShown) m_lineState->setText(lineShown);
   if (!running && m_source->text().isEmpty()) m_source->setText(tr("the Connections dock's hosts and ports"));
 
   // Links and the banner.
@@ -558,9 +566,12 @@ void DashboardPage::refreshTexts() {
   put(kCountRows + 4, has ? QString::number(s.cyclesOpen) : dash, QString());
   put(kCountRows + 5, has && s.timeValid ? QString::number(c.lineTime(), 'f', 1) : dash, QString());
 
-  m_cycleChart->setPoints(points(c.cycleTimes()));
-  m_timingChart->setPoints(points(c.timingErrors()));
-  m_positionChart->setPoints(points(c.positionErrors()));
+  if (m_chartRevision != c.events()) {  // the trends change with the event lines only
+    m_chartRevision = c.events();
+    m_cycleChart->setPoints(points(c.cycleTimes()));
+    m_timingChart->setPoints(points(c.timingErrors()));
+    m_positionChart->setPoints(points(c.positionErrors()));
+  }
   if (m_status->text() != m_message) m_status->setText(m_message);
 }
 
@@ -605,13 +616,21 @@ void DashboardPage::refreshButtons() {
 double DashboardPage::redraw() {
   QElapsedTimer t;
   t.start();
+  timespec cpu0{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
   refreshTexts();
   refreshAlarms();
   refreshButtons();
-  if (isVisible()) repaint();
+  // The paint of what changed, now (not at the next pass of the event loop): the window's
+  // pending update request, i.e. every dirty widget painted and the backing store flushed.
+  if (isVisible()) QCoreApplication::sendPostedEvents(window(), QEvent::UpdateRequest);
   m_dirty = false;
+  timespec cpu1{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
   const double ms = static_cast<double>(t.nsecsElapsed()) * 1e-6;
   m_redrawMs.push_back(ms);
+  m_redrawCpuMs.push_back(static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) * 1e3 +
+                          static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec) * 1e-6);
   emit updated();
   return ms;
 }

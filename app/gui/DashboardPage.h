@@ -77,6 +77,8 @@ class DashboardPage : public QWidget {
   void setRedrawPeriodMs(int ms);
   //! Durations of every redraw so far (refresh of the texts + synchronous repaint) [ms].
   [[nodiscard]] const std::vector<double>& redrawTimesMs() const { return m_redrawMs; }
+  //! The same redraws' CPU time of the GUI thread [ms] (on a loaded machine wall time includes waiting).
+  [[nodiscard]] const std::vector<double>& redrawCpuMs() const { return m_redrawCpuMs; }
   //! Redraws now (what the refresh timer does); returns its duration [ms].
   double redraw();
 
@@ -113,6 +115,9 @@ class DashboardPage : public QWidget {
   int m_lastExit{-1};
   QString m_message;
   std::vector<double> m_redrawMs;
+  std::vector<double> m_redrawCpuMs;
+  QString m_modeColor;
+  std::uint64_t m_chartRevision{~std::uint64_t{0}};
   std::size_t m_alarmRows{0};
   link::DobotAlarmTable m_alarmTable;
   QStringList m_alarmFiles;
