@@ -5,6 +5,7 @@
 // simulator's log, never from the code under test: picks placed, grips missed, workpieces that
 // left the window; the alarm's text and its ClearError; the link drop the test itself caused.
 #include <QHeaderView>
+#include <QProcess>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QStandardPaths>
@@ -12,6 +13,7 @@
 #include <QtTest>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "DashboardPage.h"
@@ -280,6 +282,47 @@ class DashboardViewTest : public QObject {
     page->stopRun();
     QSignalSpy finished(page.get(), &DashboardPage::runFinished);
     QVERIFY(finished.wait(10000));
+  }
+
+  // A recording of `pickline-cli run --record` (the real CLI against the simulator) replayed
+  // through the page's loop at 10x: the same summary, byte for byte, as the recorded run printed,
+  // and counters that add up to it; the buttons of a replay: only Stop.
+  void aReplayedRecordingGivesTheRecordedRun() {
+    SimProcess sim;
+    sim.start({"--time-scale", "20", "--count", "12", "--seed", "2", "--stream-start", "enable"});
+    const std::string rec = pickline::testing::uniquePath("dashboard") + ".plrec";
+    QProcess cli;
+    const LiveSettings s = settingsFor(sim);
+    cli.start(QStringLiteral(PICKLINE_CLI),
+              {QStringLiteral("run"), QStringLiteral("--robot"), QStringLiteral("127.0.0.1"), QStringLiteral("--dashboard-port"),
+               QString::number(s.dashboardPort), QStringLiteral("--motion-port"), QString::number(s.motionPort),
+               QStringLiteral("--feedback-port"), QString::number(s.feedbackPort), QStringLiteral("--encoder"),
+               QStringLiteral("127.0.0.1:%1").arg(s.encoderPort), QStringLiteral("--detections"),
+               QStringLiteral("127.0.0.1:%1").arg(s.detectionsPort), QStringLiteral("--time-scale"), QStringLiteral("20"),
+               QStringLiteral("--count"), QStringLiteral("12"), QStringLiteral("--timeout"), QStringLiteral("100"),
+               QStringLiteral("--record"), QString::fromStdString(rec)});
+    QVERIFY(cli.waitForFinished(120000));
+    QCOMPARE(cli.exitCode(), 0);
+    const QString recorded = QString::fromUtf8(cli.readAllStandardOutput());
+    const json summary = json::parse(recorded.toStdString());
+    QCOMPARE(summary.at("end").get<std::string>(), std::string("completed"));
+    sim.stop();
+
+    auto page = makePage(sim);
+    QSignalSpy finished(page.get(), &DashboardPage::runFinished);
+    QVERIFY(page->startReplay(QString::fromStdString(rec), 10.0));
+    QVERIFY(!button(*page, "startButton")->isEnabled());
+    QVERIFY(button(*page, "stopButton")->isEnabled());
+    QTRY_VERIFY_WITH_TIMEOUT(page->counters().hasStatus(), 20000);
+    QVERIFY(!button(*page, "pauseButton")->isEnabled());
+    QVERIFY(!button(*page, "resetButton")->isEnabled());
+    QVERIFY(finished.wait(120000));
+    QCOMPARE(page->lastSummary(), recorded);
+    const auto& c = page->counters();
+    QCOMPARE(c.shift().picked, summary.at("picked").get<std::size_t>());
+    QCOMPARE(c.shift().missed, summary.at("missed").get<std::size_t>());
+    QCOMPARE(c.shift().picked + c.shift().missed, std::size_t{12});
+    std::filesystem::remove(rec);
   }
 };
 
