@@ -188,7 +188,7 @@ ConnectionPanel::ConnectionPanel(LiveConnections* live, bool useSettings, QWidge
 ConnectionPanel::~ConnectionPanel() { saveSettings(); }
 
 LiveSettings ConnectionPanel::editedSettings() const {
-  LiveSettings s = m_live->settings();
+  LiveSettings s = m_live ? m_live->settings() : LiveSettings{};
   s.robotHost = m_rows[0].host->text().trimmed();
   s.dashboardPort = static_cast<quint16>(m_rows[0].ports[0]->value());
   s.motionPort = static_cast<quint16>(m_rows[0].ports[1]->value());

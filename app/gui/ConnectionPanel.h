@@ -7,6 +7,7 @@
 //! The settings are saved with QSettings ("live/...") when a source is connected and when the
 //! panel closes.
 
+#include <QPointer>
 #include <QWidget>
 
 #include "LiveConnections.h"
@@ -58,7 +59,9 @@ class ConnectionPanel : public QWidget {
   void refreshRow(LiveSource source);
   void saveSettings() const;
 
-  LiveConnections* m_live;
+  // A guarded pointer: the window deletes its LiveConnections (created first) before this dock,
+  // and the destructor still saves the edited settings.
+  QPointer<LiveConnections> m_live;
   bool m_useSettings;
   Row m_rows[3];
   QDoubleSpinBox* m_countsPerMm{nullptr};
