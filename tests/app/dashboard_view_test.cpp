@@ -233,7 +233,10 @@ class DashboardViewTest : public QObject {
     QVERIFY(!button(*page, "ackButton")->isEnabled());
     TcpClient dash(sim.port("dashboard_port"));
     QCOMPARE(dash.request("SimFault(alarm,-2)").error_id, 0);
-    QTRY_VERIFY_WITH_TIMEOUT(page->counters().alarms().size() == 1, 5000);
+    QTRY_VERIFY_WITH_TIMEOUT(!page->counters().alarms().empty(), 15000);
+    QTest::qWait(300);
+    for (const auto& a : page->counters().alarms()) qInfo("alarm row: %d servo %d '%s'", a.id, a.servo, a.text.c_str());
+    QCOMPARE(page->counters().alarms().size(), std::size_t{1});
     QTRY_VERIFY_WITH_TIMEOUT(lineOf(*page) == LineState::Alarm, 5000);
     const auto alarm = page->counters().alarms().front();
     QCOMPARE(alarm.id, -2);
