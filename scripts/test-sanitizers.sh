@@ -33,6 +33,11 @@ built=$(date +%s)
   export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-abort_on_error=1:halt_on_error=1:print_stacktrace=1}
   export PICKLINE_CASES_SCALE=${PICKLINE_CASES_SCALE:-0.05}
-  ctest --output-on-failure --timeout 900 -j "$jobs" -L "core|cli" "$@"
+  # Three vision tests render and detect 900+ full 1280x1024 frames each; under the sanitizers they
+  # took 6 of the block's 11 minutes (135, 129, 113 s against 16 s in the Release run). Their code
+  # paths (renderer, detector, tracker, calibration) run here in the shorter vision tests; the three
+  # themselves run in the Release ctest of scripts/test.sh.
+  heavy='^(StreamEvaluation\.ShortStreamsOfEveryKind|CliSimulateVision\.VisionIsTheCameraOfTheLineSimulation|ObserveStream\.TheLineSimulationsStreamAsVisionReportsIt)$'
+  ctest --output-on-failure --timeout 900 -j "$jobs" -L "core|cli" -E "$heavy" "$@"
 )
 echo "sanitizer run ($asan_dir): build $((built - start)) s, tests $(($(date +%s) - built)) s"

@@ -11,6 +11,13 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
 include(GoogleTest)
 
+# Test code (not the code under test) compiles at -Og in Release builds: the libraries it tests keep
+# -O3, and -Og takes about 35 % less compile time than -O3 for these gtest / nlohmann-json heavy
+# files (the largest share of a full build). Benchmarks keep -O3 (they measure inlined core code).
+function(pickline_test_code target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-Og>)
+endfunction()
+
 set(PICKLINE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 file(GLOB core_area_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/core/*)
@@ -25,6 +32,7 @@ foreach(dir IN LISTS core_area_dirs)
   endif()
   set(target pickline_core_${area}_tests)
   add_executable(${target} ${area_tests})
+  pickline_test_code(${target})
   target_link_libraries(${target} PRIVATE pickline::core GTest::gtest GTest::gtest_main
     GTest::gmock pickline::warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -70,6 +78,7 @@ set_tests_properties(architecture.core_is_opencv_free PROPERTIES LABELS architec
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cli/*_test.cpp)
 if(cli_tests)
   add_executable(pickline_cli_tests ${cli_tests})
+  pickline_test_code(pickline_cli_tests)
   target_link_libraries(pickline_cli_tests PRIVATE pickline::core GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json fmt::fmt pickline::warnings)
   target_include_directories(pickline_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -94,6 +103,7 @@ endif()
 file(GLOB acquisition_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/acquisition/*_test.cpp)
 if(acquisition_tests AND TARGET pickline_acquisition)
   add_executable(pickline_acquisition_tests ${acquisition_tests})
+  pickline_test_code(pickline_acquisition_tests)
   target_link_libraries(pickline_acquisition_tests PRIVATE pickline::acquisition pickline::vision pickline::core
     GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt pickline::warnings)
   target_include_directories(pickline_acquisition_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -110,6 +120,7 @@ file(GLOB link_layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/lin
 if(link_layer_tests AND TARGET pickline_link)
   set(PICKLINE_PYTHON3 /usr/bin/python3 CACHE FILEPATH "Debian's python3 (with python3-pymodbus) for the Modbus peer")
   add_executable(pickline_app_link_tests ${link_layer_tests} ${CMAKE_CURRENT_SOURCE_DIR}/app/link/test_main.cpp)
+  pickline_test_code(pickline_app_link_tests)
   set_target_properties(pickline_app_link_tests PROPERTIES AUTOMOC ON)
   target_link_libraries(pickline_app_link_tests PRIVATE pickline::link GTest::gtest pickline::warnings)
   target_include_directories(pickline_app_link_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
@@ -126,6 +137,7 @@ file(GLOB robot_sim_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/robo
 if(robot_sim_tests AND TARGET pickline_robot_sim)
   set(PICKLINE_PYTHON3 /usr/bin/python3 CACHE FILEPATH "Debian's python3 (with python3-pymodbus) for the Modbus peer")
   add_executable(pickline_robot_sim_tests ${robot_sim_tests})
+  pickline_test_code(pickline_robot_sim_tests)
   target_link_libraries(pickline_robot_sim_tests PRIVATE pickline::core GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json pickline::warnings)
   target_include_directories(pickline_robot_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
@@ -138,6 +150,7 @@ if(robot_sim_tests AND TARGET pickline_robot_sim)
   file(GLOB robot_sim_session_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_sim/sessions/*_test.cpp)
   if(robot_sim_session_tests AND TARGET pickline_link)
     add_executable(pickline_robot_sim_session_tests ${robot_sim_session_tests} ${CMAKE_CURRENT_SOURCE_DIR}/app/link/test_main.cpp)
+    pickline_test_code(pickline_robot_sim_session_tests)
     set_target_properties(pickline_robot_sim_session_tests PROPERTIES AUTOMOC ON)
     target_link_libraries(pickline_robot_sim_session_tests PRIVATE pickline::link GTest::gtest
       nlohmann_json::nlohmann_json pickline::warnings)
@@ -155,6 +168,7 @@ file(GLOB history_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/histor
 if(history_tests AND TARGET pickline_history)
   find_package(SQLite3 REQUIRED)
   add_executable(pickline_app_history_tests ${history_tests})
+  pickline_test_code(pickline_app_history_tests)
   target_link_libraries(pickline_app_history_tests PRIVATE pickline::history SQLite::SQLite3 GTest::gtest pickline::warnings)
   gtest_discover_tests(pickline_app_history_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "history" TIMEOUT 120)
 endif()
@@ -163,6 +177,7 @@ endif()
 file(GLOB cellrun_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cellrun/*_test.cpp)
 if(cellrun_tests AND TARGET pickline_cellrun)
   add_executable(pickline_app_cellrun_tests ${cellrun_tests})
+  pickline_test_code(pickline_app_cellrun_tests)
   target_link_libraries(pickline_app_cellrun_tests PRIVATE pickline::cellrun GTest::gtest GTest::gtest_main pickline::warnings)
   gtest_discover_tests(pickline_app_cellrun_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "app" TIMEOUT 60)
 endif()
@@ -172,6 +187,7 @@ endif()
 file(GLOB closed_loop_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop/*_test.cpp)
 if(closed_loop_tests AND TARGET pickline_robot_sim)
   add_executable(pickline_closed_loop_tests ${closed_loop_tests})
+  pickline_test_code(pickline_closed_loop_tests)
   find_package(SQLite3 REQUIRED)  # issue 10: the history file read without the code under test
   target_link_libraries(pickline_closed_loop_tests PRIVATE GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json SQLite::SQLite3 pickline::warnings)
@@ -191,6 +207,7 @@ find_program(PICKLINE_MOSQUITTO_BROKER mosquitto PATHS /usr/sbin /usr/local/sbin
 file(GLOB mqtt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/mqtt/*_test.cpp)
 if(mqtt_tests AND TARGET pickline_robot_sim AND TARGET pickline_plant AND PICKLINE_MOSQUITTO_BROKER)
   add_executable(pickline_mqtt_tests ${mqtt_tests})
+  pickline_test_code(pickline_mqtt_tests)
   target_link_libraries(pickline_mqtt_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
     PkgConfig::MOSQUITTO Threads::Threads pickline::plant pickline::warnings)
   target_include_directories(pickline_mqtt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop)
@@ -209,6 +226,7 @@ endif()
 file(GLOB live_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/live/*_test.cpp)
 if(live_tests AND TARGET pickline_link AND TARGET pickline_acquisition)
   add_executable(pickline_app_live_tests ${live_tests} ${CMAKE_CURRENT_SOURCE_DIR}/app/link/test_main.cpp)
+  pickline_test_code(pickline_app_live_tests)
   set_target_properties(pickline_app_live_tests PROPERTIES AUTOMOC ON)
   target_link_libraries(pickline_app_live_tests PRIVATE pickline::link pickline::core GTest::gtest
     nlohmann_json::nlohmann_json pickline::warnings)
@@ -231,6 +249,7 @@ if(PICKLINE_BUILD_GUI)
     get_filename_component(layer ${layer_dir} NAME)
     set(target pickline_${layer}_${name})
     add_executable(${target} ${test_source})
+    pickline_test_code(${target})
     set_target_properties(${target} PROPERTIES AUTOMOC ON)
     target_link_libraries(${target} PRIVATE pickline::widgets Qt6::Test pickline::warnings)
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)

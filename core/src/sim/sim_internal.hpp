@@ -12,7 +12,15 @@
 #include "pickline/sim/line_simulation.hpp"
 #include "pickline/sim/pick_planning.hpp"
 
+namespace pickline::sim {
+struct PickCycle;
+}
+
 namespace pickline::sim::detail {
+
+// The event-log entry of an executed pick cycle (outcome Picked, its times, point, rotations,
+// place point, cycle time and slow-down): one writer for the single- and the multi-robot line.
+void record_pick(WorkpieceEvent& e, const PickCycle& c) noexcept;
 
 // Counter-based random numbers: value k of stream `stream` for seed `seed` (splitmix64 of a
 // combined key). Independent of the order in which the simulation consumes them.
@@ -22,6 +30,10 @@ namespace pickline::sim::detail {
 
 // A generated workpiece (the public one of workpiece_stream.hpp).
 using Workpiece = sim::Workpiece;
+
+// A generated workpiece's first event-log entry (id, kind, arrival, y, orientation, detection);
+// the outcome is decided later.
+void init_event(WorkpieceEvent& e, std::size_t id, const Workpiece& w) noexcept;
 
 // Conveyor I as the simulation moves workpieces on it. Geometry comes from the one belt frame
 // (cell/frames.hpp): in it the belt always moves towards +x.

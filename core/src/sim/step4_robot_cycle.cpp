@@ -103,13 +103,7 @@ void LineSimulation::Impl::start() {
   for (std::size_t i = 0; i < n; ++i) {
     auto& e = events[i];
     const auto& w = pieces[i];
-    e.id = i;
-    e.kind = w.kind;
-    e.arrival_time = w.arrival_time;
-    e.y = w.y;
-    e.orientation = w.orientation;
-    e.detected = w.detected;
-    e.detection_time = w.detection_time;
+    detail::init_event(e, i, w);
     if (!w.detected) {
       drop(e, MissCause::NotDetected, w.detection_time);
       decided[i] = 1;
@@ -159,11 +153,17 @@ void LineSimulation::Impl::iterate() {
   t_free = std::max(t_free, pieces[arrivals[next_arrival]].detection_time);
 }
 
-// Executes cycle c from t_free: the event log, the timeline entries; the robot is free again
-// at the end of the release.
-void LineSimulation::Impl::commit(const PickCycle& c) {
-  const std::size_t id = c.workpiece;
-  WorkpieceEvent& e = events[id];
+void detail::init_event(WorkpieceEvent& e, std::size_t id, const Workpiece& w) noexcept {
+  e.id = id;
+  e.kind = w.kind;
+  e.arrival_time = w.arrival_time;
+  e.y = w.y;
+  e.orientation = w.orientation;
+  e.detected = w.detected;
+  e.detection_time = w.detection_time;
+}
+
+void detail::record_pick(WorkpieceEvent& e, const PickCycle& c) noexcept {
   e.outcome = Outcome::Picked;
   e.decision_time = c.decision_time;
   e.pick_time = c.pick_time;
@@ -177,6 +177,14 @@ void LineSimulation::Impl::commit(const PickCycle& c) {
   e.cycle_time = c.release_end - c.decision_time;
   e.time_scale = std::min(c.time_scale, c.place_scale);
   e.prediction_iterations = c.prediction.iterations;
+}
+
+// Executes cycle c from t_free: the event log, the timeline entries; the robot is free again
+// at the end of the release.
+void LineSimulation::Impl::commit(const PickCycle& c) {
+  const std::size_t id = c.workpiece;
+  WorkpieceEvent& e = events[id];
+  detail::record_pick(e, c);
   decided[id] = 1;
   busy_time += c.prediction.t_total + cell.strategy.grip_time + c.place_path.times.t_total +
                cell.strategy.release_time;

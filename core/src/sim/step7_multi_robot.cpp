@@ -176,13 +176,7 @@ LineResult simulate_line(const std::vector<cell::Cell>& given, const SimulationC
   for (std::size_t i = 0; i < n; ++i) {
     auto& e = events[i];
     const auto& w = pieces[i];
-    e.id = i;
-    e.kind = w.kind;
-    e.arrival_time = w.arrival_time;
-    e.y = w.y;
-    e.orientation = w.orientation;
-    e.detected = w.detected;
-    e.detection_time = w.detection_time;
+    detail::init_event(e, i, w);
     if (!w.detected) {
       drop_event(e, MissCause::NotDetected, w.detection_time);
       decided[i] = 1;
@@ -307,19 +301,7 @@ LineResult simulate_line(const std::vector<cell::Cell>& given, const SimulationC
       const PickCycle& c = *s.cycle;
       const std::size_t id = c.workpiece;
       WorkpieceEvent& e = events[id];
-      e.outcome = Outcome::Picked;
-      e.decision_time = c.decision_time;
-      e.pick_time = c.pick_time;
-      e.pick_x = c.pick_point.x;
-      e.pick_y = c.pick_point.y;
-      e.pick_rotation = c.pick_rotation;
-      e.place_rotation = c.place_rotation;
-      e.wait_time = c.prediction.wait_time;
-      e.place_done_time = c.release_end;
-      e.place_index = static_cast<int>(c.place_index);
-      e.cycle_time = c.release_end - c.decision_time;
-      e.time_scale = std::min(c.time_scale, c.place_scale);
-      e.prediction_iterations = c.prediction.iterations;
+      detail::record_pick(e, c);
       picked_by[id] = static_cast<int>(k);
       line_decided(id, static_cast<int>(k));
       const cell::PickStrategy& st = cells[k].strategy;

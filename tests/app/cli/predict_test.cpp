@@ -8,12 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "cli_expect.hpp"
 #include "cli_runner.hpp"
 
 namespace pickline {
 namespace {
 
 using testing::read_file;
+using testing::expect_usage_error;
 using testing::run_cli;
 using testing::temp_dir;
 using testing::write_file;
@@ -25,15 +27,6 @@ std::size_t col(const std::vector<std::string>& header, const std::string& name)
     if (header[i] == name) return i;
   ADD_FAILURE() << "missing column " << name;
   return 0;
-}
-
-void expect_usage_error(const std::string& args, const std::string& names) {
-  const auto r = run_cli(args);
-  EXPECT_EQ(r.status, 2) << args;
-  EXPECT_EQ(r.err.rfind("error:", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(names), std::string::npos) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 TEST(CliPredict, PrintsOneJsonObjectWithTheResultFields) {

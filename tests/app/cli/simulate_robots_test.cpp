@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_expect.hpp"
 #include "cli_runner.hpp"
 
 namespace pickline {
@@ -13,18 +14,10 @@ namespace {
 
 using testing::csv_rows;
 using testing::read_file;
+using testing::expect_usage_error;
 using testing::run_cli;
 using testing::temp_dir;
 using testing::write_file;
-
-void expect_usage_error(const std::string& args, const std::string& names) {
-  const auto r = run_cli(args);
-  EXPECT_EQ(r.status, 2) << args;
-  EXPECT_EQ(r.err.rfind("error:", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(names), std::string::npos) << args << " -> " << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-}
 
 TEST(CliSimulateRobots, SparseStreamIsPickedUpstreamAndPerRobotSumsToTheLine) {
   const auto dir = temp_dir();

@@ -8,24 +8,17 @@
 #include <string>
 #include <vector>
 
+#include "cli_expect.hpp"
 #include "cli_runner.hpp"
 
 namespace pickline {
 namespace {
 
 using testing::read_file;
+using testing::expect_usage_error;
 using testing::run_cli;
 using testing::temp_dir;
 using testing::write_file;
-
-void expect_usage_error(const std::string& args, const std::string& names) {
-  const auto r = run_cli(args);
-  EXPECT_EQ(r.status, 2) << args;
-  EXPECT_EQ(r.err.rfind("error:", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(names), std::string::npos) << args << " -> " << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-}
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_expect.hpp"
 #include "cli_runner.hpp"
 
 namespace pickline {
@@ -25,6 +26,7 @@ namespace {
 
 using testing::csv_rows;
 using testing::read_file;
+using testing::expect_usage_error;
 using testing::run_cli;
 using testing::temp_dir;
 using testing::write_file;
@@ -244,15 +246,6 @@ TEST(CliSimulateTrace, TraceIsPhysicalOnAMirroredBeltAndATurnedBase) {
   expect_physical_trace(kGolden + "/cells/mirrored.json", "--count 25 --seed 2 --stream burst --rate 15 --policy edf",
                         0.01);
   expect_physical_trace(kGolden + "/cells/turned_base.json", "--count 20 --seed 8 --rate 9 --policy stf", 0.007);
-}
-
-void expect_usage_error(const std::string& args, const std::string& names) {
-  const auto r = run_cli(args);
-  EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
-  EXPECT_EQ(r.err.rfind("error:", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(names), std::string::npos) << args << " -> " << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 TEST(CliSimulateTrace, BadTraceOptionsAreRefusedNamingTheOption) {
