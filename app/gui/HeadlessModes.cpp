@@ -108,6 +108,7 @@ int runScreenshots(MainWindow& window, const QString& dir, QSize size) {
                                 {MainWindow::View::Workspace, false, QStringLiteral("workspace")},
                                 {MainWindow::View::Comparison, false, QStringLiteral("comparison")},
                                 {MainWindow::View::Camera, false, QStringLiteral("camera")},
+                                {MainWindow::View::Dashboard, false, QStringLiteral("dashboard")},
                                 {MainWindow::View::Door3D, false, QStringLiteral("door-path-3d")}};
   int failures = 0;
   for (const auto& shot : shots) {

@@ -234,8 +234,14 @@ void MainWindow::Private::buildViews() {
                                 },
                                 tabs);
   dashboard->setObjectName(QStringLiteral("dashboardPage"));
-  tabs->addTab(dashboard, tr("Dashboard"));
-  pages[static_cast<int>(View::Dashboard)] = dashboard;
+  // The page needs about 810x690 px; in a scroll area it never sets the window's minimum (1280x720).
+  auto* dashboardScroll = new QScrollArea(tabs);
+  dashboardScroll->setObjectName(QStringLiteral("dashboardScroll"));
+  dashboardScroll->setWidget(dashboard);
+  dashboardScroll->setWidgetResizable(true);
+  dashboardScroll->setFrameShape(QFrame::NoFrame);
+  tabs->addTab(dashboardScroll, tr("Dashboard"));
+  pages[static_cast<int>(View::Dashboard)] = dashboardScroll;
 
   q->setCentralWidget(tabs);
 
