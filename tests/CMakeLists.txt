@@ -11,6 +11,13 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
 include(GoogleTest)
 
+# Test code (not the code under test) compiles at -Og in Release builds: the libraries it tests keep
+# -O3, and -Og takes about 35 % less compile time than -O3 for these gtest / nlohmann-json heavy
+# files (the largest share of a full build). Benchmarks keep -O3 (they measure inlined core code).
+function(pickline_test_code target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-Og>)
+endfunction()
+
 set(PICKLINE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 file(GLOB core_area_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/core/*)
@@ -25,6 +32,7 @@ foreach(dir IN LISTS core_area_dirs)
   endif()
   set(target pickline_core_${area}_tests)
   add_executable(${target} ${area_tests})
+  pickline_test_code(${target})
   target_link_libraries(${target} PRIVATE pickline::core GTest::gtest GTest::gtest_main
     GTest::gmock pickline::warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -36,7 +44,7 @@ foreach(dir IN LISTS core_area_dirs)
   endif()
   target_compile_definitions(${target} PRIVATE
     PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PICKLINE_TEST_DATA_DIR="${PICKLINE_TEST_DATA_DIR}")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core;${area}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 endforeach()
 
 # Architecture rule: core/ never includes a Qt header and no core target links Qt.
@@ -70,6 +78,7 @@ set_tests_properties(architecture.core_is_opencv_free PROPERTIES LABELS architec
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cli/*_test.cpp)
 if(cli_tests)
   add_executable(pickline_cli_tests ${cli_tests})
+  pickline_test_code(pickline_cli_tests)
   target_link_libraries(pickline_cli_tests PRIVATE pickline::core GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json fmt::fmt pickline::warnings)
   target_include_directories(pickline_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -94,6 +103,7 @@ endif()
 file(GLOB acquisition_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/acquisition/*_test.cpp)
 if(acquisition_tests AND TARGET pickline_acquisition)
   add_executable(pickline_acquisition_tests ${acquisition_tests})
+  pickline_test_code(pickline_acquisition_tests)
   target_link_libraries(pickline_acquisition_tests PRIVATE pickline::acquisition pickline::vision pickline::core
     GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt pickline::warnings)
   target_include_directories(pickline_acquisition_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -110,6 +120,7 @@ file(GLOB link_layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/lin
 if(link_layer_tests AND TARGET pickline_link)
   set(PICKLINE_PYTHON3 /usr/bin/python3 CACHE FILEPATH "Debian's python3 (with python3-pymodbus) for the Modbus peer")
   add_executable(pickline_app_link_tests ${link_layer_tests} ${CMAKE_CURRENT_SOURCE_DIR}/app/link/test_main.cpp)
+  pickline_test_code(pickline_app_link_tests)
   set_target_properties(pickline_app_link_tests PROPERTIES AUTOMOC ON)
   target_link_libraries(pickline_app_link_tests PRIVATE pickline::link GTest::gtest pickline::warnings)
   target_include_directories(pickline_app_link_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
@@ -126,6 +137,7 @@ file(GLOB robot_sim_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/robo
 if(robot_sim_tests AND TARGET pickline_robot_sim)
   set(PICKLINE_PYTHON3 /usr/bin/python3 CACHE FILEPATH "Debian's python3 (with python3-pymodbus) for the Modbus peer")
   add_executable(pickline_robot_sim_tests ${robot_sim_tests})
+  pickline_test_code(pickline_robot_sim_tests)
   target_link_libraries(pickline_robot_sim_tests PRIVATE pickline::core GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json pickline::warnings)
   target_include_directories(pickline_robot_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
@@ -138,6 +150,7 @@ if(robot_sim_tests AND TARGET pickline_robot_sim)
   file(GLOB robot_sim_session_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_sim/sessions/*_test.cpp)
   if(robot_sim_session_tests AND TARGET pickline_link)
     add_executable(pickline_robot_sim_session_tests ${robot_sim_session_tests} ${CMAKE_CURRENT_SOURCE_DIR}/app/link/test_main.cpp)
+    pickline_test_code(pickline_robot_sim_session_tests)
     set_target_properties(pickline_robot_sim_session_tests PROPERTIES AUTOMOC ON)
     target_link_libraries(pickline_robot_sim_session_tests PRIVATE pickline::link GTest::gtest
       nlohmann_json::nlohmann_json pickline::warnings)
@@ -146,7 +159,7 @@ if(robot_sim_tests AND TARGET pickline_robot_sim)
     target_compile_definitions(pickline_robot_sim_session_tests PRIVATE
       PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>" PICKLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(pickline_robot_sim_session_tests pickline_robot_sim)
-    gtest_discover_tests(pickline_robot_sim_session_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "robot_sim;link" TIMEOUT 120)
+    gtest_discover_tests(pickline_robot_sim_session_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS robot_sim TIMEOUT 120)
   endif()
 endif()
 
@@ -155,8 +168,18 @@ file(GLOB history_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/histor
 if(history_tests AND TARGET pickline_history)
   find_package(SQLite3 REQUIRED)
   add_executable(pickline_app_history_tests ${history_tests})
+  pickline_test_code(pickline_app_history_tests)
   target_link_libraries(pickline_app_history_tests PRIVATE pickline::history SQLite::SQLite3 GTest::gtest pickline::warnings)
   gtest_discover_tests(pickline_app_history_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "history" TIMEOUT 120)
+endif()
+
+# The closed loop's library (app/cellrun): the Dashboard's counters from hand-written event lines.
+file(GLOB cellrun_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cellrun/*_test.cpp)
+if(cellrun_tests AND TARGET pickline_cellrun)
+  add_executable(pickline_app_cellrun_tests ${cellrun_tests})
+  pickline_test_code(pickline_app_cellrun_tests)
+  target_link_libraries(pickline_app_cellrun_tests PRIVATE pickline::cellrun GTest::gtest GTest::gtest_main pickline::warnings)
+  gtest_discover_tests(pickline_app_cellrun_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "app" TIMEOUT 60)
 endif()
 
 # Closed loop end to end (issue 9, sections 4 and 6): the real pickline-cli `run` against the real
@@ -164,6 +187,7 @@ endif()
 file(GLOB closed_loop_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop/*_test.cpp)
 if(closed_loop_tests AND TARGET pickline_robot_sim)
   add_executable(pickline_closed_loop_tests ${closed_loop_tests})
+  pickline_test_code(pickline_closed_loop_tests)
   find_package(SQLite3 REQUIRED)  # issue 10: the history file read without the code under test
   target_link_libraries(pickline_closed_loop_tests PRIVATE GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json SQLite::SQLite3 pickline::warnings)
@@ -175,12 +199,34 @@ if(closed_loop_tests AND TARGET pickline_robot_sim)
     PROPERTIES LABELS "closed_loop" TIMEOUT 180 RUN_SERIAL TRUE)
 endif()
 
+# Plant side (issue 10 section 5): `pickline-cli run --mqtt` against a real mosquitto broker on
+# 127.0.0.1 (started by the tests on a free port with a generated config) and the real simulator;
+# the tests subscribe with libmosquitto themselves. Serial: a broker is restarted on a fixed port.
+find_package(Threads REQUIRED)
+find_program(PICKLINE_MOSQUITTO_BROKER mosquitto PATHS /usr/sbin /usr/local/sbin)
+file(GLOB mqtt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/mqtt/*_test.cpp)
+if(mqtt_tests AND TARGET pickline_robot_sim AND TARGET pickline_plant AND PICKLINE_MOSQUITTO_BROKER)
+  add_executable(pickline_mqtt_tests ${mqtt_tests})
+  pickline_test_code(pickline_mqtt_tests)
+  target_link_libraries(pickline_mqtt_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
+    PkgConfig::MOSQUITTO Threads::Threads pickline::plant pickline::warnings)
+  target_include_directories(pickline_mqtt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/closed_loop)
+  target_compile_definitions(pickline_mqtt_tests PRIVATE PICKLINE_CLI="$<TARGET_FILE:pickline_cli>"
+    PICKLINE_ROBOT_SIM="$<TARGET_FILE:pickline_robot_sim>" PICKLINE_MOSQUITTO="${PICKLINE_MOSQUITTO_BROKER}")
+  add_dependencies(pickline_mqtt_tests pickline_cli pickline_robot_sim)
+  gtest_discover_tests(pickline_mqtt_tests DISCOVERY_TIMEOUT 60
+    # One label: a list ("a;b") would be spread over the PROPERTIES pairs (LABELS a, b TIMEOUT, ...).
+    # `ctest -L closed_loop` and `ctest -L mqtt` both match it (-L is a regular expression).
+    PROPERTIES LABELS "closed_loop_mqtt" TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
+
 # The live cell's detections source on real parts: pickline-camera-sim (GigE Vision), `pickline-cli
 # track --serve` (vision + tracking, the smart camera's TCP port) and DetectionsSession (app/link).
 # Holds the GigE Vision resource lock like the acquisition tests.
 file(GLOB live_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/live/*_test.cpp)
 if(live_tests AND TARGET pickline_link AND TARGET pickline_acquisition)
   add_executable(pickline_app_live_tests ${live_tests} ${CMAKE_CURRENT_SOURCE_DIR}/app/link/test_main.cpp)
+  pickline_test_code(pickline_app_live_tests)
   set_target_properties(pickline_app_live_tests PROPERTIES AUTOMOC ON)
   target_link_libraries(pickline_app_live_tests PRIVATE pickline::link pickline::core GTest::gtest
     nlohmann_json::nlohmann_json pickline::warnings)
@@ -190,7 +236,7 @@ if(live_tests AND TARGET pickline_link AND TARGET pickline_acquisition)
     PICKLINE_CAMERA_SIM="$<TARGET_FILE:pickline_camera_sim>" PICKLINE_CLI="$<TARGET_FILE:pickline_cli>")
   add_dependencies(pickline_app_live_tests pickline_camera_sim pickline_cli)
   gtest_discover_tests(pickline_app_live_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "live;acquisition" RESOURCE_LOCK gige_loopback_3956 TIMEOUT 180)
+    PROPERTIES LABELS live RESOURCE_LOCK gige_loopback_3956 TIMEOUT 180)
 endif()
 
 if(PICKLINE_BUILD_GUI)
@@ -203,6 +249,7 @@ if(PICKLINE_BUILD_GUI)
     get_filename_component(layer ${layer_dir} NAME)
     set(target pickline_${layer}_${name})
     add_executable(${target} ${test_source})
+    pickline_test_code(${target})
     set_target_properties(${target} PROPERTIES AUTOMOC ON)
     target_link_libraries(${target} PRIVATE pickline::widgets Qt6::Test pickline::warnings)
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -220,6 +267,10 @@ if(PICKLINE_BUILD_GUI)
       endif()
     endif()
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    if(name MATCHES "^history_")  # the history browser: its expectations read the file with the sqlite3 C library
+      find_package(SQLite3 REQUIRED)
+      target_link_libraries(${target} PRIVATE SQLite::SQLite3)
+    endif()
     if(name MATCHES "^camera_" AND TARGET pickline_vision)
       target_link_libraries(${target} PRIVATE pickline::vision)  # renders and detects the frames it shows
     endif()
@@ -249,6 +300,10 @@ if(PICKLINE_BUILD_BENCHMARK)
     target_link_libraries(${target} PRIVATE pickline::core benchmark::benchmark pickline::warnings)
     if(name MATCHES "^history_" AND TARGET pickline_history)  # the SQLite history (own main)
       target_link_libraries(${target} PRIVATE pickline::history)
+      if(TARGET pickline_gui_lib)  # ... and the GUI's history browser model and report painter
+        target_link_libraries(${target} PRIVATE pickline_gui_lib)
+        target_compile_definitions(${target} PRIVATE PICKLINE_HISTORY_BENCH_GUI=1)
+      endif()
     endif()
     if(name MATCHES "^link_" AND TARGET pickline_link)  # benchmarks of the Qt link layer
       set_target_properties(${target} PROPERTIES AUTOMOC ON)

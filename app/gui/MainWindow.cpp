@@ -43,9 +43,13 @@
 #include "CellMapping.h"
 #include "ComparisonRunner.h"
 #include "HelpDialogs.h"
+#include "HistoryBrowser.h"
+#include "LimitFitDialog.h"
 #include "LiveDock.h"
 #include "ParameterCommand.h"
 #include "SimulationPage.h"
+#include "ConnectionPanel.h"
+#include "DashboardPage.h"
 #include "ViewExport.h"
 #include "WorkbenchModel.h"
 #include "pickline/widgets/CalibrationDialog.h"
@@ -100,6 +104,7 @@ struct MainWindow::Private {
   // page of each View in the tab widget (nullptr: absent on this platform).
   SimulationPage* simPage{nullptr};
   CellPage* cellPage{nullptr};
+  DashboardPage* dashboard{nullptr};  // issue 10: the operator's view (DashboardPage.cpp)
   std::array<QWidget*, kViewCount> pages{};
   void buildSimulationViews();
   QComboBox* plotMode{nullptr};
@@ -221,6 +226,22 @@ void MainWindow::Private::buildViews() {
     pages[static_cast<int>(View::Door3D)] = door3dPage;
   }
   buildSimulationViews();
+  // issue 10: the Dashboard runs the closed loop with the Connections dock's hosts and ports.
+  dashboard = new DashboardPage([this] { return model->plan().cell; },
+                                [this] {
+                                  auto* live = q->findChild<ConnectionPanel*>();
+                                  return live ? live->editedSettings() : LiveSettings{};
+                                },
+                                tabs);
+  dashboard->setObjectName(QStringLiteral("dashboardPage"));
+  // The page needs about 810x690 px; in a scroll area it never sets the window's minimum (1280x720).
+  auto* dashboardScroll = new QScrollArea(tabs);
+  dashboardScroll->setObjectName(QStringLiteral("dashboardScroll"));
+  dashboardScroll->setWidget(dashboard);
+  dashboardScroll->setWidgetResizable(true);
+  dashboardScroll->setFrameShape(QFrame::NoFrame);
+  tabs->addTab(dashboardScroll, tr("Dashboard"));
+  pages[static_cast<int>(View::Dashboard)] = dashboardScroll;
 
   q->setCentralWidget(tabs);
 
@@ -348,6 +369,8 @@ void MainWindow::Private::buildActions() {
     if (!f.isEmpty() && !q->exportProfileCsv(f))
       QMessageBox::warning(q, tr("Export"), tr("Could not write %1").arg(f));
   });
+  // The history browser (issue 10 section 2): the cell's history file, shift report.
+  fileMenu->addAction(tr("Shift &history…"), q, [this] { showHistoryBrowser(q, files->currentFile(), options.useSettings); });
   fileMenu->addSeparator();
   auto* quit = fileMenu->addAction(tr("&Quit"), q, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -408,6 +431,23 @@ void MainWindow::Private::buildActions() {
     widgets::CalibrationDialog dialog(q);
     QObject::connect(&dialog, &widgets::CalibrationDialog::calibrationAccepted, q,
                      [this](const camera::Calibration& c) { camera->setCalibration(c); });
+    dialog.exec();
+  });
+  toolsMenu->addAction(tr("Identify &limits from recording…"), q, [this] {
+    const QString path = QFileDialog::getOpenFileName(q, tr("Recording of a run"), QString(),
+                                                      tr("Pickline recordings (*.plrec);;All files (*)"));
+    if (path.isEmpty()) return;
+    const widgets::ParameterSet before = model->parameters();
+    LimitFitDialog dialog(before.level.limits, before.effectiveVerticalLimits(), q);
+    dialog.loadRecording(path);
+    QObject::connect(&dialog, &LimitFitDialog::applyRequested, q,
+                     [this, before](const motion::MotionLimits& level, const std::optional<motion::MotionLimits>& vertical) {
+                       widgets::ParameterSet after = before;
+                       after.level.limits = level;
+                       // Vertical limits only where the cell has its own (else z uses the level ones).
+                       if (after.separateVerticalLimits && vertical) after.verticalLimits = *vertical;
+                       undo->push(new ParameterCommand(model, before, after, tr("Apply fitted limits"), -1));
+                     });
     dialog.exec();
   });
 
@@ -671,6 +711,8 @@ QWidget* MainWindow::viewWidget(View view) const {
     case View::Cell3D:
       d->cellPage->ensureView();
       return d->cellPage->view();
+    case View::Dashboard:
+      return d->dashboard;
   }
   return nullptr;
 }
@@ -698,6 +740,8 @@ QString MainWindow::viewName(View view) {
       return QStringLiteral("Line simulation");
     case View::Cell3D:
       return QStringLiteral("3D cell");
+    case View::Dashboard:
+      return QStringLiteral("Dashboard");
   }
   return {};
 }
@@ -723,6 +767,8 @@ bool MainWindow::exportCurrentView(const QString& fileName) {
     case View::Cell3D:
       d->cellPage->ensureView();
       return d->cellPage->view() && d->cellPage->view()->grabFramebuffer().save(fileName);
+    case View::Dashboard:
+      return renderWidgetToFile(d->dashboard, fileName);
   }
   return false;
 }
@@ -785,6 +831,7 @@ void MainWindow::Private::ensureView3d() {
 CameraPanel* MainWindow::cameraPanel() const { return d->camera; }
 CellPage* MainWindow::cellPage() const { return d->cellPage; }
 SimulationPage* MainWindow::simulationPage() const { return d->simPage; }
+DashboardPage* MainWindow::dashboardPage() const { return d->dashboard; }
 
 QString MainWindow::libraryVersions() {
   return QStringLiteral("Qt %1 (built with %2), VTK %3, OpenCV %4, Eigen %5.%6.%7")
