@@ -1,15 +1,21 @@
 // `pickline-cli calibrate`: checkerboard calibration from one image (homography pixel -> board mm)
-// or several (lens model first); JSON on stdout, the calibration file with --out.
+// or several (lens model first); JSON on stdout, the calibration file with --out, and into a cell
+// file's /camera/calibration with --cell (every other member of that file kept as it is).
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <string>
 #include <vector>
 
 #include "command_registry.hpp"
 #include "pickline/camera/calibration_json.hpp"
+#include "pickline/cell/cell_json.hpp"
+#include "pickline/common/atomic_file.hpp"
 #include "pickline/vision/calibrate.hpp"
 #include "pickline/vision/image_io.hpp"
 #include "vision_common.hpp"
@@ -22,6 +28,7 @@ struct CalibrateOptions {
   std::string pattern;
   double square{0.0};
   std::string out;
+  std::string cell;
   std::string board_pose{"0,0,0"};
   bool corners{false};
 };
@@ -42,7 +49,35 @@ camera::CheckerboardPattern parse_pattern(const std::string& text, double square
   return p;
 }
 
+// --cell FILE as JSON, checked to be a cell file before anything is calibrated.
+nlohmann::ordered_json read_target_cell(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError{fmt::format("--cell: cannot read cell file '{}'", path)};
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const auto loaded = cell::parse_cell_json(text);
+  if (!loaded.ok()) throw UsageError{fmt::format("--cell: {}: {}", path, loaded.error.message)};
+  return nlohmann::ordered_json::parse(text);  // valid JSON: the cell reader accepted it
+}
+
+// Puts the calibration at /camera/calibration of the cell file (replacing one that is there),
+// keeps every other member (the GUI's /workbench too), checks the result reads back as a cell
+// with this calibration, and replaces the file atomically.
+void write_into_cell(const std::string& path, nlohmann::ordered_json j, const camera::Calibration& c) {
+  j["camera"]["calibration"] = nlohmann::ordered_json::parse(camera::to_json_object_text(c));
+  const std::string text = j.dump(2) + "\n";
+  const auto back = cell::parse_cell_json(text);
+  if (!back.ok() || back.cell.camera.calibration != c)
+    throw CommandFailure{fmt::format("--cell: {}: the calibrated cell does not read back: {}", path,
+                                     back.ok() ? std::string("the calibration differs") : back.error.message)};
+  const WriteResult written = write_file_atomic(path, text);
+  if (!written.ok()) throw CommandFailure{fmt::format("--cell: {}: {}", path, written.message)};
+}
+
 void run_calibrate(const CalibrateOptions& o) {
+  std::optional<nlohmann::ordered_json> target_cell;
+  if (!o.cell.empty()) target_cell = read_target_cell(o.cell);
   vision::CalibrationOptions options;
   options.pattern = parse_pattern(o.pattern, o.square);
   options.board_pose = parse_board_pose(o.board_pose, "--board-pose");
@@ -67,6 +102,7 @@ void run_calibrate(const CalibrateOptions& o) {
   if (!o.out.empty()) {
     if (auto v = camera::save_calibration_file(c, o.out); !v.ok()) throw UsageError{"--out: " + v.message};
   }
+  if (target_cell) write_into_cell(o.cell, std::move(*target_cell), c);
   nlohmann::ordered_json j;
   j["status"] = "ok";
   j["views"] = c.views;
@@ -98,6 +134,7 @@ void run_calibrate(const CalibrateOptions& o) {
   }
   j["per_view"] = per_view;
   if (!o.out.empty()) j["out"] = o.out;
+  if (!o.cell.empty()) j["cell"] = o.cell;
   fmt::print("{}\n", j.dump(2));
 }
 
@@ -110,6 +147,8 @@ const CommandRegistration kCalibrate{[](CLI::App& root) {
   cmd->add_option("--pattern", o->pattern, "inner corners as COLSxROWS, e.g. 9x6")->required();
   cmd->add_option("--square", o->square, "square size [mm]")->required();
   cmd->add_option("--out", o->out, "write the calibration file (JSON) here");
+  cmd->add_option("--cell", o->cell,
+                  "write the calibration into this cell file's /camera/calibration (the rest of the file is kept)");
   cmd->add_option("--board-pose", o->board_pose,
                   "where the reference board lies on the belt: X,Y,ANGLE_DEG (belt frame; default 0,0,0)");
   cmd->add_flag("--corners", o->corners, "also print the corners found in each view [px]");

@@ -26,19 +26,11 @@ CellWithCalibration load_cell_with_calibration(const std::string& path) {
   if (!in) throw UsageError{fmt::format("--cell: cannot read cell file '{}'", path)};
   std::stringstream ss;
   ss << in.rdbuf();
-  std::string text = ss.str();
-  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (!j.is_discarded() && j.is_object() && j.contains("camera") && j["camera"].is_object() &&
-      j["camera"].contains("calibration")) {
-    const auto cal = camera::parse_calibration_object_json(j["camera"]["calibration"].dump(), "/camera/calibration");
-    if (!cal.ok()) throw UsageError{fmt::format("--cell: {}: {}", path, cal.error.message)};
-    out.calibration = cal.calibration;
-    j["camera"].erase("calibration");
-    text = j.dump();
-  }
-  const auto loaded = cell::parse_cell_json(text);
+  // The cell reader itself reads /camera/calibration (with its JSON pointers in the errors).
+  const auto loaded = cell::parse_cell_json(ss.str());
   if (!loaded.ok()) throw UsageError{fmt::format("--cell: {}: {}", path, loaded.error.message)};
   out.cell = loaded.cell;
+  out.calibration = loaded.cell.camera.calibration;
   return out;
 }
 

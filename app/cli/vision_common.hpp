@@ -18,9 +18,9 @@ struct CellWithCalibration {
   std::optional<camera::Calibration> calibration;  //!< from /camera/calibration when the file has it
 };
 
-//! Loads --cell FILE. A `/camera/calibration` member (the calibration object of a calibration
-//! file) is read with its own JSON pointers and removed before the cell itself is parsed, so that
-//! cell files that carry it work today. Throws UsageError naming --cell.
+//! Loads --cell FILE (the default cell when empty), with its `/camera/calibration` member (the
+//! calibration object of a calibration file; the cell reader checks it). Throws UsageError naming
+//! --cell.
 CellWithCalibration load_cell_with_calibration(const std::string& path);
 
 //! Loads --calib FILE (UsageError naming --calib and the file).

@@ -95,6 +95,7 @@ struct MainWindow::Private {
   QWidget* door3dPage{nullptr};               // the tab that holds it
   void ensureView3d();
   CameraPanel* camera{nullptr};
+  std::optional<camera::Calibration> cellCalibration;  // the document cell's, as last handed to `camera`
   widgets::PredictionTable* pickTable{nullptr};
   widgets::SegmentTable* segmentTable{nullptr};
   widgets::JointPlotWidget* jointPlot{nullptr};
@@ -477,6 +478,12 @@ void MainWindow::Private::connectModel() {
   });
   QObject::connect(model, &WorkbenchModel::planChanged, q, [this] {
     camera->setBeltSpeed(model->cell().conveyor.speed);
+    // A cell that carries a camera calibration (/camera/calibration, `pickline-cli calibrate
+    // --cell`) hands it to the Camera tab when it comes in; a calibration loaded there later stays.
+    if (const auto& cal = model->cell().camera.calibration; cal != cellCalibration) {
+      cellCalibration = cal;
+      if (cal) camera->setCalibration(cal);
+    }
     cellPage->setPlan(model->sharedPlan());  // gui3d: the pick cycle played in the 3D cell
     updatePlots();
     updateScene();

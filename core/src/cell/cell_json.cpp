@@ -2,6 +2,7 @@
 // is required, unknown members and duplicate keys are rejected, and each error names the JSON
 // pointer. Reader and writer walk the field table (cell_fields.cpp); nothing here lists members.
 #include "pickline/cell/cell_json.hpp"
+#include "pickline/camera/calibration_json.hpp"
 #include "pickline/common/atomic_file.hpp"
 
 #include <fmt/format.h>
@@ -423,8 +424,23 @@ Cell read_cell(json& j) {
                                      type_of(*it)));
     j.erase(it);
   }
+  // /camera/calibration (optional): the camera's calibration object, exactly the inner object of a
+  // calibration file (camera/calibration_json.hpp), read by that parser with this pointer prefix.
+  std::optional<camera::Calibration> calibration;
+  if (const auto cam = j.find("camera"); cam != j.end() && cam->is_object()) {
+    if (const auto it = cam->find("calibration"); it != cam->end()) {
+      if (!it->is_object())
+        fail("/camera/calibration",
+             fmt::format("/camera/calibration must be an object (a camera calibration), got {}", type_of(*it)));
+      const auto parsed = camera::parse_calibration_object_json(it->dump(), "/camera/calibration");
+      if (!parsed.ok()) fail(parsed.error);
+      calibration = parsed.calibration;
+      cam->erase(it);
+    }
+  }
   Reader reader(cell, file_version);
   reader.read(root, j, "", 0);
+  cell.camera.calibration = calibration;
   cell.version = kCellFormatVersion;  // in memory a cell is always of the current version
   return cell;
 }
@@ -550,7 +566,12 @@ CellLoadResult load_cell_file(const std::filesystem::path& path) {
   return result;
 }
 
-std::string to_json_text(const Cell& cell) { return write(schema(), cell, 0).dump(2) + "\n"; }
+std::string to_json_text(const Cell& cell) {
+  ordered j = write(schema(), cell, 0);
+  if (cell.camera.calibration)
+    j["camera"]["calibration"] = ordered::parse(camera::to_json_object_text(*cell.camera.calibration));
+  return j.dump(2) + "\n";
+}
 
 Validation save_cell_file(const Cell& cell, const std::filesystem::path& path) {
   if (auto v = cell.validate(); !v.ok()) return v;

@@ -114,6 +114,16 @@ Validation Cell::validate() const {
   if (!(camera.fov_x_max > camera.fov_x_min))
     return field_error(c, field("/camera/fov_x_max"), 0,
                        fmt::format("greater than /camera/fov_x_min ({} mm)", format_value(camera.fov_x_min)));
+  if (camera.calibration) {
+    if (auto v = camera.calibration->validate(); !v.ok()) {
+      // The calibration's own fields are members of /camera/calibration in the cell.
+      const std::string inner = v.field;
+      v.field = "/camera/calibration/" + inner;
+      if (const auto at = v.message.find(inner); at != std::string::npos && !inner.empty())
+        v.message.replace(at, inner.size(), v.field);
+      return v;
+    }
+  }
   if (!(pick_window.x_max > pick_window.x_min))
     return field_error(c, field("/pick_window/x_max"), 0,
                        fmt::format("greater than /pick_window/x_min ({} mm)", format_value(pick_window.x_min)));

@@ -118,6 +118,51 @@ TEST(CliCalibrate, ErrorsNameTheInput) {
   expect_error("calibrate --pattern 9x6 --square 20", 2, "--image");
 }
 
+TEST(CliCalibrate, IntoACellFileKeepsTheRestAndEveryCommandReadsIt) {
+  const cv::Matx33d H = similarity(5.0, 3.0, 210.0, 190.0);
+  const auto img = drawn_board("board-cell.png", H);
+  // A cell file as the GUI saves it: the cell plus its /workbench document state.
+  auto cell = nlohmann::json::parse(read_file(fs::path(PICKLINE_SOURCE_DIR) / "resources" / "default_cell.json"));
+  cell["workbench"] = {{"effector", {{"x", 120.5}, {"y", 300.0}}}, {"note", "kept"}};
+  const auto cell_path = temp_dir() / "calibrated-cell.json";
+  write_file(cell_path, cell.dump(2));
+  const auto out = temp_dir() / "cal-cell.json";
+  auto r = run_cli("calibrate --image " + q(img) + " --pattern 9x6 --square 20 --board-pose 300,50,90 --out " + q(out) +
+                   " --cell " + q(cell_path));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["cell"], cell_path.string());
+  // The member is the calibration file's inner object; everything else is as it was.
+  auto written = nlohmann::json::parse(read_file(cell_path));
+  const auto file = nlohmann::json::parse(read_file(out));
+  EXPECT_EQ(written["camera"]["calibration"], file["calibration"]);
+  EXPECT_NEAR(written["camera"]["calibration"]["board_pose"]["angle"].get<double>(), 3.14159265358979323846 / 2, 1e-12);
+  auto rest = written;
+  rest["camera"].erase("calibration");
+  EXPECT_EQ(rest, cell);
+  // The planner's commands read the calibrated cell (the camera member is part of the format).
+  r = run_cli("predict --cell " + q(cell_path));
+  EXPECT_EQ(r.status, 0) << r.err;
+  // detect takes the calibration from the cell: the board's corners are on the calibrated grid,
+  // so a detection of the drawn board image is in mm (the board itself is no workpiece: none).
+  r = run_cli("detect --image " + q(img) + " --cell " + q(cell_path));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["frame"]["calibrated"].get<bool>());
+  // Calibrating again replaces the member (a second pose) and keeps the file valid.
+  r = run_cli("calibrate --image " + q(img) + " --pattern 9x6 --square 20 --board-pose 10,20,0 --cell " + q(cell_path));
+  ASSERT_EQ(r.status, 0) << r.err;
+  written = nlohmann::json::parse(read_file(cell_path));
+  EXPECT_DOUBLE_EQ(written["camera"]["calibration"]["board_pose"]["x"].get<double>(), 10.0);
+  EXPECT_EQ(written["workbench"], cell["workbench"]);
+  // Bad targets: named, and the image is not even calibrated (the file is left as it was).
+  expect_error("calibrate --image " + q(img) + " --pattern 9x6 --square 20 --cell " + q(temp_dir() / "none.json"), 2, "--cell");
+  auto broken = cell;
+  broken["motion"]["max_velocity"] = -5;
+  const auto broken_path = temp_dir() / "broken-cell.json";
+  write_file(broken_path, broken.dump(2));
+  expect_error("calibrate --image " + q(img) + " --pattern 9x6 --square 20 --cell " + q(broken_path), 2, "/motion/max_velocity");
+  EXPECT_EQ(nlohmann::json::parse(read_file(broken_path)), broken);
+}
+
 TEST(CliDetect, CameraSimulatorSnapshotsAgainstTheirTruth) {
   const auto cal = sim_calibration();
   int checked = 0;

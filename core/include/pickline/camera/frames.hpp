@@ -13,7 +13,9 @@
 //!   keeps y and advances in x by the belt travel (encoder counts / counts per mm).
 //! - cell: the cell (world) frame of the planner, z up (pickline/cell/cell.hpp).
 
-#include "pickline/cell/cell.hpp"
+namespace pickline::cell {
+struct ConveyorIn;  // cell/cell.hpp (which includes the camera calibration: no include here)
+}  // namespace pickline::cell
 
 namespace pickline::camera {
 

@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pickline/camera/calibration.hpp"
 #include "pickline/common/validation.hpp"
 #include "pickline/kinematics/joint_feasibility.hpp"
 #include "pickline/kinematics/scara.hpp"
@@ -67,6 +68,9 @@ struct Camera {
   double frame_rate{30.0};         //!< frames per second [1/s], in [1e-3, 10000]
   double detection_latency{0.05};  //!< image capture to position available [s], in [0, 10]
   double miss_probability{0.0};    //!< chance a workpiece is never detected [-], in [0, 1]
+  //! The belt camera's calibration (pixel -> board -> belt; `pickline-cli calibrate --cell`),
+  //! file member /camera/calibration (docs/vision.md); none until the camera is calibrated.
+  std::optional<camera::Calibration> calibration;
   bool operator==(const Camera&) const = default;
 };
 
