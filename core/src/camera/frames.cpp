@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "pickline/camera/frames.hpp"
+#include "pickline/cell/cell.hpp"
 
 namespace pickline::camera {
 
