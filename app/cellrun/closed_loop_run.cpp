@@ -179,7 +179,7 @@ class ClosedLoop {
   void event(const std::string& json);
   void warn(const std::string& text);
   // The GUI's Dashboard (docs/dashboard.md): operator requests, the alarm hold, the status.
-  void takeRequests();
+  void takeRequests(const std::vector<RunRequest>& requests);
   void abortCycles(sim::RunMissCause cause, const std::string& why);
   void restartLine(const std::string& why);
   void sendStatus(double wall);
@@ -757,8 +757,8 @@ void ClosedLoop::finish(const std::string& end, int exitCode, const std::string&
 
 // ---- the Dashboard's control (docs/dashboard.md) ---------------------------------------------
 
-void ClosedLoop::takeRequests() {
-  for (const RunRequest r : m_config.control->take()) {
+void ClosedLoop::takeRequests(const std::vector<RunRequest>& requests) {
+  for (const RunRequest r : requests) {
     event(fmt::format(R"({{"event":"request","request":"{}"}})", requestName(r)));
     switch (r) {
       case RunRequest::Stop:
@@ -874,8 +874,13 @@ void ClosedLoop::tick() {
     finish("stopped", 0, "");
     return;
   }
-  if (m_config.control) {
-    takeRequests();
+  if (m_config.control || m_config.hooks) {
+    // issue 10 hook: the operator's requests go through the hooks (recorded; a replay's come
+    // from its recording), so a recorded Dashboard run replays with its Pause, Stop, ...
+    std::vector<RunRequest> requests;
+    if (m_config.control) requests = m_config.control->take();
+    if (m_config.hooks) m_config.hooks->requests(requests);
+    if (!requests.empty()) takeRequests(requests);
     if (m_finished) return;
   }
   if (m_config.hooks && m_config.statusPeriodMs > 0.0 && (wall - m_lastStatusWall) * 1e3 >= m_config.statusPeriodMs)

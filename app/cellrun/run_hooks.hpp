@@ -35,6 +35,9 @@ class RunHooks {
   virtual void drive(const std::function<void(int)>& fire) { (void)fire; }
   //! The tick's look at a pending SIGINT/SIGTERM: returns the signal the loop acts on.
   virtual int stopSignal(int live) { return live; }
+  //! The tick's operator requests (RunConfig::control, taken from the mailbox; empty without
+  //! one): a recorder writes them, a replay replaces them by the recorded ones (docs/recording.md).
+  virtual void requests(std::vector<RunRequest>& taken) { (void)taken; }
   //! Every event line of the run (the --events JSON text) and the loop's wall clock [s].
   virtual void event(const std::string& json, double wallS) {
     (void)json;
@@ -69,6 +72,9 @@ class RunHookList : public RunHooks {
     int s = live;
     for (auto& h : m_hooks) s = h->stopSignal(s);
     return s;
+  }
+  void requests(std::vector<RunRequest>& taken) override {
+    for (auto& h : m_hooks) h->requests(taken);
   }
   void event(const std::string& json, double wallS) override {
     for (auto& h : m_hooks) h->event(json, wallS);

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <QCoreApplication>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -41,6 +42,8 @@ nlohmann::json runConfigJson(const RunConfig& c) {
   j["pick_arch"] = c.pickArch;
   j["place_arch"] = c.placeArch;
   j["counts_per_mm"] = c.countsPerMm;
+  // The Dashboard's runs hold the line on an alarm (a decision the replay must make the same way).
+  j["hold_on_alarm"] = c.holdOnAlarm;
   return j;
 }
 
@@ -63,6 +66,7 @@ bool runConfigFromJson(const nlohmann::json& j, RunConfig& c, std::string* error
     c.pickArch = j.at("pick_arch").get<int>();
     c.placeArch = j.at("place_arch").get<int>();
     c.countsPerMm = j.at("counts_per_mm").get<double>();
+    c.holdOnAlarm = j.value("hold_on_alarm", false);  // absent in the CLI's first recordings
   } catch (const std::exception& e) {
     if (error) *error = std::string("header /run: ") + e.what();
     return false;
@@ -190,6 +194,17 @@ int RunRecorder::stopSignal(int live) {
   return live;
 }
 
+void RunRecorder::requests(std::vector<RunRequest>& taken) {
+  // A Stop record whose value has the request flag: the operator's request, taken at this tick.
+  for (const RunRequest q : taken) {
+    Record r;
+    r.type = RecordType::Stop;
+    r.time_ns = comms::rawMonotonicNs();
+    r.value = static_cast<std::uint8_t>(kRequestFlag | static_cast<std::uint8_t>(q));
+    append(r);
+  }
+}
+
 void RunRecorder::record(const QString& linkName, comms::RecordDirection direction, const QByteArray& data, qint64 ns) {
   // Received chunks are recorded where the loop's thread takes them (attach()).
   if (direction != comms::RecordDirection::Sent) return;
@@ -305,9 +320,29 @@ qint64 RunReplayer::onRead(qint64 real) {
 int RunReplayer::stopSignal(int live) {
   (void)live;
   drainAsync();
-  if (m_pos < m_rec.records.size() && m_rec.records[m_pos].type == RecordType::Stop)
+  if (m_pos < m_rec.records.size() && m_rec.records[m_pos].type == RecordType::Stop &&
+      (m_rec.records[m_pos].value & kRequestFlag) == 0)
     return m_rec.records[m_pos++].value;
   return 0;
+}
+
+void RunReplayer::requests(std::vector<RunRequest>& taken) {
+  // The recorded requests of this tick replace the live ones; a live Stop (the Dashboard's, during
+  // a replay) still ends the replay: the only request a replay takes (docs/dashboard.md).
+  const bool liveStop = std::find(taken.begin(), taken.end(), RunRequest::Stop) != taken.end();
+  taken.clear();
+  drainAsync();
+  while (m_pos < m_rec.records.size() && m_rec.records[m_pos].type == RecordType::Stop &&
+         (m_rec.records[m_pos].value & kRequestFlag) != 0) {
+    const int q = m_rec.records[m_pos].value & ~kRequestFlag;
+    ++m_pos;
+    if (q <= static_cast<int>(RunRequest::ResetRobot)) taken.push_back(static_cast<RunRequest>(q));
+    ++m_check.requests;
+  }
+  if (liveStop) {
+    taken.push_back(RunRequest::Stop);
+    ++m_check.liveStops;
+  }
 }
 
 void RunReplayer::finished(const RunOutcome&) {

@@ -31,6 +31,11 @@ namespace pickline::cellrun {
 //! Settings back from a header; false with `error` naming the field.
 [[nodiscard]] bool runConfigFromJson(const nlohmann::json& j, RunConfig& config, std::string* error);
 
+//! A Stop record (`G`) with this bit in its value is an operator request of the Dashboard
+//! (RunRequest in the low bits: 0x80 stop, 0x81 pause, 0x82 continue, 0x83 clear_error,
+//! 0x84 reset_robot), not a signal (docs/recording.md).
+inline constexpr std::uint8_t kRequestFlag = 0x80;
+
 //! Start instants of a run: UTC and the monotonic clock at the same moment (history times).
 struct RunAnchor {
   double utc{0.0};   //!< [s since 1970]
@@ -47,6 +52,7 @@ class RunRecorder : public RunHooks, public comms::LinkRecorder, public comms::C
   void attach(comms::LinkManager& manager) override;
   void watchTimer(int id, QTimer& timer) override;
   int stopSignal(int live) override;
+  void requests(std::vector<RunRequest>& taken) override;
   void finished(const RunOutcome& outcome) override;
   void record(const QString& linkName, comms::RecordDirection direction, const QByteArray& data, qint64 ns) override;
   qint64 onRead(qint64 real) override;
@@ -76,6 +82,8 @@ struct ReplayCheck {
   quint64 clockUnread{0};    //!< recorded reads the replay did not make
   quint64 writesCompared{0};  //!< commands compared with the recorded ones
   quint64 writesDiffer{0};    //!< of them, different bytes
+  quint64 requests{0};        //!< recorded operator requests replayed (a Dashboard run's Pause, Stop, ...)
+  quint64 liveStops{0};       //!< Stop requests of the replaying Dashboard (the replay then ends early)
 };
 
 class RunReplayer : public RunHooks, public comms::ClockHook {
@@ -86,6 +94,7 @@ class RunReplayer : public RunHooks, public comms::ClockHook {
   [[nodiscard]] bool drivesLoop() const override { return true; }
   void drive(const std::function<void(int)>& fire) override;
   int stopSignal(int live) override;
+  void requests(std::vector<RunRequest>& taken) override;
   void finished(const RunOutcome& outcome) override;
   qint64 onRead(qint64 real) override;
   [[nodiscard]] const ReplayCheck& check() const { return m_check; }
