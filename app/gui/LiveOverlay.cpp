@@ -54,6 +54,11 @@ LiveOverlay::LiveOverlay(LiveConnections* live, widgets::WorkspaceView* workspac
   m_timer->start(33);
 }
 
+void LiveOverlay::setCell(const cell::Cell& cell) {
+  m_cell = cell;
+  m_tracker.setLimits(cell.motion, cell::vertical_limits(cell));
+}
+
 void LiveOverlay::setFramePeriodMs(int ms) { m_timer->start(std::max(1, ms)); }
 
 void LiveOverlay::onFeedback(const comms::DobotFeedbackSample& sample) {
@@ -67,6 +72,8 @@ void LiveOverlay::onFeedback(const comms::DobotFeedbackSample& sample) {
     m_moveStartMs = m_haveRest ? m_restStampMs : stamp;
     m_speed.clear();
     m_speed.emplace_back(0.0, 0.0);
+    m_parts.clear();
+    m_livePeak = 0.0;
     m_clearPending = true;
     ++m_moves;
     emit moveStarted();
@@ -80,6 +87,8 @@ void LiveOverlay::onFeedback(const comms::DobotFeedbackSample& sample) {
     const double t = stamp >= m_moveStartMs ? static_cast<double>(stamp - m_moveStartMs) * 1e-3 : 0.0;
     m_speed.emplace_back(t, st.tcp_speed);
   }
+  if (moving) m_livePeak = std::max(m_livePeak, st.tcp_speed);
+  m_samplesPending.push_back({static_cast<double>(stamp) * 1e-3, st.tool.x, st.tool.y, st.tool.z, st.speed_scaling});
   m_moving = moving;
   m_latest = sample;
   m_havePending = true;
@@ -107,7 +116,48 @@ void LiveOverlay::flush() {
     m_plots->appendLiveSamples(widgets::ProfilePlotWidget::Quantity::Velocity, m_speed);
     m_speed.clear();
   }
+  if (!m_samplesPending.empty()) {
+    // The parts of the live move (rise, level, descent) complete a few packets after they end.
+    // (The fitted start may precede the last packet at rest: v < 0.01 mm/s for 1.15 ms after it.)
+    const double liveStart = static_cast<double>(m_moveStartMs) * 1e-3 - 0.01;
+    bool added = false;
+    for (const ExecutedMove& m : m_tracker.add(m_samplesPending))
+      if (m.start >= liveStart) {
+        m_parts.push_back(m);
+        added = true;
+      }
+    m_samplesPending.clear();
+    if (added) showExecuted();
+  }
   ++m_frames;
+}
+
+void LiveOverlay::showExecuted() {
+  widgets::ProfilePlotWidget::ExecutedMoveReadout r;
+  if (m_plots->isDoorPathMode()) {
+    // The whole move: from the first part's start to the last part's end (a blended arch's parts
+    // overlap), against the sum of the parts' plans (the sequential door path, eq. (1)).
+    double begin = m_parts.front().start, end = begin;
+    for (const ExecutedMove& m : m_parts) {
+      begin = std::min(begin, m.start);
+      end = std::max(end, m.start + m.measuredDuration);
+      r.plannedDuration += m.plannedDuration;
+      r.plannedPeak = std::max(r.plannedPeak, m.plannedPeakSpeed);
+    }
+    r.measuredDuration = end - begin;
+    r.measuredPeak = m_livePeak;
+    r.label = tr("move (%n part(s))", nullptr, static_cast<int>(m_parts.size()));
+  } else {
+    const auto level = std::find_if(m_parts.rbegin(), m_parts.rend(),
+                                    [](const ExecutedMove& m) { return m.axis == motion::MoveAxis::Level; });
+    if (level == m_parts.rend()) return;
+    r.plannedDuration = level->plannedDuration;
+    r.measuredDuration = level->measuredDuration;
+    r.plannedPeak = level->plannedPeakSpeed;
+    r.measuredPeak = level->measuredPeakSpeed;
+    r.label = tr("level move, L = %1 mm").arg(level->distance, 0, 'f', 1);
+  }
+  m_plots->setExecutedMove(r);
 }
 
 }  // namespace pickline::gui

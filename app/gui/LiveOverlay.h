@@ -9,6 +9,12 @@
 //! a packet at rest; its live speed series starts at t = 0 (the time of the last packet at rest,
 //! from the feedback's TimeStamp: the controller's clock) and is drawn over the plotted plan,
 //! whose time axis also starts at the move's start. A new move clears the series.
+//!
+//! Planned versus executed (issue 10, section 4): the same packets feed an ExecutedMoveTracker
+//! (the limit fit's segmentation per axis); each completed part of the live move is compared with
+//! the S-curve the cell's limits plan for its measured distance, and the plots' readout shows
+//! executed - planned duration and peak speed: the level move in S-curve mode, the whole move
+//! (rise, level, descent) in door-path mode.
 
 #include <QElapsedTimer>
 #include <QObject>
@@ -16,6 +22,7 @@
 #include <vector>
 
 #include "DobotSession.h"
+#include "ExecutedMoves.h"
 #include "pickline/cell/cell.hpp"
 #include "pickline/widgets/LiveRobotPose.h"
 
@@ -40,8 +47,8 @@ class LiveOverlay : public QObject {
   LiveOverlay(LiveConnections* live, widgets::WorkspaceView* workspace, widgets::ProfilePlotWidget* plots,
               QObject* parent = nullptr);
 
-  //! The cell the pose is mapped with (its robot base and links).
-  void setCell(const cell::Cell& cell) { m_cell = cell; }
+  //! The cell the pose is mapped with (its robot base and links) and the moves are planned with.
+  void setCell(const cell::Cell& cell);
   void setFramePeriodMs(int ms);
   //! TCP speed above which the robot counts as moving [mm/s] (default 0.01: a jerk-limited start
   //! passes it about 1 ms after it began at 15000 mm/s^3; raise it for a noisy controller).
@@ -53,6 +60,8 @@ class LiveOverlay : public QObject {
   [[nodiscard]] quint64 movesSeen() const { return m_moves; }
   [[nodiscard]] quint64 framesDrawn() const { return m_frames; }
   [[nodiscard]] quint64 samplesSeen() const { return m_samples; }
+  //! The parts of the current (or last) live move compared with their plan so far.
+  [[nodiscard]] const std::vector<ExecutedMove>& liveMoveParts() const { return m_parts; }
 
  signals:
   //! A move started (the live speed series was cleared).
@@ -61,6 +70,7 @@ class LiveOverlay : public QObject {
  private:
   void onFeedback(const comms::DobotFeedbackSample& sample);
   void flush();
+  void showExecuted();
 
   LiveConnections* m_live;
   widgets::WorkspaceView* m_workspace;
@@ -77,6 +87,10 @@ class LiveOverlay : public QObject {
   QElapsedTimer m_sinceFeedback;  // wall time since the last feedback packet
   comms::DobotFeedbackSample m_latest;
   std::vector<QPointF> m_speed;  // (t [s] since the move started, |v| [mm/s]) not drawn yet
+  std::vector<motion::FeedbackSample> m_samplesPending;  // for the tracker, at frame rate
+  ExecutedMoveTracker m_tracker;
+  std::vector<ExecutedMove> m_parts;  // the parts of the live move measured so far
+  double m_livePeak{0.0};             // largest TCP speed of the live move [mm/s]
   widgets::LiveRobotPose m_pose;
   quint64 m_moves{0};
   quint64 m_frames{0};

@@ -26,6 +26,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "profile/PlotStyle.h"
 #include "profile/ProfileChart.h"
@@ -56,6 +57,7 @@ struct ProfilePlotWidget::Private {
   double timeCursorT{std::numeric_limits<double>::quiet_NaN()};
   bool fitLimits{false};
   QString caption;
+  std::optional<ExecutedMoveReadout> executed;  // the last executed move (app layer measured it)
   profile::SegmentationBar* segBar{nullptr};
   std::array<std::unique_ptr<profile::ProfileChart>, kPlots> plots;
   profile::Boundaries marks;  // dashed lines and labels
@@ -242,6 +244,8 @@ void ProfilePlotWidget::Private::updateReadout() {
   if (!c.isEmpty()) parts << c;
   const QString p = q->pinnedReadout();
   if (!p.isEmpty()) parts << p;
+  const QString e = q->executedReadout();
+  if (!e.isEmpty()) parts << e;
   const QString html = parts.join(QStringLiteral(" &nbsp;&nbsp;|&nbsp;&nbsp; "));
   if (readout->text() != html) readout->setText(html);
   readout->setVisible(!html.isEmpty());
@@ -697,6 +701,36 @@ QString ProfilePlotWidget::pinnedReadout() const {
   return tr("<span style='color:#777'>A (pinned, dashed): %1</span> &nbsp; B (now): %2 &nbsp; <b>ΔT = %3 s</b>")
       .arg(describe(d->pinned), describe(d->data))
       .arg(dT, 0, 'f', 4);
+}
+
+void ProfilePlotWidget::setExecutedMove(const ExecutedMoveReadout& move) {
+  d->executed = move;
+  d->updateReadout();
+}
+
+void ProfilePlotWidget::clearExecutedMove() {
+  if (!d->executed) return;
+  d->executed.reset();
+  d->updateReadout();
+}
+
+bool ProfilePlotWidget::hasExecutedMove() const { return d->executed.has_value(); }
+
+QString ProfilePlotWidget::executedReadout() const {
+  if (!d->executed) return {};
+  const ExecutedMoveReadout& e = *d->executed;
+  const double dT = e.measuredDuration - e.plannedDuration;
+  const double dV = e.measuredPeak - e.plannedPeak;
+  const QString color = std::abs(dT) < 0.002 ? QStringLiteral("#1e8c3a") : QStringLiteral("#8e44ad");
+  return tr("<span style='color:%1'>Executed %2: T = %3 s (planned %4 s), <b>ΔT = %5 ms</b>; v<sub>peak</sub> = %6 mm/s "
+            "(planned %7), <b>Δv = %8 mm/s</b> (executed − planned)</span>")
+      .arg(color, e.label.toHtmlEscaped())
+      .arg(e.measuredDuration, 0, 'f', 4)
+      .arg(e.plannedDuration, 0, 'f', 4)
+      .arg(QStringLiteral("%1%2").arg(dT >= 0.0 ? QStringLiteral("+") : QString()).arg(1e3 * dT, 0, 'f', 1))
+      .arg(e.measuredPeak, 0, 'f', 1)
+      .arg(e.plannedPeak, 0, 'f', 1)
+      .arg(QStringLiteral("%1%2").arg(dV >= 0.0 ? QStringLiteral("+") : QString()).arg(dV, 0, 'f', 1));
 }
 
 void ProfilePlotWidget::setTimeCursor(double t) {

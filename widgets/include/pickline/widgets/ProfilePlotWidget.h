@@ -77,6 +77,22 @@ class ProfilePlotWidget : public QWidget {
   [[nodiscard]] const RollingSeries& liveSeries(Quantity quantity) const;
   [[nodiscard]] QList<QPointF> liveSeriesPoints(Quantity quantity) const;
 
+  //! One executed move measured from the controller's feedback against its plan (the app layer
+  //! measures and plans; the widget shows it in the readout bar under the summary).
+  struct ExecutedMoveReadout {
+    QString label;                //!< what was measured, e.g. "level move, L = 312.4 mm"
+    double plannedDuration{0.0};  //!< [s]
+    double measuredDuration{0.0};  //!< [s]
+    double plannedPeak{0.0};      //!< planned peak speed [mm/s]
+    double measuredPeak{0.0};     //!< measured peak speed [mm/s]
+  };
+  //! Shows the executed move in the readout bar: "executed - planned" duration and peak speed.
+  void setExecutedMove(const ExecutedMoveReadout& move);
+  void clearExecutedMove();
+  [[nodiscard]] bool hasExecutedMove() const;
+  //! The readout's text for it (rich text, empty when none is set).
+  [[nodiscard]] QString executedReadout() const;
+
   //! y axes: fitted to the samples (default; a limit off the scale is named in the plot's corner)
   //! or to the samples and the limit lines.
   void setFitToLimits(bool on);
