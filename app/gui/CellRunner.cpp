@@ -1,10 +1,12 @@
 #include "CellRunner.h"
 
+#include <QDateTime>
 #include <QMetaObject>
 #include <nlohmann/json.hpp>
 
 #include "pickline/record/recording.hpp"
 #include "pickline/sim/closed_loop.hpp"
+#include "LinkTypes.h"
 #include "run_journal.hpp"
 
 namespace pickline::gui {
@@ -41,9 +43,10 @@ void CellRunner::joinThread() {
   if (m_thread.joinable()) m_thread.join();
 }
 
-bool CellRunner::start(cellrun::RunConfig config) {
+bool CellRunner::start(cellrun::RunConfig config, const QString& recordPath) {
+  if (m_running) return false;
   m_replay = false;
-  return launch(std::move(config), nullptr);
+  return launch(std::move(config), nullptr, recordPath);
 }
 
 bool CellRunner::startReplay(const QString& path, double speed, QString* error) {
@@ -72,10 +75,10 @@ bool CellRunner::startReplay(const QString& path, double speed, QString* error) 
     return false;
   }
   m_replay = true;
-  return launch(std::move(config), std::make_shared<cellrun::RunReplayer>(std::move(rec), speed));
+  return launch(std::move(config), std::make_shared<cellrun::RunReplayer>(std::move(rec), speed), QString());
 }
 
-bool CellRunner::launch(cellrun::RunConfig config, std::shared_ptr<cellrun::RunHooks> extra) {
+bool CellRunner::launch(cellrun::RunConfig config, std::shared_ptr<cellrun::RunHooks> extra, const QString& recordPath) {
   if (m_running) return false;
   joinThread();
   m_control = std::make_shared<cellrun::RunControl>();
@@ -84,17 +87,43 @@ bool CellRunner::launch(cellrun::RunConfig config, std::shared_ptr<cellrun::RunH
   // request that is not in the recording would make the replay differ from it, docs/dashboard.md).
   if (extra) list->add(extra);
   if (config.hooks) list->add(config.hooks);
+  if (m_monitor) list->add(m_monitor);
   list->add(std::make_shared<ForwardHooks>(this));
   config.hooks = list;
   config.control = m_control;
   config.installSignalHandlers = false;
-  if (!extra) config.holdOnAlarm = true;
+  if (!extra) config.holdOnAlarm = true;  // a replay keeps its header's (the recorded run's) choice
   config.statusPeriodMs = m_statusPeriodMs;
+  m_recordPath = recordPath;
+  m_cell = config.cell;
   m_running = true;
   emit runStarted();
-  m_thread = std::thread([this, config = std::move(config)] {
-    const cellrun::RunOutcome out = cellrun::runClosedLoop(config);
-    const QString summary = QString::fromStdString(sim::run_summary_json(out.summary));
+  m_thread = std::thread([this, config = std::move(config), path = recordPath.toStdString()]() mutable {
+    cellrun::RunOutcome out;
+    bool ran = true;
+    if (!path.empty()) {
+      // `run --record`'s recorder, made on the loop's thread: its Qt context (the links' signal
+      // tap, its timer and link-state connections) must live where the loop runs. The header
+      // holds the final settings (holdOnAlarm included), so the replay decides the same way.
+      cellrun::RunAnchor anchor;
+      anchor.utc = static_cast<double>(QDateTime::currentMSecsSinceEpoch()) * 1e-3;
+      anchor.wall = static_cast<double>(comms::rawMonotonicNs()) * 1e-9;
+      auto recorder = std::make_shared<cellrun::RunRecorder>(path, config, anchor);
+      std::string why;
+      if (recorder->open(&why)) {
+        auto withRecorder = std::make_shared<cellrun::RunHookList>();
+        withRecorder->add(recorder);  // first, as in `run --record`: it sees every hook point before the others
+        withRecorder->add(config.hooks);
+        config.hooks = withRecorder;
+      } else {
+        ran = false;
+        out.exitCode = 1;
+        out.error = why;
+      }
+    }
+    if (ran) out = cellrun::runClosedLoop(config);
+    config.hooks.reset();  // the recorder (if any) closes its file here, on the loop's thread
+    const QString summary = ran ? QString::fromStdString(sim::run_summary_json(out.summary)) : QString();
     const int code = out.exitCode;
     const QString error = QString::fromStdString(out.error);
     QMetaObject::invokeMethod(

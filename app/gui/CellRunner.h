@@ -22,7 +22,10 @@ class CellRunner : public QObject {
   ~CellRunner() override;  // stops a run and joins its thread
 
   //! Starts a run with `config` (its control, hooks, signal handling are set here); false if one runs.
-  bool start(cellrun::RunConfig config);
+  //! With `recordPath` the run is recorded there as `pickline-cli run --record` records it (the
+  //! same RunRecorder, the same file format, docs/recording.md); a file that cannot be written
+  //! ends the run at once (runFinished with the error).
+  bool start(cellrun::RunConfig config, const QString& recordPath = {});
   //! Starts the replay of a `run --record` recording at `speed` (0.1..50); false with `error`.
   bool startReplay(const QString& path, double speed, QString* error);
   [[nodiscard]] bool isRunning() const { return m_running; }
@@ -33,6 +36,12 @@ class CellRunner : public QObject {
   bool stopAndWait(int timeoutMs = 5000);
   //! Status period of the runs started from now [ms, wall].
   void setStatusPeriodMs(double ms) { m_statusPeriodMs = ms; }
+  //! Hooks added to every run started from now, live or replay (the Dashboard's move monitor).
+  void setMonitorHooks(std::shared_ptr<cellrun::RunHooks> hooks) { m_monitor = std::move(hooks); }
+  //! The cell of the running (or last) run: for a replay the recording's, from its header.
+  [[nodiscard]] const cell::Cell& runCell() const { return m_cell; }
+  //! The file the running (or last) run records to ("" when it does not record).
+  [[nodiscard]] const QString& recordPath() const { return m_recordPath; }
 
  signals:
   void runStarted();
@@ -43,13 +52,16 @@ class CellRunner : public QObject {
   void runFinished(const QString& summaryJson, int exitCode, const QString& error);
 
  private:
-  bool launch(cellrun::RunConfig config, std::shared_ptr<cellrun::RunHooks> extra);
+  bool launch(cellrun::RunConfig config, std::shared_ptr<cellrun::RunHooks> extra, const QString& recordPath);
   void joinThread();
   std::thread m_thread;
   std::shared_ptr<cellrun::RunControl> m_control;
   bool m_running{false};
   bool m_replay{false};
   double m_statusPeriodMs{50.0};
+  std::shared_ptr<cellrun::RunHooks> m_monitor;
+  QString m_recordPath;
+  cell::Cell m_cell;
 };
 
 }  // namespace pickline::gui

@@ -1,6 +1,13 @@
 #include "DashboardPage.h"
 
+#include <QCheckBox>
+#include <QDir>
 #include <QDoubleSpinBox>
+#include <QFrame>
+#include <QFutureWatcher>
+#include <QSettings>
+#include <QStandardPaths>
+#include <QtConcurrent/QtConcurrentRun>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
@@ -24,7 +31,9 @@
 
 #include "CellRunner.h"
 #include "LiveConnections.h"
+#include "pickline/cell/cell.hpp"
 #include "pickline/link/dobot_status.hpp"
+#include "pickline/record/recording.hpp"
 #include "pickline/widgets/TrendChart.h"
 
 namespace pickline::gui {
@@ -37,6 +46,42 @@ using cellrun::LineState;
 // the encoder's 5 ms poll. (The detections link is quiet whenever the belt is empty: only its
 // connection counts.) [ms, wall]
 constexpr double kSilentMs = 500.0;
+
+// A recording modified less than this long ago may still be written by another run (its writer
+// flushes every 100 ms): it is not offered as orphaned. [s]
+constexpr qint64 kBusyRecordingS = 5;
+
+const QString kKeyFolder = QStringLiteral("dashboard/recordingsFolder");
+const QString kKeyRecord = QStringLiteral("dashboard/record");
+const QString kKeyKept = QStringLiteral("dashboard/keptRecordings");
+
+// One orphaned recording of the folder: its path and what the banner says about it.
+struct Orphan {
+  QString path;
+  QString description;
+};
+
+// Off the GUI thread: check_recording reads every record (CRC) of each file.
+QList<Orphan> findOrphans(const QString& folder, const QStringList& kept, const QString& current) {
+  QList<Orphan> out;
+  const QDir dir(folder);
+  if (folder.isEmpty() || !dir.exists()) return out;
+  const QDateTime now = QDateTime::currentDateTime();
+  for (const QFileInfo& fi : dir.entryInfoList({QStringLiteral("*.plrec")}, QDir::Files, QDir::Name)) {
+    const QString path = fi.absoluteFilePath();
+    if (kept.contains(path) || path == current) continue;
+    if (fi.lastModified().secsTo(now) < kBusyRecordingS) continue;
+    const record::RecordingCheck c = record::check_recording(path.toStdString());
+    if (c.state != record::RecordingState::Orphaned) continue;
+    out.push_back({path, DashboardPage::tr("%1 s of traffic, %2 MB, %3 records, %4 end; last written %5")
+                             .arg(c.duration_s, 0, 'f', 1)
+                             .arg(static_cast<double>(c.file_bytes) / 1e6, 0, 'f', 1)
+                             .arg(c.records)
+                             .arg(QString::fromUtf8(record::to_string(c.end).data()))
+                             .arg(fi.lastModified().toString(QStringLiteral("yyyy-MM-dd HH:mm:ss")))});
+  }
+  return out;
+}
 
 QString clock(double utc) {
   if (!(utc > 0.0)) return QStringLiteral("—");
@@ -131,6 +176,12 @@ constexpr int kCountRows = kRowRate + 1;
 DashboardPage::DashboardPage(std::function<cell::Cell()> cell, std::function<LiveSettings()> settings, QWidget* parent)
     : QWidget(parent), m_cell(std::move(cell)), m_settings(std::move(settings)) {
   m_runner = new CellRunner(this);
+  m_tap = std::make_shared<FeedbackTap>();
+  m_runner->setMonitorHooks(m_tap);
+  {
+    QSettings qs;
+    m_recordingsFolder = qs.value(kKeyFolder, defaultRecordingsFolder()).toString();
+  }
   build();
   connect(m_runner, &CellRunner::eventLine, this, &DashboardPage::onEvent);
   connect(m_runner, &CellRunner::statusChanged, this, &DashboardPage::onStatus);
@@ -143,6 +194,8 @@ DashboardPage::DashboardPage(std::function<cell::Cell()> cell, std::function<Liv
   m_refresh->start();
   refreshTexts();
   refreshButtons();
+  // Orphaned recordings of a crash: looked for off the GUI thread, offered when found.
+  scanRecordings();
 }
 
 DashboardPage::~DashboardPage() {
@@ -158,6 +211,32 @@ void DashboardPage::build() {
   m_banner->setAlignment(Qt::AlignCenter);
   m_banner->hide();
   root->addWidget(m_banner);
+
+  // A recording a crash left without its end record, offered back (non-modal).
+  m_orphanBanner = new QFrame(this);
+  m_orphanBanner->setObjectName(QStringLiteral("orphanBanner"));
+  m_orphanBanner->setStyleSheet(QStringLiteral("#orphanBanner { background: #fff4cc; border: 1px solid #d68910; }"));
+  auto* ob = new QHBoxLayout(m_orphanBanner);
+  ob->setContentsMargins(8, 4, 8, 4);
+  m_orphanText = new QLabel(m_orphanBanner);
+  m_orphanText->setObjectName(QStringLiteral("orphanText"));
+  m_orphanText->setWordWrap(true);
+  m_orphanText->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  ob->addWidget(m_orphanText, 1);
+  m_orphanReplay = new QPushButton(tr("Replay"), m_orphanBanner);
+  m_orphanKeep = new QPushButton(tr("Keep"), m_orphanBanner);
+  m_orphanDelete = new QPushButton(tr("Delete…"), m_orphanBanner);
+  m_orphanReplay->setObjectName(QStringLiteral("orphanReplay"));
+  m_orphanKeep->setObjectName(QStringLiteral("orphanKeep"));
+  m_orphanDelete->setObjectName(QStringLiteral("orphanDelete"));
+  m_orphanReplay->setToolTip(tr("Replay what the recording holds through the loop (it ends \"recording_ended\")"));
+  m_orphanKeep->setToolTip(tr("Keep the file and do not offer it again"));
+  m_orphanDelete->setToolTip(tr("Delete the file (asks to confirm)"));
+  ob->addWidget(m_orphanReplay);
+  ob->addWidget(m_orphanKeep);
+  ob->addWidget(m_orphanDelete);
+  m_orphanBanner->hide();
+  root->addWidget(m_orphanBanner);
 
   // Row 1: state, links, line control.
   auto* top = new QHBoxLayout;
@@ -232,6 +311,27 @@ void DashboardPage::build() {
   cl->addWidget(m_replay, 2, 0, 1, 2);
   cl->addWidget(m_tables, 2, 2);
   cl->addWidget(m_newShift, 2, 3);
+  m_record = new QCheckBox(tr("Record"), controlBox);
+  m_record->setObjectName(QStringLiteral("recordCheck"));
+  m_record->setChecked(QSettings().value(kKeyRecord, false).toBool());
+  m_recordFolder = new QPushButton(tr("Recordings folder…"), controlBox);
+  m_recordFolder->setObjectName(QStringLiteral("recordingsFolderButton"));
+  const auto folderTip = [this] {
+    m_record->setToolTip(tr("Record the run's link traffic as `pickline-cli run --record` does, to a timestamped "
+                            ".plrec file in %1")
+                             .arg(QDir::toNativeSeparators(m_recordingsFolder)));
+    m_recordFolder->setToolTip(tr("Recordings folder: %1").arg(QDir::toNativeSeparators(m_recordingsFolder)));
+  };
+  folderTip();
+  cl->addWidget(m_record, 3, 0, 1, 2);
+  cl->addWidget(m_recordFolder, 3, 2, 1, 2);
+  connect(m_record, &QCheckBox::toggled, this, [](bool on) { QSettings().setValue(kKeyRecord, on); });
+  connect(m_recordFolder, &QPushButton::clicked, this, [this, folderTip] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Recordings folder"), m_recordingsFolder);
+    if (dir.isEmpty()) return;
+    setRecordingsFolder(dir);
+    folderTip();
+  });
   top->addWidget(controlBox, 3);
   root->addLayout(top);
 
@@ -274,7 +374,14 @@ void DashboardPage::build() {
   m_positionChart->setObjectName(QStringLiteral("positionChart"));
   m_positionChart->setTitle(tr("Pick position error |tool - workpiece|"), QStringLiteral("mm"));
   m_positionChart->setColor(QColor(0x1e, 0x8c, 0x3a));
-  for (auto* c : {m_cycleChart, m_timingChart, m_positionChart}) {
+  m_moveChart = new widgets::TrendChart(trendBox);
+  m_moveChart->setObjectName(QStringLiteral("moveDurationChart"));
+  m_moveChart->setTitle(tr("Move duration, executed - planned (each move)"), QStringLiteral("ms"));
+  m_moveChart->setSymmetric(true);
+  m_moveChart->setColor(QColor(0x8e, 0x44, 0xad));
+  m_moveChart->setToolTip(tr("Every rest-to-rest move of the 8 ms feedback (level and vertical) against the S-curve "
+                             "the cell's limits plan for its distance: positive = slower than planned"));
+  for (auto* c : {m_cycleChart, m_timingChart, m_positionChart, m_moveChart}) {
     c->setSpan(m_counters.windowS());
     tl->addWidget(c);
   }
@@ -329,7 +436,7 @@ void DashboardPage::build() {
   connect(m_reset, &QPushButton::clicked, this, &DashboardPage::resetRobot);
   connect(m_newShift, &QPushButton::clicked, this, &DashboardPage::resetShift);
   connect(m_replay, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Replay a recording"), {},
+    const QString path = QFileDialog::getOpenFileName(this, tr("Replay a recording"), m_recordingsFolder,
                                                       tr("Pickline recordings (*.plrec *.rec);;All files (*)"));
     if (!path.isEmpty()) (void)startReplay(path, 1.0);
   });
@@ -342,6 +449,125 @@ void DashboardPage::build() {
     m_dirty = true;
   });
   connect(m_alarms, &QTableWidget::itemSelectionChanged, this, &DashboardPage::refreshButtons);
+  connect(m_orphanReplay, &QPushButton::clicked, this, [this] { (void)replayOffered(); });
+  connect(m_orphanKeep, &QPushButton::clicked, this, &DashboardPage::keepOffered);
+  connect(m_orphanDelete, &QPushButton::clicked, this, [this] { (void)deleteOffered(); });
+}
+
+// ---- recording -------------------------------------------------------------------------------
+
+QString DashboardPage::defaultRecordingsFolder() {
+  return QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/recordings");
+}
+
+void DashboardPage::setRecordingsFolder(const QString& folder) {
+  m_recordingsFolder = folder;
+  QSettings().setValue(kKeyFolder, folder);
+}
+
+void DashboardPage::setRecordRuns(bool on) { m_record->setChecked(on); }
+bool DashboardPage::recordRuns() const { return m_record->isChecked(); }
+
+QString DashboardPage::newRecordingPath() const {
+  const QString stem = QDir(m_recordingsFolder)
+                           .filePath(QStringLiteral("run-%1").arg(QDateTime::currentDateTime().toString(
+                               QStringLiteral("yyyyMMdd-HHmmss"))));
+  QString path = stem + QStringLiteral(".plrec");
+  for (int i = 2; QFileInfo::exists(path); ++i) path = QStringLiteral("%1-%2.plrec").arg(stem).arg(i);
+  return path;
+}
+
+void DashboardPage::scanRecordings() {
+  if (m_scanning) return;
+  m_scanning = true;
+  const QStringList kept = QSettings().value(kKeyKept).toStringList();
+  const QString current = isRunning() ? m_runner->recordPath() : QString();
+  auto* watcher = new QFutureWatcher<QList<Orphan>>(this);
+  connect(watcher, &QFutureWatcher<QList<Orphan>>::finished, this, [this, watcher] {
+    m_scanning = false;
+    const QList<Orphan> found = watcher->result();
+    watcher->deleteLater();
+    m_offered.clear();
+    m_offeredInfo.clear();
+    for (const Orphan& o : found) {
+      if (o.path == m_lastRecording && isRunning()) continue;  // ours, being written
+      m_offered << o.path;
+      m_offeredInfo << o.description;
+    }
+    showOffered();
+    emit recordingsScanned(m_offered);
+  });
+  watcher->setFuture(QtConcurrent::run(findOrphans, m_recordingsFolder, kept, current));
+}
+
+void DashboardPage::showOffered() {
+  if (m_offered.isEmpty()) {
+    m_orphanBanner->hide();
+    return;
+  }
+  const QString more = m_offered.size() > 1 ? tr(" (1 of %1)").arg(m_offered.size()) : QString();
+  m_orphanText->setText(tr("<b>A recording has no end record</b> (the run that wrote it did not end: a crash?)%1:<br>%2 "
+                           "&mdash; %3")
+                            .arg(more, QDir::toNativeSeparators(m_offered.front()).toHtmlEscaped(),
+                                 m_offeredInfo.isEmpty() ? QString() : m_offeredInfo.front().toHtmlEscaped()));
+  m_orphanReplay->setEnabled(!isRunning());
+  m_orphanBanner->show();
+}
+
+void DashboardPage::dropOffered() {
+  if (m_offered.isEmpty()) return;
+  m_offered.removeFirst();
+  if (!m_offeredInfo.isEmpty()) m_offeredInfo.removeFirst();
+  showOffered();
+}
+
+void DashboardPage::keepOffered() {
+  if (m_offered.isEmpty()) return;
+  QSettings settings;
+  QStringList kept = settings.value(kKeyKept).toStringList();
+  if (!kept.contains(m_offered.front())) kept << m_offered.front();
+  settings.setValue(kKeyKept, kept);
+  m_message = tr("Kept %1 (not offered again).").arg(QDir::toNativeSeparators(m_offered.front()));
+  m_dirty = true;
+  dropOffered();
+}
+
+bool DashboardPage::replayOffered() {
+  if (m_offered.isEmpty() || isRunning()) return false;
+  const QString path = m_offered.front();
+  keepOffered();  // replayed once: not offered again
+  return startReplay(path, 1.0);
+}
+
+bool DashboardPage::deleteOffered() {
+  if (m_offered.isEmpty()) return false;
+  const QString path = m_offered.front();
+  if (!confirm(tr("Delete the recording %1?\nIt cannot be replayed afterwards.").arg(QDir::toNativeSeparators(path))))
+    return false;
+  if (!QFile::remove(path)) {
+    m_message = tr("Cannot delete %1.").arg(QDir::toNativeSeparators(path));
+    m_dirty = true;
+    return false;
+  }
+  m_message = tr("Deleted %1.").arg(QDir::toNativeSeparators(path));
+  m_dirty = true;
+  dropOffered();
+  return true;
+}
+
+// ---- planned versus executed -----------------------------------------------------------------
+
+void DashboardPage::takeFeedback() {
+  const std::vector<motion::FeedbackSample> samples = m_tap->take();
+  if (samples.empty()) return;
+  const std::vector<ExecutedMove> moves = m_tracker.add(samples);
+  if (moves.empty()) return;
+  for (const ExecutedMove& m : moves) m_executed.push_back(m);
+  m_executedTotal += moves.size();
+  const double newest = m_executed.back().start;
+  while (!m_executed.empty() && m_executed.front().start < newest - m_counters.windowS()) m_executed.pop_front();
+  ++m_movesRevision;
+  m_dirty = true;
 }
 
 void DashboardPage::setConfirmHandler(std::function<bool(const QString&)> confirm) { m_confirm = std::move(confirm); }
@@ -383,6 +609,13 @@ void DashboardPage::prepareCounters(const cell::Cell& c) {
   m_everConnected[0] = m_everConnected[1] = m_everConnected[2] = false;
   m_lastSummary.clear();
   m_lastExit = -1;
+  // Planned versus executed: the moves of this run only.
+  (void)m_tap->take();
+  m_tracker.reset();
+  m_tracker.setLimits(c.motion, cell::vertical_limits(c));
+  m_executed.clear();
+  m_executedTotal = 0;
+  ++m_movesRevision;
 }
 
 bool DashboardPage::startLive() {
@@ -407,10 +640,22 @@ bool DashboardPage::startLive() {
 
 bool DashboardPage::startRun(cellrun::RunConfig config) {
   if (isRunning()) return false;
+  QString recordPath;
+  if (recordRuns()) {
+    if (!QDir().mkpath(m_recordingsFolder)) {
+      m_message = tr("Cannot record: the recordings folder %1 cannot be created.").arg(QDir::toNativeSeparators(m_recordingsFolder));
+      m_dirty = true;
+      (void)redraw();
+      return false;
+    }
+    recordPath = newRecordingPath();
+  }
   prepareCounters(config.cell);
   m_source->setText(tr("%1:%2 (x%3)").arg(config.robotHost).arg(config.dashboardPort).arg(config.timeScale));
-  if (!m_runner->start(std::move(config))) return false;
-  m_message = tr("Run started.");
+  if (!m_runner->start(std::move(config), recordPath)) return false;
+  m_lastRecording = recordPath;
+  m_message = recordPath.isEmpty() ? tr("Run started.")
+                                   : tr("Run started, recording to %1.").arg(QDir::toNativeSeparators(recordPath));
   m_dirty = true;
   refreshButtons();
   emit runStarted();
@@ -428,6 +673,9 @@ bool DashboardPage::startReplay(const QString& path, double speed) {
     (void)redraw();
     return false;
   }
+  // The plan the executed moves are compared with: the recorded run's cell (its header).
+  m_tracker.setLimits(m_runner->runCell().motion, cell::vertical_limits(m_runner->runCell()));
+  m_lastRecording.clear();
   m_source->setText(tr("replay of %1 (x%2)").arg(path).arg(speed));
   m_message = tr("Replaying %1.").arg(path);
   m_dirty = true;
@@ -484,6 +732,7 @@ void DashboardPage::onEvent(const QByteArray& json) {
 
 void DashboardPage::onStatus(const cellrun::RunStatus& status) {
   m_counters.addStatus(status, utcNow());
+  takeFeedback();
   if (status.robot.connected) m_everConnected[0] = true;
   if (status.encoder.connected) m_everConnected[1] = true;
   if (status.detections.connected) m_everConnected[2] = true;
@@ -493,9 +742,13 @@ void DashboardPage::onStatus(const cellrun::RunStatus& status) {
 void DashboardPage::onFinished(const QString& summary, int exitCode, const QString& error) {
   m_lastSummary = summary;
   m_lastExit = exitCode;
+  takeFeedback();  // the loop's thread has ended: every sample is in
   const QString end = QString::fromStdString(m_counters.end());
   m_message = error.isEmpty() ? tr("Run ended (%1), exit %2.").arg(end.isEmpty() ? tr("no end event") : end).arg(exitCode)
                               : tr("Run ended (%1): %2").arg(end, error);
+  if (!m_lastRecording.isEmpty() && QFileInfo::exists(m_lastRecording))
+    m_message += tr(" Recorded to %1.").arg(QDir::toNativeSeparators(m_lastRecording));
+  if (m_executedTotal > 0) m_message += tr(" %1 moves compared with their plan.").arg(m_executedTotal);
   m_dirty = true;
   (void)redraw();
   emit runFinished(exitCode);
@@ -572,6 +825,13 @@ void DashboardPage::refreshTexts() {
     m_timingChart->setPoints(points(c.timingErrors()));
     m_positionChart->setPoints(points(c.positionErrors()));
   }
+  if (m_movesDrawn != m_movesRevision) {
+    m_movesDrawn = m_movesRevision;
+    std::vector<widgets::TrendChart::Point> moves;
+    moves.reserve(m_executed.size());
+    for (const ExecutedMove& m : m_executed) moves.push_back({m.start, 1e3 * m.durationDifference});
+    m_moveChart->setPoints(std::move(moves));
+  }
   if (m_status->text() != m_message) m_status->setText(m_message);
 }
 
@@ -611,6 +871,9 @@ void DashboardPage::refreshButtons() {
   m_ack->setEnabled(unacknowledged);
   m_timeScale->setEnabled(!running);
   m_count->setEnabled(!running);
+  m_record->setEnabled(!running);
+  m_recordFolder->setEnabled(!running);
+  m_orphanReplay->setEnabled(!running);
 }
 
 double DashboardPage::redraw() {

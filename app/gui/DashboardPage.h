@@ -8,19 +8,29 @@
 //! Continue; Clear error and Reset robot ask to confirm). It runs the closed loop of `pickline-cli
 //! run` on a worker thread (CellRunner) against the Connections dock's hosts and ports (a live
 //! cell or pickline-robot-sim), or replays a `run --record` recording through the same loop.
-//! docs/dashboard.md.
+//! It records the runs it starts (Record: the same RunRecorder and file as `run --record`, in the
+//! recordings folder of the settings) and, at construction, offers back the recordings of that
+//! folder that have no end record (orphaned by a crash): Replay / Keep / Delete, in a banner that
+//! never blocks. Planned versus executed: every move of the 8 ms feedback against its plan, as a
+//! trend (issue 10, section 4). docs/dashboard.md.
 
 #include <QDateTime>
+#include <QStringList>
 #include <QWidget>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <vector>
+
+#include "ExecutedMoves.h"
 
 #include "pickline/cell/cell.hpp"
 #include "closed_loop_run.hpp"
 #include "run_counters.hpp"
 
+class QCheckBox;
 class QDoubleSpinBox;
+class QFrame;
 class QLabel;
 class QPushButton;
 class QSpinBox;
@@ -86,8 +96,39 @@ class DashboardPage : public QWidget {
   void setTimeScale(double k);
   void setCount(int count);
 
+  // ---- recording (issue 10, section 3; docs/recording.md "From the GUI") ----
+  //! QStandardPaths::AppDataLocation + "/recordings".
+  [[nodiscard]] static QString defaultRecordingsFolder();
+  //! Where the runs are recorded and orphans are looked for (QSettings "dashboard/recordingsFolder").
+  [[nodiscard]] QString recordingsFolder() const { return m_recordingsFolder; }
+  void setRecordingsFolder(const QString& folder);
+  //! Record the live runs started from now (the Record box; QSettings "dashboard/record").
+  void setRecordRuns(bool on);
+  [[nodiscard]] bool recordRuns() const;
+  //! The file the running or last run was recorded to ("" when it was not).
+  [[nodiscard]] QString lastRecording() const { return m_lastRecording; }
+  //! Recordings of the folder without an end record, offered back (the first is in the banner).
+  [[nodiscard]] const QStringList& offeredRecordings() const { return m_offered; }
+  //! True while the folder is being scanned (started by the constructor, off the GUI thread).
+  [[nodiscard]] bool isScanningRecordings() const { return m_scanning; }
+  //! Scans the recordings folder again (what the constructor does).
+  void scanRecordings();
+  //! The banner's buttons, for the first offered recording: replay it at 1x (it is then not
+  //! offered again), keep it (not offered again), delete it (asks to confirm).
+  bool replayOffered();
+  void keepOffered();
+  bool deleteOffered();
+
+  // ---- planned versus executed (issue 10, section 4) ----
+  //! The moves of the rolling window (the last 5 min of line time), oldest first.
+  [[nodiscard]] const std::deque<ExecutedMove>& executedMoves() const { return m_executed; }
+  //! Moves compared since the run started (also those that left the window).
+  [[nodiscard]] std::size_t executedMoveCount() const { return m_executedTotal; }
+
  signals:
   void runStarted();
+  //! The scan of the recordings folder ended; `orphans` are offered (maybe none).
+  void recordingsScanned(const QStringList& orphans);
   void runFinished(int exitCode);
   //! Counters or state changed (coalesced to the redraw period).
   void updated();
@@ -102,6 +143,10 @@ class DashboardPage : public QWidget {
   void refreshAlarms();
   bool confirm(const QString& question);
   void prepareCounters(const cell::Cell& cell);
+  void takeFeedback();
+  void showOffered();
+  void dropOffered();
+  [[nodiscard]] QString newRecordingPath() const;
 
   std::function<cell::Cell()> m_cell;
   std::function<LiveSettings()> m_settings;
@@ -121,6 +166,17 @@ class DashboardPage : public QWidget {
   std::size_t m_alarmRows{0};
   link::DobotAlarmTable m_alarmTable;
   QStringList m_alarmFiles;
+  QString m_recordingsFolder;
+  QString m_lastRecording;
+  QStringList m_offered;
+  QStringList m_offeredInfo;  // what the banner says about each
+  bool m_scanning{false};
+  std::shared_ptr<FeedbackTap> m_tap;
+  ExecutedMoveTracker m_tracker;
+  std::deque<ExecutedMove> m_executed;
+  std::size_t m_executedTotal{0};
+  std::uint64_t m_movesRevision{0};
+  std::uint64_t m_movesDrawn{~std::uint64_t{0}};
 
   QLabel* m_banner{nullptr};
   QLabel* m_robotMode{nullptr};
@@ -131,6 +187,14 @@ class DashboardPage : public QWidget {
   widgets::TrendChart* m_cycleChart{nullptr};
   widgets::TrendChart* m_timingChart{nullptr};
   widgets::TrendChart* m_positionChart{nullptr};
+  widgets::TrendChart* m_moveChart{nullptr};
+  QFrame* m_orphanBanner{nullptr};
+  QLabel* m_orphanText{nullptr};
+  QPushButton* m_orphanReplay{nullptr};
+  QPushButton* m_orphanKeep{nullptr};
+  QPushButton* m_orphanDelete{nullptr};
+  QCheckBox* m_record{nullptr};
+  QPushButton* m_recordFolder{nullptr};
   QTableWidget* m_alarms{nullptr};
   QPushButton* m_start{nullptr};
   QPushButton* m_stop{nullptr};

@@ -135,6 +135,16 @@ int main(int argc, char** argv) {
                    qPrintable(parser.value(benchDashboard)));
       return 2;
     }
+    if (parser.isSet(shotSize)) {  // the window size of the pictures (e.g. 1280x720)
+      const QStringList wh = parser.value(shotSize).split(QLatin1Char('x'));
+      const int w = wh.size() == 2 ? wh[0].toInt() : 0, h = wh.size() == 2 ? wh[1].toInt() : 0;
+      if (w < 320 || h < 240 || w > 8000 || h > 8000) {
+        std::fprintf(stderr, "error: --size must be WxH with W in [320, 8000] and H in [240, 8000] px, got '%s'\n",
+                     qPrintable(parser.value(shotSize)));
+        return 2;
+      }
+      window.resize(w, h);
+    }
     return pickline::gui::runDashboardBench(window, parser.value(connectSpec), seconds, okK ? k : -1.0,
                                             parser.value(dashboardShots));
   }
