@@ -4,6 +4,7 @@
 // the 2D view against the simulator's documented motion and its GetPose, the live TCP speed
 // against the closed-form S-curve of the move, a killed simulator with reconnect and backoff, the
 // heartbeat timeout of a stalled feedback, and the settings in QSettings.
+#include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QRegularExpression>
@@ -216,6 +217,48 @@ class ConnectionPanelTest : public QObject {
              qPrintable(QStringLiteral("start %1 s after the rest packet, first moving packet at %2 s").arg(bestStart).arg(x1)));
     QVERIFY2(last - bestStart >= T - 0.0012 && last - bestStart <= T + lastGap + 0.0001,
              qPrintable(QStringLiteral("%1 - %2 vs %3 (last gap %4)").arg(last).arg(bestStart).arg(T).arg(lastGap)));
+  }
+
+  // Planned versus executed in the profile plots: a controller with F = 0.9 x the cell's
+  // (--speed-scale 0.9) runs a 304.1 mm straight move; the readout shows its duration and peak
+  // speed against the cell's plan for that distance: executed - planned = T(L, 405) - T(L, 450)
+  // (the harness's closed form) and 405 - 450 mm/s.
+  void executedMoveReadoutShowsTheSlowerController() {
+    SimProcess sim;
+    sim.start({"--speed-scale", "0.9", "--time-scale", "5"});
+    auto w = makeWindow();
+    w->show();
+    auto* panel = w->findChild<ConnectionPanel*>();
+    auto* overlay = w->findChild<LiveOverlay*>();
+    QVERIFY(panel && overlay);
+    panel->setSettings(settingsFor(sim));
+    panel->toggle(LiveSource::Robot);
+    QTRY_COMPARE_WITH_TIMEOUT(panel->stateText(LiveSource::Robot), QStringLiteral("connected"), 5000);
+    TcpClient dash(sim.port("dashboard_port")), motion(sim.port("motion_port"));
+    QCOMPARE(dash.request("EnableRobot()").error_id, 0);
+    QCOMPARE(motion.request("MovL(150,200,0,0,User=1)").error_id, 0);
+    QCOMPARE(motion.request("Sync()", 20000).error_id, 0);
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(w->workspaceView()->livePose().tool.x - 150.0) < 1e-6, 3000);
+    QTest::qWait(300);
+    QCOMPARE(motion.request("MovL(-150,250,0,0,User=1)").error_id, 0);
+    QCOMPARE(motion.request("Sync()", 20000).error_id, 0);
+    const double L = std::hypot(300.0, 50.0);
+    QTRY_VERIFY_WITH_TIMEOUT(!overlay->liveMoveParts().empty() &&
+                                 std::abs(overlay->liveMoveParts().back().distance - L) < 0.05,
+                             3000);
+    const auto& m = overlay->liveMoveParts().back();
+    QCOMPARE(m.axis, pickline::motion::MoveAxis::Level);
+    const double expected = pickline::testing::restToRestTime(L, 405.0, 1000.0, 15000.0) -
+                            pickline::testing::restToRestTime(L, 450.0, 1000.0, 15000.0);
+    QVERIFY2(std::abs(m.durationDifference - expected) < 0.002,
+             qPrintable(QStringLiteral("%1 vs %2").arg(m.durationDifference).arg(expected)));
+    QVERIFY(std::abs(m.measuredPeakSpeed - 405.0) < 0.5);
+    QVERIFY(w->profilePlot()->hasExecutedMove());
+    const QString text = w->profilePlot()->executedReadout();
+    QVERIFY2(text.contains(QStringLiteral("ΔT = +%1 ms").arg(1e3 * m.durationDifference, 0, 'f', 1)) &&
+                 text.contains(QStringLiteral("Δv = -45.0 mm/s")) && text.contains(QStringLiteral("L = 304.1 mm")),
+             qPrintable(text));
+    QVERIFY(w->findChild<QLabel*>(QStringLiteral("plotReadout"))->text().contains(QStringLiteral("Executed level move")));
   }
 
   // SIGKILL the simulator: the robot goes to "waiting" with growing backoff delays (0.1, 0.2,

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "LimitFitDialog.h"
+#include "pickline/widgets/ProfilePlotWidget.h"
 #include "pickline/link/dobot_feedback.hpp"
 #include "pickline/record/recording.hpp"
 #include "reference_scurve.hpp"
@@ -21,17 +22,18 @@ namespace {
 
 const testing::Law kLaw{380.0, 900.0, 11000.0};
 
-QString writeRecording(const QString& dir, int moves) {
+struct Piece {
+  double t0, L, sign, x0;
+  std::array<double, 7> d;
+};
+
+QString writeRecording(const QString& dir, int moves, std::vector<Piece>* out = nullptr) {
   const QString path = QDir(dir).filePath(QStringLiteral("moves.plrec"));
   record::RecordingWriter w;
   if (!w.open(path.toStdString())) return {};
   w.append({record::RecordType::LinkName, 0, 0, 0, 0, 0, "dobot.feedback"});
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> len(20.0, 400.0);
-  struct Piece {
-    double t0, L, sign, x0;
-    std::array<double, 7> d;
-  };
   std::vector<Piece> pieces;
   double t = 0.2, x = 0.0;
   for (int i = 0; i < moves; ++i) {
@@ -58,6 +60,7 @@ QString writeRecording(const QString& dir, int moves) {
               link::encode_feedback(packet)});
   }
   w.close();
+  if (out) *out = pieces;
   return path;
 }
 
@@ -97,6 +100,50 @@ class LimitFitDialogTest : public QObject {
     apply->click();
     QCOMPARE(spy.count(), 1);
     QCOMPARE(spy.at(0).at(0).value<motion::MotionLimits>(), *merged);
+  }
+
+  // A selected move over its fit: the plots show the fitted S-curve (its duration the reference
+  // S-curve's of the move's true length and limits), the plan of the limits in use pinned, and the
+  // samples' mean speeds, which lie on the fitted curve; t = 0 is the move's true start.
+  void drawsTheFitOverTheSamplesOfASelectedMove() {
+    QTemporaryDir dir;
+    std::vector<Piece> pieces;
+    const QString rec = writeRecording(dir.path(), 14, &pieces);
+    const motion::MotionLimits inUse{450.0, 1000.0, 15000.0};
+    gui::LimitFitDialog dialog(inUse, inUse);
+    QVERIFY(dialog.loadRecording(rec));
+    QCOMPARE(dialog.moveCount(), 14);
+    QCOMPARE(dialog.selectedMove(), 0);  // the first is shown at once
+    auto* plot = dialog.plot();
+    using Q = widgets::ProfilePlotWidget::Quantity;
+    for (int k : {0, 5, 13}) {
+      QVERIFY(dialog.selectMove(k));
+      const Piece& p = pieces[static_cast<std::size_t>(k)];
+      QVERIFY(std::abs(dialog.moves()[static_cast<std::size_t>(k)].distance - p.L) < 1e-6);
+      const double T = testing::total(p.d);
+      QCOMPARE(plot->data().moves.size(), std::size_t{1});
+      QVERIFY2(std::abs(plot->data().moves[0].profile.duration - T) < 2e-3 * T,
+               qPrintable(QStringLiteral("%1 vs %2").arg(plot->data().moves[0].profile.duration).arg(T)));
+      QVERIFY2(std::abs(dialog.selectedStart() - p.t0) < 1e-3, qPrintable(QString::number(dialog.selectedStart() - p.t0)));
+      QVERIFY(plot->hasPinned());
+      QCOMPARE(plot->pinnedData().moves[0].profile.input.limits, inUse);
+      const auto& speed = plot->liveSeries(Q::Velocity);
+      QVERIFY(speed.size() >= static_cast<std::size_t>(T / 0.008));
+      double worst = 0.0;
+      for (std::size_t i = 0; i < speed.size(); ++i) {
+        const QPointF s = speed.samples()[i];
+        if (s.x() < 0.004 || s.x() > T - 0.004) continue;  // the curve is drawn over [0, T]
+        worst = std::max(worst, std::abs(s.y() - plot->valueAt(Q::Velocity, s.x())));
+      }
+      QVERIFY2(worst < 3.0, qPrintable(QStringLiteral("move %1: measured speed %2 mm/s off the fit").arg(k).arg(worst)));
+      QVERIFY(plot->liveSeries(Q::Position).size() > speed.size());
+    }
+    QVERIFY(!dialog.selectMove(14));
+    dialog.resize(1200, 640);
+    dialog.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+    if (qEnvironmentVariableIsSet("PICKLINE_SCREENSHOT_DIR"))
+      dialog.grab().save(QDir(qEnvironmentVariable("PICKLINE_SCREENSHOT_DIR")).filePath(QStringLiteral("limit-fit-dialog-move.png")));
   }
 
   void noFeedbackIsSaidAndApplyStaysOff() {
