@@ -155,21 +155,22 @@ class DashboardRecordTest : public QObject {
   // run took them, and reproduces it (without them it would have committed picks the run did not).
   void operatorRequestsAreRecorded() {
     SimProcess sim;
-    sim.start({"--time-scale", "20", "--count", "14", "--rate", "20", "--seed", "4", "--stream-start", "enable"});
+    sim.start({"--time-scale", "20", "--count", "40", "--rate", "20", "--seed", "4", "--stream-start", "enable"});
     auto page = makePage(settingsFor(sim));
     page->setRecordingsFolder(newFolder("recordings-requests"));
     page->setRecordRuns(true);
     page->setTimeScale(20.0);
-    page->setCount(14);
+    page->setCount(40);  // 2 min of line time at 20 per minute: 6 s of wall time
     QSignalSpy finished(page.get(), &DashboardPage::runFinished);
     QVERIFY(page->startLive());
     QTRY_VERIFY_WITH_TIMEOUT(page->counters().hasStatus() && page->counters().shift().picked >= 2, 60000);
     page->pauseLine();
     QTRY_VERIFY_WITH_TIMEOUT(page->counters().status().line == pickline::cellrun::LineState::Paused, 5000);
-    QTest::qWait(1500);  // 30 s of line time: workpieces are let go
+    QTest::qWait(1000);  // 20 s of line time: workpieces are let go
+    QVERIFY(finished.isEmpty());
     page->continueLine();
-    QTRY_VERIFY_WITH_TIMEOUT(page->counters().status().line != pickline::cellrun::LineState::Paused, 5000);
-    const bool ended = !finished.isEmpty() || finished.wait(120000);  // 14 workpieces may all be done by now
+    QTRY_VERIFY_WITH_TIMEOUT(page->counters().status().line == pickline::cellrun::LineState::Running, 5000);
+    const bool ended = !finished.isEmpty() || finished.wait(120000);
     QVERIFY2(ended, qPrintable(QStringLiteral("line %1, picked %2, missed %3, detected %4, status: %5")
                                    .arg(static_cast<int>(page->counters().status().line))
                                    .arg(page->counters().shift().picked)
