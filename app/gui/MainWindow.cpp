@@ -234,8 +234,15 @@ void MainWindow::Private::buildViews() {
                                 },
                                 tabs);
   dashboard->setObjectName(QStringLiteral("dashboardPage"));
-  tabs->addTab(dashboard, tr("Dashboard"));
-  pages[static_cast<int>(View::Dashboard)] = dashboard;
+  // Every counter row stays visible (the page's minimum height, about 720 px): on a smaller
+  // window (1280x720) the page scrolls instead of forcing the window taller than the screen.
+  auto* dashboardScroll = new QScrollArea(tabs);
+  dashboardScroll->setObjectName(QStringLiteral("dashboardScroll"));
+  dashboardScroll->setWidgetResizable(true);
+  dashboardScroll->setFrameShape(QFrame::NoFrame);
+  dashboardScroll->setWidget(dashboard);
+  tabs->addTab(dashboardScroll, tr("Dashboard"));
+  pages[static_cast<int>(View::Dashboard)] = dashboardScroll;
 
   q->setCentralWidget(tabs);
 
