@@ -235,12 +235,13 @@ void MainWindow::Private::buildViews() {
                                 },
                                 tabs);
   dashboard->setObjectName(QStringLiteral("dashboardPage"));
-  // The page needs about 810x690 px; in a scroll area it never sets the window's minimum (1280x720).
+  // Every counter row stays visible (the page's minimum height, about 720 px): on a smaller
+  // window (1280x720) the page scrolls instead of forcing the window taller than the screen.
   auto* dashboardScroll = new QScrollArea(tabs);
   dashboardScroll->setObjectName(QStringLiteral("dashboardScroll"));
-  dashboardScroll->setWidget(dashboard);
   dashboardScroll->setWidgetResizable(true);
   dashboardScroll->setFrameShape(QFrame::NoFrame);
+  dashboardScroll->setWidget(dashboard);
   tabs->addTab(dashboardScroll, tr("Dashboard"));
   pages[static_cast<int>(View::Dashboard)] = dashboardScroll;
 
