@@ -82,6 +82,16 @@ BlendedDoorTimes blended_door_times(double level_distance, double up_height, dou
   return blended_door_times(level_distance, make_blended_door_model(up_height, down_height, arch, limits));
 }
 
+const char* to_string(DoorKind kind) noexcept {
+  return kind == DoorKind::Blended ? "blended" : "sequential";
+}
+
+std::optional<DoorKind> door_kind_from_string(std::string_view name) noexcept {
+  if (name == "sequential") return DoorKind::Sequential;
+  if (name == "blended") return DoorKind::Blended;
+  return std::nullopt;
+}
+
 const char* to_string(BlendedRegime regime) noexcept {
   return regime == BlendedRegime::VerticalBound ? "vertical-bound" : "level-bound";
 }

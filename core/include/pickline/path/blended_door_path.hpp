@@ -30,6 +30,8 @@
 //! Units: mm, s, mm/s, mm/s^2, mm/s^3.
 
 #include <array>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "pickline/common/validation.hpp"
@@ -37,6 +39,17 @@
 #include "pickline/path/door_path.hpp"
 
 namespace pickline::path {
+
+//! Which door-path model a move (and the prediction's time model) uses.
+enum class DoorKind {
+  Sequential,  //!< the paper's door path (Figure 3, eq. (1)): up, then level, then down
+  Blended,     //!< the blended door path of this file (Jump with arch heights)
+};
+
+//! "sequential", "blended".
+[[nodiscard]] const char* to_string(DoorKind kind) noexcept;
+//! Inverse of to_string(DoorKind); nullopt for an unknown name.
+[[nodiscard]] std::optional<DoorKind> door_kind_from_string(std::string_view name) noexcept;
 
 //! The arch parameters of one move kind (Dobot Arch: StartHeight, EndHeight; the top is the door
 //! path's up_height / down_height, Dobot's zLimit).
