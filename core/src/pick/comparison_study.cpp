@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <fmt/format.h>
+
 namespace pickline::pick {
 
 namespace {
@@ -32,6 +34,35 @@ bool same_pick(const PredictionResult& a, const PredictionResult& b) {
 
 }  // namespace
 
+path::ArchHeights comparison_arch(const ComparisonSet& set, const ComparisonOptions& options) noexcept {
+  return {options.start_height.value_or(kDefaultArchFraction * set.up_height),
+          options.end_height.value_or(kDefaultArchFraction * set.down_height)};
+}
+
+Validation validate_comparison_options(const ComparisonLayout& layout, const ComparisonOptions& options) {
+  if (options.timing_repeats < 1)
+    return Validation::invalid("timing_repeats",
+                               fmt::format("timing_repeats must be at least 1, got {}", options.timing_repeats));
+  if (options.door != path::DoorKind::Sequential && options.door != path::DoorKind::Blended)
+    return Validation::invalid("door", "door must be sequential or blended");
+  if (options.door != path::DoorKind::Blended) return Validation::valid();
+  for (const ComparisonSet& set : layout.sets) {
+    const struct {
+      const char* field;
+      const std::optional<double>& value;
+      double top;
+      const char* top_name;
+    } checks[] = {{"start_height", options.start_height, set.up_height, "L_up"},
+                  {"end_height", options.end_height, set.down_height, "L_down"}};
+    for (const auto& c : checks)
+      if (c.value && !(std::isfinite(*c.value) && *c.value > 0.0 && *c.value <= c.top))
+        return Validation::invalid(
+            c.field, fmt::format("{} must be in (0, {}] mm (the top height {} of set {}), got {}", c.field,
+                                 format_value(c.top), c.top_name, set.name, format_value(*c.value)));
+  }
+  return Validation::valid();
+}
+
 ComparisonReport run_comparison(const ComparisonLayout& layout, const ComparisonOptions& options) {
   ComparisonReport report;
   const int repeats = std::max(options.timing_repeats, 1);
@@ -50,6 +81,8 @@ ComparisonReport run_comparison(const ComparisonLayout& layout, const Comparison
         in.blend_radius = layout.blend_radius;
         in.limits = set.limits;
         in.area = layout.area;
+        in.door = options.door;
+        in.arch = comparison_arch(set, options);
         const PredictionResult reference = predict(in, Method::Exhaustive);
         for (Method method : options.methods) {
           ComparisonCase c;
@@ -70,6 +103,7 @@ ComparisonReport run_comparison(const ComparisonLayout& layout, const Comparison
       ComparisonSummary s;
       s.set = set.name;
       s.method = method;
+      s.door = options.door;
       double sum_t = 0.0, sum_pick = 0.0, sum_ns = 0.0;
       for (std::size_t i = first; i < report.cases.size(); ++i) {
         const ComparisonCase& c = report.cases[i];

@@ -2,7 +2,8 @@
 // bisection on the first sample that is feasible (and on each transition where a window between
 // two infeasible samples is possible, see below). Independent of the interval machinery and of
 // the level-move rule's critical points: it uses only g(T) = T - T_total(|E F(T)|) with T_total
-// from path::door_times (eq. (1) on the motion library's rest-to-rest law) and the rule's
+// from path::door_times (eq. (1) on the motion library's rest-to-rest law), or for the blended door
+// from path::blended_door_times, and the rule's
 // verdict for the one move E -> F(T) (LevelMoveModel::block).
 #include <cmath>
 
@@ -49,9 +50,13 @@ PredictionResult detail::predict_exhaustive(const PredictionInput& in, const Lev
   detail::build_critical_points(cp, in, m, &level);
   if (cp.stretches.empty()) return detail::no_pick(cp, Method::Exhaustive, detail::empty_status(cp), 0);
   int evals = 0;
+  // T_total straight from the path library: eq. (1) (door_times) or the blended door's closed form
+  // (blended_door_times from scratch, not the prediction's DoorModel).
+  const bool blended = in.door == path::DoorKind::Blended;
   auto g = [&](double t) {
     ++evals;
     const double h = m.dist(m.x_at(t));
+    if (blended) return t - path::blended_door_times(h, in.up_height, in.down_height, in.arch, in.limits).t_total;
     return t - path::door_times(h, in.up_height, in.down_height, in.blend_radius, in.limits).t_total;
   };
   auto clear = [&](double t) { return level.block({m.x_at(t), m.yd}) == LevelMoveBlock::None; };

@@ -58,8 +58,8 @@ Validation PredictionInput::validate() const {
 }
 
 Validation detail::validate_fields(const PredictionInput& in) {
-  const auto& [effector, workpiece, conveyor_velocity, up_height, down_height, blend_radius, limits, area,
-               arm] = in;
+  const auto& [effector, workpiece, conveyor_velocity, up_height, down_height, blend_radius, limits, door, arch,
+               area, arm] = in;
   if (auto v = limits.validate(); !v.ok()) return with_prefix("limits.", v);
   if (auto v = area.validate(); !v.ok()) return with_prefix("area.", v);
   if (arm)
@@ -88,6 +88,14 @@ Validation detail::validate_fields(const PredictionInput& in) {
   if (!detail::in_closed(blend_radius, 0.0, std::min(up_height, down_height)))
     return check_range("blend_radius", blend_radius, 0.0, std::min(up_height, down_height),
                        "mm (0 to min(up_height, down_height))");
+  if (door != path::DoorKind::Sequential && door != path::DoorKind::Blended)
+    return Validation::invalid("door", fmt::format("door must be sequential or blended, got {}", static_cast<int>(door)));
+  if (door == path::DoorKind::Blended) {
+    if (!detail::in_closed(arch.start_height, 0.0, up_height))
+      return check_range("arch.start_height", arch.start_height, 0.0, up_height, "mm (0 to up_height)");
+    if (!detail::in_closed(arch.end_height, 0.0, down_height))
+      return check_range("arch.end_height", arch.end_height, 0.0, down_height, "mm (0 to down_height)");
+  }
   return Validation::valid();
 }
 

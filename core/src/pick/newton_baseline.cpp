@@ -11,7 +11,8 @@
 // can be there first, else the iteration restarts from there; a root downstream of the last
 // stretch is "too late" (or, when a root was blocked by the level-move rule, that rule's status).
 // With a corner radius r > 0, L(T) uses the full radius (valid for |EF| >= 2r) and the pick is
-// re-checked with the exact time model.
+// re-checked with the exact time model. Blended door: L(T) is the level-bound law of
+// path/blended_door_path.hpp (T - t_offset for the level S-curve); see the vertical-bound rule below.
 #include <cmath>
 #include <numbers>
 
@@ -60,6 +61,7 @@ PredictionResult detail::predict_ni(const PredictionInput& in, const LevelMoveMo
   double T = m.t_total(std::sqrt(l_de2));  // F_0 = D
   const double t_limit = m.time_at(cp.stretches.items[cp.stretches.count - 1].x_end);
   std::size_t restarts = 0;
+  bool flat_restarted = false;
   while (true) {
     bool converged = false;
     for (int k = 0; k < kNiMaxIterations; ++k) {
@@ -78,6 +80,17 @@ PredictionResult detail::predict_ni(const PredictionInput& in, const LevelMoveMo
     }
     if (!converged || T < 0.0)
       return detail::no_pick(cp, Method::Ni, PredictionStatus::NoConvergence, iterations);
+    // Blended door: L(T) above is the level-bound law (T_total = t_offset + T_level). A root before
+    // T_up + T_down lies in the vertical-bound regime, where no move is shorter than T_up + T_down:
+    // the pick moves to T = T_up + T_down if the workpiece is then within L*, else the iteration
+    // restarts from there (once).
+    if (m.blended && T < m.t_vertical) {
+      T = m.t_vertical;
+      if (m.slack(m.x_at(T)) < 0.0 && !flat_restarted) {
+        flat_restarted = true;
+        continue;
+      }
+    }
     const double x = m.x_at(T);
     const PickStretch* next_start = nullptr;
     for (std::size_t k = 0; k < cp.pick_stretch_count; ++k) {

@@ -61,14 +61,26 @@ PredictionResult pick_at(const PredictionInput& in, const DoorModel& m, const Cr
   r.pick_point = {x, m.yd};
   r.pick_time = m.time_at(x);
   r.level_distance = m.dist(x);
-  const path::DoorTimes t = path::door_times(r.level_distance, in.up_height, in.down_height, in.blend_radius,
-                                             in.limits);
-  r.t_up = t.t_up;
-  r.t_level = t.t_level;
-  r.t_down = t.t_down;
-  r.t_total = t.t_total;
+  r.door = in.door;
+  if (in.door == path::DoorKind::Blended) {
+    const path::BlendedDoorTimes t = path::blended_door_times(r.level_distance, m.bm);
+    r.t_up = t.t_up;
+    r.t_level = t.t_level;
+    r.t_down = t.t_down;
+    r.t_total = t.t_total;
+    r.regime = t.regime;
+    r.level_breakpoint = t.level_breakpoint;
+    r.part = m.level.part(r.level_distance);
+  } else {
+    const path::DoorTimes t = path::door_times(r.level_distance, in.up_height, in.down_height, in.blend_radius,
+                                               in.limits);
+    r.t_up = t.t_up;
+    r.t_level = t.t_level;
+    r.t_down = t.t_down;
+    r.t_total = t.t_total;
+    r.part = m.level.part(t.level_length);
+  }
   r.wait_time = std::max(r.pick_time - r.t_total, 0.0);
-  r.part = m.level.part(t.level_length);
   r.interval = interval_index_at(cp, x);
   r.at_entry = at_entry;
   r.iterations = evaluations;
@@ -105,18 +117,33 @@ PredictionResult predict(const PredictionInput& input, Method method) {
   const detail::LevelMoveModel level(input.area, input.arm, input.effector);
   if (Validation v = detail::start_validation(level, input.area, input.arm, input.effector, "effector"); !v.ok())
     return invalid(std::move(v));
+  PredictionResult r;
   switch (method) {
-    case Method::Ni: return detail::predict_ni(input, level);
-    case Method::Exhaustive: return detail::predict_exhaustive(input, level);
-    case Method::Proposed: break;
+    case Method::Ni: r = detail::predict_ni(input, level); break;
+    case Method::Exhaustive: r = detail::predict_exhaustive(input, level); break;
+    case Method::Proposed: r = detail::predict_proposed(input, level); break;
   }
-  return detail::predict_proposed(input, level);
+  r.door = input.door;
+  return r;
 }
 
 path::DoorPathInput door_path_for(const PredictionInput& input, const PredictionResult& result, double start_z) {
   return path::door_move_input({input.effector.x, input.effector.y, start_z}, result.pick_point.x,
                                result.pick_point.y, input.up_height, input.down_height, input.blend_radius,
                                input.limits);
+}
+
+path::BlendedDoorInput blended_door_path_for(const PredictionInput& input, const PredictionResult& result,
+                                             double start_z) {
+  path::BlendedDoorInput b;
+  b.start = {input.effector.x, input.effector.y, start_z};
+  b.target_x = result.pick_point.x;
+  b.target_y = result.pick_point.y;
+  b.up_height = input.up_height;
+  b.down_height = input.down_height;
+  b.arch = input.arch;
+  b.limits = input.limits;
+  return b;
 }
 
 }  // namespace pickline::pick

@@ -65,7 +65,7 @@ struct Solver {
   // interval's end. One law evaluation instead of the solve.
   [[nodiscard]] bool hopeless(const PickInterval& iv) const noexcept {
     const double h_min = std::min(iv.distance_begin, iv.distance_end);
-    return m.time_at(iv.x_end) < m.t_ud_full + m.level.duration(m.s_of_h(h_min));
+    return m.time_at(iv.x_end) < m.t_total_at_least(h_min);
   }
 
   // Distance from E beyond which g is monotone in the lower part of an interval of part p.
@@ -192,6 +192,16 @@ struct Solver {
     return polish_x(m.x_at(t), xb);
   }
 
+  // Blended door, vertical-bound piece (|EF| < L*): T_total = T_up + T_down does not depend on
+  // the distance, g(x) = (x - x_d) / v_c - (T_up + T_down) rises through 0 at most once. The
+  // interval method's structure (eqs. (15)-(17)) does not hold here; the root is bracketed by the
+  // piece's ends and found by TOMS 748 (Boost.Math).
+  std::optional<double> flat(double xa, double xb) {
+    if (g(xa) >= 0.0) return xa;
+    if (g(xb) < 0.0) return std::nullopt;
+    return solve_x(xa, xb);
+  }
+
   // Piece where the corner radius shrinks (|EF| < 2r): scan, then bracket.
   std::optional<double> scan(double xa, double xb) {
     double prev = xa;
@@ -265,7 +275,9 @@ struct Solver {
       if (x > cuts[n - 1] && x < iv.x_end) cuts[n++] = x;
     };
     const double h_mono = iv.approaching ? 0.0 : monotone_distance(iv.part);
-    const double h_blend = m.r > 0.0 ? 2.0 * m.r : 0.0;
+    // Sequential: the corner radius shrinks below 2r. Blended (r = 0): the switch between the
+    // vertical-bound and the level-bound regime at L* (T_total has a kink there).
+    const double h_blend = m.blended ? m.l_star : (m.r > 0.0 ? 2.0 * m.r : 0.0);
     if (iv.approaching) {
       add_cut_at_distance(h_blend);  // distance decreases along x
     } else {
@@ -279,7 +291,9 @@ struct Solver {
       const double xm = 0.5 * (xa + xb);
       const double hm = m.dist(xm);
       std::optional<double> x;
-      if (hm < h_blend)
+      if (m.blended && hm < h_blend)
+        x = flat(xa, xb);
+      else if (hm < h_blend)
         x = scan(xa, xb);
       else if (iv.approaching || hm >= h_mono)
         x = monotone(iv.part, iv.approaching, xa, xb);
@@ -341,7 +355,7 @@ PredictionResult detail::predict_proposed(const PredictionInput& in, const Level
   // corner radius, T_level grows with h).
   auto may_be_in_time = [&](double a, double b) {
     const double h_min = (m.xe > a && m.xe < b) ? m.dy : std::min(m.dist(a), m.dist(b));
-    return m.time_at(b) >= m.t_ud_full + m.level.duration(m.s_of_h(h_min));
+    return m.time_at(b) >= m.t_total_at_least(h_min);
   };
   bool rule_bit = false;
   for (std::size_t k = 0; k < cp.stretches.count && !rule_bit; ++k) {

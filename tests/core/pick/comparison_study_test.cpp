@@ -87,6 +87,53 @@ TEST(ComparisonStudy, RunsEveryMethodOnEveryCase) {
   }
 }
 
+TEST(ComparisonStudy, BlendedDoorRunsTheSameCasesWithTheBlendedModel) {
+  // --door blended: every case with door = Blended and arch heights 25 % of the set's heights
+  // (or the given ones); proposed == exhaustive in every case; each case's pick is never later
+  // than the sequential run's (T_total(blended) <= eq. (1) for r = 0, the layout's radius).
+  const LayoutLoadResult r = load_comparison_layout(kLayout);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r.layout.blend_radius, 0.0);
+  ComparisonOptions seq;
+  seq.timing_repeats = 1;
+  seq.methods = {Method::Proposed};
+  ComparisonOptions bl = seq;
+  bl.door = path::DoorKind::Blended;
+  bl.methods = {Method::Proposed, Method::Exhaustive};
+  ASSERT_TRUE(validate_comparison_options(r.layout, bl).ok());
+  const ComparisonReport a = run_comparison(r.layout, seq);
+  const ComparisonReport b = run_comparison(r.layout, bl);
+  ASSERT_EQ(b.cases.size(), 2 * a.cases.size());
+  std::size_t k = 0;
+  for (const ComparisonCase& c : b.cases) {
+    EXPECT_EQ(c.input.door, path::DoorKind::Blended);
+    const ComparisonSet& set = r.layout.sets[c.set_index];
+    EXPECT_EQ(c.input.arch, (path::ArchHeights{0.25 * set.up_height, 0.25 * set.down_height}));
+    EXPECT_TRUE(c.matches_reference) << c.set << " case " << c.case_index;
+    if (c.method != Method::Proposed) continue;
+    const ComparisonCase& s = a.cases[k++];
+    ASSERT_EQ(s.case_index, c.case_index);
+    if (s.result.reachable) {
+      ASSERT_TRUE(c.result.reachable);
+      EXPECT_LE(c.result.pick_time, s.result.pick_time + 1e-9);
+    }
+  }
+  for (const ComparisonSummary& s : b.summaries) EXPECT_EQ(s.door, path::DoorKind::Blended);
+  // Given heights are used as given, and checked against every set's tops.
+  bl.start_height = 10.0;
+  bl.end_height = 30.0;
+  const ComparisonReport g = run_comparison(r.layout, bl);
+  EXPECT_EQ(g.cases.front().input.arch, (path::ArchHeights{10.0, 30.0}));
+  bl.start_height = 70.0;  // above the 60 mm of T1(c)
+  const Validation v = validate_comparison_options(r.layout, bl);
+  EXPECT_EQ(v.field, "start_height");
+  EXPECT_NE(v.message.find("(0, 60]"), std::string::npos) << v.message;
+  EXPECT_NE(v.message.find("T1(c)"), std::string::npos) << v.message;
+  EXPECT_NE(v.message.find("70"), std::string::npos) << v.message;
+  bl.start_height = 0.0;
+  EXPECT_EQ(validate_comparison_options(r.layout, bl).field, "start_height");
+}
+
 TEST(ComparisonStudy, BadLayoutsNameTheField) {
   EXPECT_EQ(parse_comparison_layout("{").error.field, "layout");
   EXPECT_EQ(parse_comparison_layout("[]").error.field, "layout");

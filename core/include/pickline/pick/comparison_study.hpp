@@ -5,6 +5,7 @@
 //! JSON parsing lives in comparison_layout_json.cpp (the edge); run_comparison is pure.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -68,6 +69,7 @@ struct ComparisonSummary {
   std::size_t reachable{0};     //!< cases with a pick
   double mean_t_total{0.0};     //!< mean T_total over reachable cases [s]
   double mean_pick_time{0.0};   //!< mean pick time T (T_total + wait) over reachable cases [s]
+  path::DoorKind door{path::DoorKind::Sequential};  //!< door model of the run
   double mean_solve_ns{0.0};    //!< mean of the per-case median solve times [ns]
   std::size_t matches_reference{0};  //!< cases equal to exhaustive
   std::size_t later_than_reference{0};  //!< reachable cases with a later pick than exhaustive
@@ -77,7 +79,22 @@ struct ComparisonSummary {
 struct ComparisonOptions {
   std::vector<Method> methods{Method::Proposed, Method::Ni, Method::Exhaustive};  //!< methods
   int timing_repeats{15};       //!< repetitions per case for the median solve time, >= 1
+  path::DoorKind door{path::DoorKind::Sequential};  //!< door model of every case (PredictionInput::door)
+  //! Blended: start height of every case [mm], in (0, L_up] of each set; empty = 25 % of the set's L_up
+  std::optional<double> start_height;
+  //! Blended: end height of every case [mm], in (0, L_down] of each set; empty = 25 % of the set's L_down
+  std::optional<double> end_height;
 };
+
+//! Fraction of the top height used for the arch heights the options leave empty [-].
+inline constexpr double kDefaultArchFraction = 0.25;
+
+//! The arch heights run_comparison uses for `set` (the options' or 25 % of the set's heights).
+[[nodiscard]] path::ArchHeights comparison_arch(const ComparisonSet& set, const ComparisonOptions& options) noexcept;
+
+//! Checks the options against the layout: timing_repeats >= 1, the door a known one, and given
+//! arch heights in (0, top] for every set ("start_height" / "end_height", naming the set).
+[[nodiscard]] Validation validate_comparison_options(const ComparisonLayout& layout, const ComparisonOptions& options);
 
 //! Everything the study produced.
 struct ComparisonReport {

@@ -63,10 +63,16 @@ struct PredictionResult {
   Point2 pick_point;          //!< F, where the effector meets the workpiece [mm]
   double pick_time{0.0};      //!< T, time until the workpiece is at F [s] (= t_total + wait)
   double wait_time{0.0};      //!< T - T_total >= 0, robot idle time (pick at an area entry) [s]
-  double t_total{0.0};        //!< T_total = T_up + T_level + T_down, robot motion time [s]
+  double t_total{0.0};        //!< T_total, robot motion time [s]: T_up + T_level + T_down (eq. (1)), blended:
+                              //!< max(T_up + T_down, t_up_to_start + T_level + t_end_to_surface)
   double t_up{0.0};           //!< T_up [s]
   double t_level{0.0};        //!< T_level [s]
   double t_down{0.0};         //!< T_down [s]
+  path::DoorKind door{path::DoorKind::Sequential};  //!< door model of the prediction (input.door)
+  //! Blended: which constraint sets T_total at the pick (vertical-bound: |EF| < L*); LevelBound for
+  //! the sequential door.
+  path::BlendedRegime regime{path::BlendedRegime::LevelBound};
+  double level_breakpoint{0.0};  //!< Blended: L*, the level distance where the regimes meet [mm]; 0 otherwise
   double level_distance{0.0};  //!< |EF|, horizontal distance E -> F [mm]
   motion::Part part{motion::Part::I};  //!< S-curve part of the level motion (I, II, III)
   int interval{-1};           //!< index into CriticalPoints::intervals of the pick, -1 if none
@@ -100,5 +106,9 @@ inline constexpr int kNiMaxIterations = 60;
 //! to the pick point, with the prediction's heights, radius (shrunk to fit) and limits.
 [[nodiscard]] path::DoorPathInput door_path_for(const PredictionInput& input,
                                                 const PredictionResult& result, double start_z = 0.0);
+//! The blended door-path input that executes a reachable prediction of a Blended input: from E at
+//! height `start_z` [mm] to the pick point with the prediction's heights, arch heights and limits.
+[[nodiscard]] path::BlendedDoorInput blended_door_path_for(const PredictionInput& input,
+                                                           const PredictionResult& result, double start_z = 0.0);
 
 }  // namespace pickline::pick

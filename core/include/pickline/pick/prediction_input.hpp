@@ -18,6 +18,7 @@
 #include "pickline/common/validation.hpp"
 #include <optional>
 
+#include "pickline/path/blended_door_path.hpp"
 #include "pickline/path/door_path.hpp"
 #include "pickline/pick/level_move.hpp"
 #include "pickline/pick/pick_area.hpp"
@@ -41,6 +42,13 @@ struct PredictionInput {
   double blend_radius{0.0};           //!< r, corner arc radius [mm], in [0, min(L_up, L_down)];
                                       //!< shrunk to L_level/2 for short level moves
   path::DoorPathLimits limits;        //!< level limits (F, a_max, J_max) and optional vertical ones
+  //! Door-path model of T_total: Sequential = eq. (1); Blended = the blended door path
+  //! (path/blended_door_path.hpp: T_total(L) = max(T_up + T_down, t_up_to_start + T_level(L) +
+  //! t_end_to_surface)), which ignores blend_radius (the arch replaces the corner arcs).
+  path::DoorKind door{path::DoorKind::Sequential};
+  //! Blended only: start height h_s above E, in [0, up_height], and end height h_e above the
+  //! pick point, in [0, down_height] [mm] (docs/blended-door-path.md).
+  path::ArchHeights arch;
   PickArea area;                      //!< workspace annulus and conveyor window
   //! The arm executing the level move (same frame as E and D). Empty: only the inner circle
   //! (area.r_min) restricts the level move; given: also q1's and q2's limits, elbow held.
@@ -48,7 +56,8 @@ struct PredictionInput {
 
   //! Checks every field (limits, area, arm, then the rest); the message names the field and its
   //! allowed range. Fields: "effector.x", "workpiece.y", "conveyor_velocity" (also v_c >= F),
-  //! "up_height", "down_height", "blend_radius", "limits.level.max_velocity", ...,
+  //! "up_height", "down_height", "blend_radius", "arch.start_height", "arch.end_height" (blended
+  //! only), "limits.level.max_velocity", ...,
   //! "area.r_min", "area.r_max" (r_min >= r_max), "area.x_max" (empty window), "arm.q1.max", ...,
   //! and "effector" when E is inside the inner circle or the arm cannot be at E within its
   //! limits with its elbow.
