@@ -27,10 +27,12 @@ constexpr double kMaxHeight = 1000.0;        // [mm] L_up, L_down, r
 
 constexpr Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 constexpr Range coordinate() { return closed(-kMaxCoordinate, kMaxCoordinate); }
+constexpr Range open_low(double lo, double hi) { return {lo, hi, true, false}; }
 
 constexpr std::array<std::string_view, 1> kFormatNames{kCellFormatName};
 constexpr std::array<std::string_view, 2> kDirectionNames{"+x", "-x"};
 constexpr std::array<std::string_view, 3> kMethodNames{"proposed", "ni", "exhaustive"};
+constexpr std::array<std::string_view, 2> kDoorNames{"sequential", "blended"};
 constexpr std::array<std::string_view, 4> kPolicyNames{"fifo", "edf", "stf", "horizon"};
 constexpr std::array<std::string_view, 2> kHandlingNames{"reject", "slow_down"};
 constexpr std::array<std::string_view, 3> kElbowNames{"nearest", "prefer_positive", "prefer_negative"};
@@ -111,6 +113,15 @@ const CellField kCellFields[] = {
     {"/heights/arc_radius", "r (corner arc radius)", "mm", FieldKind::Number, closed(0.0, kMaxHeight), {}, 1,
      PL_NUMBER(heights.arc_radius)},
     PL_LIMITS("/heights/vertical_limits", "vertical", "F_z", "a_z,max", "J_z,max", heights.vertical_limits->),
+    {"/heights/door", "door path model", "", FieldKind::Choice, {}, kDoorNames, 4, PL_CHOICE(heights.door, path::DoorKind)},
+    {"/heights/pick_arch/start_height", "pick move start height (above the place point)", "mm", FieldKind::Number,
+     open_low(0.0, kMaxHeight), {}, 4, PL_NUMBER(heights.pick_arch.start_height)},
+    {"/heights/pick_arch/end_height", "pick move end height (above the belt)", "mm", FieldKind::Number,
+     open_low(0.0, kMaxHeight), {}, 4, PL_NUMBER(heights.pick_arch.end_height)},
+    {"/heights/place_arch/start_height", "place move start height (above the belt)", "mm", FieldKind::Number,
+     open_low(0.0, kMaxHeight), {}, 4, PL_NUMBER(heights.place_arch.start_height)},
+    {"/heights/place_arch/end_height", "place move end height (above the place point)", "mm", FieldKind::Number,
+     open_low(0.0, kMaxHeight), {}, 4, PL_NUMBER(heights.place_arch.end_height)},
 
     {"/conveyor/speed", "v_c (conveyor speed)", "mm/s", FieldKind::Number, closed(kMinSpeed, kMaxBeltSpeed), {}, 1,
      PL_NUMBER(conveyor.speed)},

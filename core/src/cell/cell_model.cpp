@@ -98,6 +98,26 @@ Validation Cell::validate() const {
   if (!(heights.arc_radius <= min_height))
     return field_error(c, field("/heights/arc_radius"), 0,
                        fmt::format("a finite number in [0, min(L_up, L_down)] = [0, {}] mm", format_value(min_height)));
+  // The arch heights of the blended door (only checked when it is used: a sequential cell keeps
+  // any heights): in (0, top] with the pick move's top L_down and the place move's L_up above the belt.
+  if (heights.door == path::DoorKind::Blended) {
+    const struct {
+      const char* pointer;
+      double value;
+      double top;
+      const char* top_name;
+    } arches[] = {
+        {"/heights/pick_arch/start_height", heights.pick_arch.start_height, heights.down_height, "/heights/down_height"},
+        {"/heights/pick_arch/end_height", heights.pick_arch.end_height, heights.down_height, "/heights/down_height"},
+        {"/heights/place_arch/start_height", heights.place_arch.start_height, heights.up_height, "/heights/up_height"},
+        {"/heights/place_arch/end_height", heights.place_arch.end_height, heights.up_height, "/heights/up_height"},
+    };
+    for (const auto& a : arches)
+      if (!(a.value <= a.top))
+        return field_error(c, field(a.pointer), 0,
+                           fmt::format("in (0, {}] mm = (0, {}] (the move's top height; /heights/door is \"blended\")",
+                                       format_value(a.top), a.top_name));
+  }
   if (!(conveyor.speed < motion.max_velocity))
     return field_error(c, field("/conveyor/speed"), 0,
                        fmt::format("less than /motion/max_velocity ({} mm/s) so the robot can catch up",
@@ -196,6 +216,18 @@ MoveHeights pick_move_heights(const Cell& cell, const PlacePoint& from) noexcept
 MoveHeights place_move_heights(const Cell& cell, const PlacePoint& to) noexcept {
   const double up = cell.heights.up_height;
   return {up, up + cell.conveyor.surface_z - to.z};
+}
+
+path::ArchHeights pick_move_arch(const Cell& cell, double start_z) noexcept {
+  const MoveHeights h = pick_move_heights(cell, start_z);
+  return {std::clamp(cell.heights.pick_arch.start_height, 0.0, std::max(h.up, 0.0)),
+          std::clamp(cell.heights.pick_arch.end_height, 0.0, h.down)};
+}
+
+path::ArchHeights place_move_arch(const Cell& cell, const PlacePoint& to) noexcept {
+  const MoveHeights h = place_move_heights(cell, to);
+  return {std::clamp(cell.heights.place_arch.start_height, 0.0, h.up),
+          std::clamp(cell.heights.place_arch.end_height, 0.0, std::max(h.down, 0.0))};
 }
 
 }  // namespace pickline::cell

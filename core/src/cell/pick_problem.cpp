@@ -34,6 +34,8 @@ pick::PredictionInput prediction_input(const Cell& cell, const EffectorState& ef
   in.down_height = h.down;
   in.blend_radius = cell.heights.arc_radius;
   in.limits = door_path_limits(cell);
+  in.door = cell.heights.door;
+  in.arch = pick_move_arch(cell, effector.position.z);
   in.area = belt_pick_area(cell);
   in.arm = belt_level_move_arm(cell, effector_joints(cell, effector));
   return in;
@@ -157,6 +159,34 @@ path::DoorPathInput place_move_input(const Cell& cell, const CellPoint& from, co
                                      const path::DoorPathLimits& limits) {
   const MoveHeights h = place_move_heights(cell, to);
   return path::door_move_input({from.x, from.y, from.z}, to.x, to.y, h.up, h.down, cell.heights.arc_radius, limits);
+}
+
+path::BlendedDoorInput pick_blended_move_input(const Cell& cell, const EffectorState& effector,
+                                               const CellPoint& target, const path::DoorPathLimits& limits) {
+  const MoveHeights h = pick_move_heights(cell, effector.position.z);
+  path::BlendedDoorInput in;
+  in.start = {effector.position.x, effector.position.y, effector.position.z};
+  in.target_x = target.x;
+  in.target_y = target.y;
+  in.up_height = h.up;
+  in.down_height = h.down;
+  in.arch = pick_move_arch(cell, effector.position.z);
+  in.limits = limits;
+  return in;
+}
+
+path::BlendedDoorInput place_blended_move_input(const Cell& cell, const CellPoint& from, const PlacePoint& to,
+                                                const path::DoorPathLimits& limits) {
+  const MoveHeights h = place_move_heights(cell, to);
+  path::BlendedDoorInput in;
+  in.start = {from.x, from.y, from.z};
+  in.target_x = to.x;
+  in.target_y = to.y;
+  in.up_height = h.up;
+  in.down_height = h.down;
+  in.arch = place_move_arch(cell, to);
+  in.limits = limits;
+  return in;
 }
 
 }  // namespace pickline::cell

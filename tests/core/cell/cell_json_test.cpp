@@ -129,13 +129,17 @@ TEST(Cell, BadFilesNameTheJsonPath) {
       {"/output/place_points", ordered_json::array(), "/output/place_points", "1 to 1000"},
       {"/strategy/method", "magic", "/strategy/method", "\"proposed\", \"ni\", \"exhaustive\""},
       {"/strategy/sample_period", 0.0, "/strategy/sample_period", "[1e-05, 0.1] s"},
-      {"/version", 4, "/version", "[1, 3] (this build reads versions 1 to 3), got 4"},
+      {"/version", 5, "/version", "[1, 4] (this build reads versions 1 to 4), got 5"},
+      {"/version", 3, "/heights/door", "/heights/door is not a member of /heights"},
+      {"/heights/door", "arched", "/heights/door", "one of \"sequential\", \"blended\""},
+      {"/heights/pick_arch/start_height", 0.0, "/heights/pick_arch/start_height", "(0, 1000] mm, got 0"},
+      {"/heights/place_arch/end_height", 1001.0, "/heights/place_arch/end_height", "(0, 1000] mm"},
       {"/version", 2, "/line", "/line is not a member of /"},
       {"/strategy/horizon", 11, "/strategy/horizon", "[1, 10]"},
       {"/strategy/policy", "best", "/strategy/policy", "\"horizon\""},
       {"/line/pitch", 0.5, "/line/pitch", "[1, 100000] mm"},
       {"/version", 1, "/heights/up_height", "not a member of a version 1 file"},
-      {"/version", 0, "/version", "[1, 3]"},
+      {"/version", 0, "/version", "[1, 4]"},
       {"/version", 1.5, "/version", "integer"},
       {"/format", "other", "/format", "pickline-cell"},
       {"/robot/typo", 1.0, "/robot/typo", "not a member"},
@@ -262,7 +266,7 @@ TEST(CellFiles, DeepNestingIsRefusedWithItsPointerNotEchoed) {
   // 100,000 nested arrays at /version used to be echoed with a recursive dump (stack overflow).
   auto j = ordered_json::parse(pc::default_cell_json());
   std::string text = j.dump();
-  const std::string version = "\"version\":3";
+  const std::string version = "\"version\":4";
   const auto at = text.find(version);
   ASSERT_NE(at, std::string::npos);
   text.replace(at, version.size(), "\"version\":" + std::string(100000, '[') + std::string(100000, ']'));
@@ -367,19 +371,22 @@ TEST(CellVersions, Version1FilesAreMigratedOnRead) {
   EXPECT_EQ(r.cell.version, pc::kCellFormatVersion);
   // Written back as the current version with the new names.
   const std::string v2 = pc::to_json_text(r.cell);
-  EXPECT_NE(v2.find("\"version\": 3"), std::string::npos);
+  EXPECT_NE(v2.find("\"version\": 4"), std::string::npos);
   EXPECT_NE(v2.find("\"up_height\": 80.0"), std::string::npos);
   EXPECT_NE(v2.find("\"down_height\": 80.0"), std::string::npos);
   EXPECT_EQ(v2.find("lift_height"), std::string::npos);
   // The migration is the renaming only: every other byte is the same.
-  // The migration is the renaming plus the members of version 3 with their defaults.
+  // The migration is the renaming plus the members of versions 3 and 4 with their defaults.
   std::string renamed = v1;
-  renamed.replace(renamed.find("\"version\": 1"), 12, "\"version\": 3");
+  renamed.replace(renamed.find("\"version\": 1"), 12, "\"version\": 4");
   renamed.replace(renamed.find("lift_height"), 11, "up_height");
   renamed.replace(renamed.find("lower_height"), 12, "down_height");
   auto expected = ordered_json::parse(renamed);
   expected["strategy"]["horizon"] = 6;
   expected["line"] = {{"pitch", 800.0}, {"robots", ordered_json::array()}};
+  expected["heights"]["door"] = "sequential";
+  expected["heights"]["pick_arch"] = {{"start_height", 20.0}, {"end_height", 20.0}};
+  expected["heights"]["place_arch"] = {{"start_height", 20.0}, {"end_height", 20.0}};
   EXPECT_EQ(expected, ordered_json::parse(v2));
 
   // An error in a version 1 file names the member as the file names it.

@@ -237,6 +237,78 @@ TEST(PickProblem, TurnedCellPlansTheSamePickInTheSimulation) {
   EXPECT_GT(planned, n / 2);
 }
 
+TEST(PickProblem, BlendedDoorOnBothBeltDirections) {
+  // The blended door (issue 12 section 1) through the one mapping, +x and -x belts: the mapping
+  // hands door and pick arch to the problem, proposed == exhaustive (1e-6 s) on both, and the
+  // turned cell picks the turned point at the same time.
+  std::mt19937_64 rng(pickline::testing::property_seed(15));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = static_cast<int>(pickline::testing::property_cases(400));
+  int reachable = 0, vertical_bound = 0;
+  for (int i = 0; i < n; ++i) {
+    pc::Cell c = i % 2 ? negative_belt_cell() : pc::Cell{};
+    c.heights.door = pickline::path::DoorKind::Blended;
+    c.heights.pick_arch = {5 + 75 * u(rng), 5 + 75 * u(rng)};
+    c.conveyor.speed = 50 + 150 * u(rng);
+    const pc::Cell t = turned(c);
+    ASSERT_TRUE(c.validate().ok() && t.validate().ok()) << c.validate().message;
+    const pc::EffectorState e{{-150 + 300 * u(rng), 150 + 100 * u(rng), 0.0}};
+    const pc::WorkpieceState d{{-800 + 1600 * u(rng), 300 + 200 * u(rng), 0.0}};
+    const pc::EffectorState et{{-e.position.x, -e.position.y, e.position.z}};
+    const pc::WorkpieceState dt{{-d.position.x, -d.position.y, d.position.z}};
+    const auto in = pc::prediction_input(c, e, d);
+    EXPECT_EQ(in.door, pickline::path::DoorKind::Blended);
+    EXPECT_EQ(in.arch, c.heights.pick_arch);  // E at belt height: the rise is L_down, no clamping
+    for (const pc::Cell* cell : {&c, &t}) {
+      const auto p = pc::prediction_input(*cell, cell == &c ? e : et, cell == &c ? d : dt);
+      const auto a = pickline::pick::predict(p, pickline::pick::Method::Proposed);
+      const auto b = pickline::pick::predict(p, pickline::pick::Method::Exhaustive);
+      ASSERT_EQ(a.status, b.status) << i;
+      if (a.reachable) EXPECT_NEAR(a.pick_time, b.pick_time, 1e-6) << i;
+    }
+    const auto r = pickline::pick::predict(in);
+    const auto rt = pickline::pick::predict(pc::prediction_input(t, et, dt));
+    ASSERT_EQ(r.status, rt.status);
+    if (!r.reachable) continue;
+    ++reachable;
+    vertical_bound += r.regime == pickline::path::BlendedRegime::VerticalBound ? 1 : 0;
+    const pc::CellPoint f = pc::pick_point_in_cell(c, r), ft = pc::pick_point_in_cell(t, rt);
+    EXPECT_NEAR(ft.x, -f.x, 1e-9);
+    EXPECT_NEAR(ft.y, -f.y, 1e-9);
+    EXPECT_NEAR(rt.pick_time, r.pick_time, 1e-12);
+  }
+  EXPECT_GT(reachable, n / 4);
+}
+
+TEST(PickProblem, ArchHeightsFollowTheMoveKind) {
+  pc::Cell c;
+  c.heights.door = pickline::path::DoorKind::Blended;
+  c.heights.down_height = 60.0;
+  c.heights.pick_arch = {30.0, 15.0};
+  c.heights.place_arch = {25.0, 70.0};
+  c.output.place_points[0].z = 40.0;  // a raised place point: the pick move from it rises 20 mm
+  ASSERT_TRUE(c.validate().ok()) << c.validate().message;
+  // Pick move from the raised place point: start height clamped to its rise of 60 - 40 = 20 mm.
+  EXPECT_EQ(pc::pick_move_arch(c, 40.0), (pickline::path::ArchHeights{20.0, 15.0}));
+  EXPECT_EQ(pc::pick_move_arch(c, 0.0), (pickline::path::ArchHeights{30.0, 15.0}));
+  // Place move onto it: descent of L_up - 40 = 40 mm, end height clamped to it.
+  EXPECT_EQ(pc::place_move_arch(c, c.output.place_points[0]), (pickline::path::ArchHeights{25.0, 40.0}));
+  const auto in = pc::prediction_input(c, pc::EffectorState{{-150.0, 200.0, 40.0}}, pc::WorkpieceState{{-600.0, 400.0, 0.0}});
+  EXPECT_EQ(in.arch, (pickline::path::ArchHeights{20.0, 15.0}));
+  EXPECT_EQ(in.up_height, 20.0);
+  // Above the top: the cell names the pointer and the range.
+  c.heights.pick_arch.end_height = 61.0;
+  const auto v = c.validate();
+  EXPECT_EQ(v.field, "/heights/pick_arch/end_height");
+  EXPECT_NE(v.message.find("(0, 60]"), std::string::npos) << v.message;
+  EXPECT_NE(v.message.find("61"), std::string::npos) << v.message;
+  // A sequential cell keeps any arch heights (not used).
+  c.heights.door = pickline::path::DoorKind::Sequential;
+  EXPECT_TRUE(c.validate().ok()) << c.validate().message;
+  c.heights.pick_arch.end_height = 0.0;  // but (0, 1000] always
+  EXPECT_EQ(c.validate().field, "/heights/pick_arch/end_height");
+}
+
 TEST(PickProblem, ValidationNamesCellPointersAndStateFields) {
   pc::Cell c;
   const pc::EffectorState e{{-150.0, 200.0, 0.0}};

@@ -18,6 +18,7 @@
 #include "pickline/kinematics/joint_feasibility.hpp"
 #include "pickline/kinematics/scara.hpp"
 #include "pickline/motion/scurve.hpp"
+#include "pickline/path/blended_door_path.hpp"
 #include "pickline/path/door_path.hpp"
 #include "pickline/pick/prediction.hpp"
 #include "pickline/pick/prediction_input.hpp"
@@ -26,7 +27,7 @@ namespace pickline::cell {
 
 //! Version written by save and the newest one load accepts (load also reads older versions and
 //! migrates them: docs/cell-format.md, "Versions").
-inline constexpr int kCellFormatVersion = 3;
+inline constexpr int kCellFormatVersion = 4;
 //! Value of the "format" member that identifies a cell file.
 inline constexpr std::string_view kCellFormatName = "pickline-cell";
 
@@ -37,6 +38,18 @@ struct Heights {
   double arc_radius{0.0};     //!< corner arc radius r [mm], in [0, min(L_up, L_down)]
   //! Limits of the vertical moves; empty = the level limits (paper: one set of limits).
   std::optional<motion::MotionLimits> vertical_limits;
+  //! Door-path model of the pick and place moves (format version 4): sequential (the paper's
+  //! Figure 3, eq. (1)) or blended (Jump with the arch heights below; path/blended_door_path.hpp,
+  //! which has no corner arcs: arc_radius is not used then).
+  path::DoorKind door{path::DoorKind::Sequential};
+  //! Pick move arch (version 4): start height above the point the move leaves (a place point),
+  //! end height above the belt [mm], each in (0, L_down] (the pick move's top is L_down above the
+  //! belt); a start height above the move's rise is clamped to it.
+  path::ArchHeights pick_arch{20.0, 20.0};
+  //! Place move arch (version 4): start height above the belt, end height above the place point
+  //! [mm], each in (0, L_up] (the place move's top is L_up above the belt); an end height above the
+  //! move's descent is clamped to it.
+  path::ArchHeights place_arch{20.0, 20.0};
   bool operator==(const Heights&) const = default;
 };
 
@@ -197,5 +210,12 @@ struct MoveHeights {
 //! Place move, belt -> place point: up = L_up (lift after the grip),
 //! down = L_up + surface_z - place.z.
 [[nodiscard]] MoveHeights place_move_heights(const Cell& cell, const PlacePoint& to) noexcept;
+
+//! Arch of the pick move from a tool height `start_z` [mm] (blended door): heights.pick_arch with
+//! the start height clamped to the move's rise (pick_move_heights(cell, start_z).up).
+[[nodiscard]] path::ArchHeights pick_move_arch(const Cell& cell, double start_z) noexcept;
+//! Arch of the place move to `to` (blended door): heights.place_arch with the end height clamped
+//! to the move's descent (place_move_heights(cell, to).down).
+[[nodiscard]] path::ArchHeights place_move_arch(const Cell& cell, const PlacePoint& to) noexcept;
 
 }  // namespace pickline::cell

@@ -39,7 +39,8 @@ struct WorkpieceState {
 
 //! The prediction problem of `cell` for the state, in the belt frame: E and D mapped by
 //! belt_frame(cell.conveyor); v_c = conveyor.speed; the heights of the pick move from E's z
-//! (pick_move_heights: up = L_down + surface_z - z, down = L_down), the arc radius; the level
+//! (pick_move_heights: up = L_down + surface_z - z, down = L_down), the arc radius, the door model
+//! heights.door and the pick move's arch (pick_move_arch); the level
 //! and vertical limits (door_path_limits); the pick area = the workspace annulus around the base
 //! (kinematics::workspace) intersected with the pick window, both mapped to the belt frame.
 //! The arm of the level-move rule (pick::LevelMoveArm, docs/prediction.md section 5): the cell's
@@ -89,5 +90,15 @@ struct WorkpieceState {
 //! with place_move_heights, the cell's arc radius (shrunk to fit) and `limits`.
 [[nodiscard]] path::DoorPathInput place_move_input(const Cell& cell, const CellPoint& from, const PlacePoint& to,
                                                    const path::DoorPathLimits& limits);
+
+//! The pick move of the blended door (heights.door == Blended) in the cell frame: from the
+//! effector to `target` with the pick move's heights, pick_move_arch and `limits`.
+[[nodiscard]] path::BlendedDoorInput pick_blended_move_input(const Cell& cell, const EffectorState& effector,
+                                                             const CellPoint& target,
+                                                             const path::DoorPathLimits& limits);
+//! The place move of the blended door: from `from` (on the belt) to place point `to` with
+//! place_move_heights, place_move_arch and `limits`.
+[[nodiscard]] path::BlendedDoorInput place_blended_move_input(const Cell& cell, const CellPoint& from,
+                                                              const PlacePoint& to, const path::DoorPathLimits& limits);
 
 }  // namespace pickline::cell
