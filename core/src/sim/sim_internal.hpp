@@ -65,6 +65,10 @@ struct MoveCheck {
 // rotation to rot_end [rad] with q4 interpolated linearly over the level segment.
 [[nodiscard]] MoveCheck check_door_move(const cell::Cell& cell, const path::DoorPath& door, double rot_start,
                                         double rot_end, const kinematics::JointVector& start_joints);
+// The same for a blended door path: the whole move sampled at `period` (the level and the
+// vertical motion overlap), plus joint 3's rates on the rise and the descent in closed form.
+[[nodiscard]] MoveCheck check_blended_move(const cell::Cell& cell, const path::BlendedDoorPath& door, double rot_end,
+                                           const kinematics::JointVector& start_joints);
 
 // The work bound of check_door_move, checked once per run before anything is sampled: the
 // longest level move of the cell (the workspace diameter, rest to rest, at the cell's limits)
@@ -87,8 +91,11 @@ struct PickPlan {
   kinematics::JointVector pick_joints{kinematics::JointVector::Zero()};
   kinematics::JointVector place_joints{kinematics::JointVector::Zero()};
   pick::LevelMoveBlock place_blocked{pick::LevelMoveBlock::None};  // the place move's level line
-  path::DoorPath pick_path;   // the checked pick move (Planned only)
-  path::DoorPath place_path;  // the checked place move (Planned only)
+  path::DoorPath pick_path;   // the checked pick move (Planned only); blended: the sequential twin
+  path::DoorPath place_path;  // the checked place move (Planned only); blended: the sequential twin
+  std::optional<path::BlendedDoorPath> pick_blended;   // blended door: the checked, executed pick move
+  std::optional<path::BlendedDoorPath> place_blended;  // blended door: the checked, executed place move
+  double pick_duration{0.0};  // T_total of the executed pick move [s]
 };
 
 [[nodiscard]] PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,

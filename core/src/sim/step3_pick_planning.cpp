@@ -1,5 +1,7 @@
 // Step 3 of the line simulation: plan one pick. Prediction of the pick point (pickline::pick),
-// the pick move and the place move as door paths, each checked in joint space, with the cell's
+// the pick move and the place move as door paths (sequential, or blended when the cell's
+// heights.door says so: the prediction then uses the blended time model too), each checked in
+// joint space, with the cell's
 // joint-limit handling (reject, or slow down by time scaling and predict again). Both level moves
 // obey the level-move rule (pickline/pick/level_move.hpp): the prediction only picks where the
 // line from the robot clears the inner circle and the joint limits with the elbow held, and a
@@ -85,7 +87,16 @@ void check_vertical(const cell::Cell& cell, const motion::ScurveProfile& p, doub
 Validation check_move_sampling(const cell::Cell& cell) {
   const path::DoorPathLimits limits = cell::door_path_limits(cell);
   const double diameter = 2.0 * pk::workspace(cell.robot).r_max;
-  const double t_level = motion::rest_to_rest_duration(diameter, limits.level);
+  double t_level = motion::rest_to_rest_duration(diameter, limits.level);
+  if (cell.heights.door == path::DoorKind::Blended) {
+    // A blended move is sampled whole (check_blended_move): its T_total is at most eq. (1)'s,
+    // T_up + T_level + T_down, with the vertical moves at most the highest rise of any move.
+    double h = std::max(cell.heights.up_height, cell.heights.down_height);
+    double extra = 0.0;
+    for (const auto& p : cell.output.place_points) extra = std::max(extra, cell.conveyor.surface_z - p.z);
+    h += extra;
+    t_level += 2.0 * motion::rest_to_rest_duration(h, limits.vertical_limits());
+  }
   const double period = cell.strategy.sample_period;
   const double samples = std::floor(t_level / period) + 2.0;
   if (samples <= static_cast<double>(kMaxMoveSamples)) return Validation::valid();
@@ -156,6 +167,54 @@ MoveCheck check_door_move(const cell::Cell& cell, const path::DoorPath& door, do
   return out;
 }
 
+MoveCheck check_blended_move(const cell::Cell& cell, const path::BlendedDoorPath& door, double rot_end,
+                             const pk::JointVector& start_joints) {
+  MoveCheck out;
+  const double total = door.times.t_total;
+  const double period = cell.strategy.sample_period;
+  if (!(std::floor(total / period) + 2.0 <= static_cast<double>(kMaxMoveSamples))) {
+    out.report.status = pk::FeasibilityStatus::InvalidInput;
+    out.report.error = Validation::invalid(
+        "/strategy/sample_period",
+        fmt::format("the blended move lasts {:g} s: more than {} samples at {:g} s", total, kMaxMoveSamples, period));
+    return out;
+  }
+  const auto elbow = start_joints[1] >= 0.0 ? pk::Elbow::Positive : pk::Elbow::Negative;
+  const auto end_ik = pk::inverse_with_elbow(cell.robot, pk::Pose{door.p4.x, door.p4.y, door.p4.z, rot_end}, elbow,
+                                             start_joints);
+  const double q4_start = start_joints[3];
+  const double q4_end = rot_end - cell.robot.base.yaw - end_ik.q[0] - end_ik.q[1];
+  // The whole move: z changes while the tool moves horizontally, so nothing is constant on a piece.
+  pk::SampledTrajectory traj;
+  const auto n = static_cast<std::size_t>(std::floor(total / period));
+  traj.reserve(n + 2);
+  for (std::size_t i = 0; i <= n; ++i)
+    traj.push_back(blended_move_sample(door, q4_start, q4_end, static_cast<double>(i) * period));
+  if (traj.back().t < total) traj.push_back(blended_move_sample(door, q4_start, q4_end, total));
+  pk::FeasibilityOptions opt;
+  opt.start_joints = start_joints;
+  opt.rotation_mode = pk::RotationMode::Joint;
+  out.report = pk::check_joint_feasibility(cell.robot, traj, opt);
+  if (out.report.status == pk::FeasibilityStatus::InvalidInput) return out;
+  out.end_joints = end_ik.q;
+  out.end_joints[3] = q4_end;
+  out.end_joints[pk::kZJoint] = door.p4.z - cell.robot.base.z;
+  const pk::JointRange zr = cell.robot.joint_limits[pk::kZJoint];
+  for (double z : {door.p1.z, door.top_z, door.p4.z}) {
+    const double q3 = z - cell.robot.base.z;
+    if (!zr.contains(q3, 1e-9)) {
+      const double lim = q3 < zr.min ? zr.min : zr.max;
+      pk::JointViolation v{pk::ViolationKind::Position, z == door.p4.z ? total : 0.0, pk::kZJoint, q3, lim, 0};
+      if (!out.report.violation || v.time < out.report.violation->time) out.report.violation = v;
+    }
+  }
+  check_vertical(cell, door.rise, 0.0, 1.0, out.report);
+  check_vertical(cell, door.descent, door.times.t_descent_start, -1.0, out.report);
+  out.report.status =
+      out.report.violation ? pk::FeasibilityStatus::Violation : pk::FeasibilityStatus::Feasible;
+  return out;
+}
+
 pick::PickArea pick_area(const cell::Cell& cell, const BeltFrame& /*frame*/) noexcept {
   return cell::belt_pick_area(cell);
 }
@@ -205,6 +264,7 @@ PickPlan plan_pick(const cell::Cell& cell, const RobotState& robot, const Workpi
   const double symmetry = shape_of(w.kind).symmetry;
   constexpr double kMinScale = 0.05;
   constexpr int kMaxRounds = 6;
+  const bool blended = cell.heights.door == path::DoorKind::Blended;
 
   pick::PredictionInput in = cell::prediction_input(cell, effector, cell::WorkpieceState{position});
 
@@ -236,11 +296,28 @@ PickPlan plan_pick(const cell::Cell& cell, const RobotState& robot, const Workpi
       plan.outcome = PlanOutcome::Unreachable;
       return plan;
     }
-    pick_check = check_door_move(cell, door.path, robot.rotation, plan.pick_rotation, robot.q);
-    if (pick_check.report.feasible()) {
-      pick_ok = true;
-      plan.pick_path = door.path;
-      break;
+    if (blended) {
+      const auto b = path::plan_blended_door_path(cell::pick_blended_move_input(cell, effector, pick, in.limits));
+      if (!b.ok()) {
+        plan.outcome = PlanOutcome::Unreachable;
+        return plan;
+      }
+      pick_check = check_blended_move(cell, b.path, plan.pick_rotation, robot.q);
+      if (pick_check.report.feasible()) {
+        pick_ok = true;
+        plan.pick_path = door.path;
+        plan.pick_duration = b.path.times.t_total;
+        plan.pick_blended = b.path;
+        break;
+      }
+    } else {
+      pick_check = check_door_move(cell, door.path, robot.rotation, plan.pick_rotation, robot.q);
+      if (pick_check.report.feasible()) {
+        pick_ok = true;
+        plan.pick_path = door.path;
+        plan.pick_duration = door.path.times.t_total;
+        break;
+      }
     }
     const double need = pk::required_time_scale(cell.robot, pick_check.report);
     if (!slow_down || need <= 0.0) break;
@@ -275,10 +352,21 @@ PickPlan plan_pick(const cell::Cell& cell, const RobotState& robot, const Workpi
       plan.outcome = PlanOutcome::JointLimit;
       return plan;
     }
+    std::optional<path::BlendedDoorPath> executed;
+    if (blended) {
+      const auto b = path::plan_blended_door_path(cell::place_blended_move_input(cell, pick_point, to, scaled(sp)));
+      if (!b.ok()) {
+        plan.outcome = PlanOutcome::JointLimit;
+        return plan;
+      }
+      executed = b.path;
+    }
     const MoveCheck c =
-        check_door_move(cell, door.path, plan.pick_rotation, plan.place_rotation, plan.pick_joints);
+        executed ? check_blended_move(cell, *executed, plan.place_rotation, plan.pick_joints)
+                 : check_door_move(cell, door.path, plan.pick_rotation, plan.place_rotation, plan.pick_joints);
     if (c.report.feasible()) {
-      plan.place_duration = door.path.times.t_total;
+      plan.place_duration = executed ? executed->times.t_total : door.path.times.t_total;
+      plan.place_blended = std::move(executed);
       plan.place_scale = sp;
       plan.place_joints = c.end_joints;
       plan.place_path = door.path;

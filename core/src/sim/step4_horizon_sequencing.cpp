@@ -192,8 +192,12 @@ double HorizonModel::finish(std::size_t piece, std::size_t picks_before, double 
   const cell::PlacePoint& to = places[(next_place_ + picks_before) % n_places];
   const path::DoorPathInput in = cell::place_move_input(cell, {pick.x, pick.y, cell.conveyor.surface_z}, to, limits_);
   const double level = std::hypot(to.x - pick.x, to.y - pick.y);
-  const path::DoorTimes place = path::door_times(level, in.up_height, in.down_height, in.blend_radius, in.limits);
-  return start + pr.pick_time + cell.strategy.grip_time + place.t_total + cell.strategy.release_time;
+  const double place = cell.heights.door == path::DoorKind::Blended
+                           ? path::blended_door_times(level, in.up_height, in.down_height, cell::place_move_arch(cell, to),
+                                                      in.limits)
+                                 .t_total
+                           : path::door_times(level, in.up_height, in.down_height, in.blend_radius, in.limits).t_total;
+  return start + pr.pick_time + cell.strategy.grip_time + place + cell.strategy.release_time;
 }
 
 HorizonFinish HorizonModel::function() const {

@@ -182,7 +182,7 @@ SchedulerStep PickScheduler::step(double t) {
     c.workpiece = queue_[qi].piece.id;
     c.decision_time = t;
     c.pick_time = t + plan.prediction.pick_time;
-    c.hold = std::max(0.0, plan.prediction.pick_time - plan.pick_path.times.t_total);
+    c.hold = std::max(0.0, plan.prediction.pick_time - plan.pick_duration);
     c.grip_end = c.pick_time + cell_.strategy.grip_time;
     c.place_end = c.grip_end + plan.place_duration;
     c.release_end = c.place_end + cell_.strategy.release_time;
@@ -199,6 +199,8 @@ SchedulerStep PickScheduler::step(double t) {
     c.place_joints = plan.place_joints;
     c.pick_path = std::move(plan.pick_path);
     c.place_path = std::move(plan.place_path);
+    c.pick_blended = std::move(plan.pick_blended);
+    c.place_blended = std::move(plan.place_blended);
     c.time_scale = plan.time_scale;
     c.place_scale = plan.place_scale;
     c.prediction = plan.prediction;

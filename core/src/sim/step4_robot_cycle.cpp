@@ -178,7 +178,7 @@ void LineSimulation::Impl::commit(const PickCycle& c) {
   e.time_scale = std::min(c.time_scale, c.place_scale);
   e.prediction_iterations = c.prediction.iterations;
   decided[id] = 1;
-  busy_time += c.prediction.t_total + cell.strategy.grip_time + c.place_path.times.t_total +
+  busy_time += c.prediction.t_total + cell.strategy.grip_time + (c.place_blended ? c.place_blended->times.t_total : c.place_path.times.t_total) +
                cell.strategy.release_time;
 
   // Timeline: idle until now, then the four entries of the cycle.
@@ -199,10 +199,12 @@ void LineSimulation::Impl::commit(const PickCycle& c) {
   pm.workpiece = id;
   pm.point = c.start;
   pm.joints = c.start_joints;
-  pm.move = std::make_shared<const DoorMove>(make_door_move(cell.robot, c.pick_path, c.start_joints, c.pick_joints));
+  pm.move = std::make_shared<const DoorMove>(
+      make_door_move(cell.robot, c.pick_path, c.pick_blended, c.start_joints, c.pick_joints));
   // The prediction's wait: the robot holds at the end of the level segment, above the pick point,
-  // and descends so that it reaches the belt exactly at the pick instant.
-  pm.hold_at = c.pick_path.times.t_up + c.pick_path.times.t_level;
+  // and descends so that it reaches the belt exactly at the pick instant. A blended path has no
+  // rest inside it: the robot holds at its start (the move starts later, like a controller's Jump).
+  pm.hold_at = c.pick_blended ? 0.0 : c.pick_path.times.t_up + c.pick_path.times.t_level;
   pm.hold_duration = c.hold;
   timeline.entries.push_back(std::move(pm));
 
@@ -218,12 +220,12 @@ void LineSimulation::Impl::commit(const PickCycle& c) {
   TimelineEntry place;
   place.kind = MoveKind::PlaceMove;
   place.start = c.grip_end;
-  place.duration = c.place_path.times.t_total;
+  place.duration = c.place_blended ? c.place_blended->times.t_total : c.place_path.times.t_total;
   place.workpiece = id;
   place.point = c.pick_point;
   place.joints = c.pick_joints;
-  place.move =
-      std::make_shared<const DoorMove>(make_door_move(cell.robot, c.place_path, c.pick_joints, c.place_joints));
+  place.move = std::make_shared<const DoorMove>(
+      make_door_move(cell.robot, c.place_path, c.place_blended, c.pick_joints, c.place_joints));
   timeline.entries.push_back(std::move(place));
 
   TimelineEntry release;

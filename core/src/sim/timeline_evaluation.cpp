@@ -108,6 +108,14 @@ DoorMove make_door_move(const pk::ScaraParameters& robot, path::DoorPath path, c
   return m;
 }
 
+DoorMove make_door_move(const pk::ScaraParameters& robot, path::DoorPath path,
+                        std::optional<path::BlendedDoorPath> blended, const pk::JointVector& start_joints,
+                        const pk::JointVector& end_joints) {
+  DoorMove m = make_door_move(robot, std::move(path), start_joints, end_joints);
+  m.blended = std::move(blended);
+  return m;
+}
+
 pk::TrajectorySample door_move_sample(const path::DoorPath& door, double q4_start, double q4_end,
                                       double t) noexcept {
   const path::DoorTimes& tm = door.times;
@@ -128,13 +136,30 @@ pk::TrajectorySample door_move_sample(const path::DoorPath& door, double q4_star
   return {t, p.x, p.y, p.z, q4_end};
 }
 
+pk::TrajectorySample blended_move_sample(const path::BlendedDoorPath& path, double q4_start, double q4_end,
+                                         double t) noexcept {
+  const path::BlendedSample b = path.at(t);
+  const double frac = path.level_distance > 0.0 ? std::clamp(b.level_s / path.level_distance, 0.0, 1.0)
+                                                : (b.level == path::LevelPhase::Waiting ? 0.0 : 1.0);
+  return {b.t, b.x, b.y, b.z, q4_start + (q4_end - q4_start) * frac};
+}
+
+pk::TrajectorySample door_move_sample(const DoorMove& move, double t) noexcept {
+  if (move.blended) return blended_move_sample(*move.blended, move.start_joints[3], move.end_joints[3], t);
+  return door_move_sample(move.path, move.start_joints[3], move.end_joints[3], t);
+}
+
 pk::JointVector door_move_joints(const pk::ScaraParameters& robot, const DoorMove& move, double t) noexcept {
-  return joints_at(robot, move, door_move_sample(move.path, move.start_joints[3], move.end_joints[3], t));
+  return joints_at(robot, move, door_move_sample(move, t));
 }
 
 double TimelineEntry::phase_change() const noexcept {
-  if (kind == MoveKind::PickMove) return start + hold_at + hold_duration;
-  if (kind == MoveKind::PlaceMove && move) return start + move->path.times.t_up;
+  if (kind == MoveKind::PickMove) {
+    if (!move || !move->blended) return start + hold_at + hold_duration;
+    const double d = move->descent_start();
+    return start + d + (d >= hold_at ? hold_duration : 0.0);
+  }
+  if (kind == MoveKind::PlaceMove && move) return start + move->rise_end();
   return end();
 }
 
@@ -154,7 +179,7 @@ RobotSample evaluate(const pk::ScaraParameters& robot, const TimelineEntry& e, d
   const bool door = (e.kind == MoveKind::PickMove || e.kind == MoveKind::PlaceMove) && e.move;
   if (door) {
     const DoorMove& m = *e.move;
-    const auto p = door_move_sample(m.path, m.start_joints[3], m.end_joints[3], e.path_time(tau));
+    const auto p = door_move_sample(m, e.path_time(tau));
     out.q = joints_at(robot, m, p);
     out.tcp = {p.x, p.y, p.z, tool_rotation(robot, out.q)};
   } else {

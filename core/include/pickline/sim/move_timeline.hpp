@@ -32,6 +32,7 @@
 
 #include "pickline/kinematics/joint_feasibility.hpp"
 #include "pickline/kinematics/scara.hpp"
+#include "pickline/path/blended_door_path.hpp"
 #include "pickline/path/door_path.hpp"
 
 namespace pickline::sim {
@@ -65,7 +66,12 @@ enum class RobotPhase {
 //! A door path as the robot executes it, with the joint-space data to evaluate its joints.
 //! Build it with make_door_move(); the anchor fields are derived from the path and the joints.
 struct DoorMove {
-  path::DoorPath path;  //!< the door path (times relative to the move's start)
+  //! The door path (times relative to the move's start). For a blended move (`blended` set) this
+  //! is the sequential door path between the same points with the same heights, kept for views
+  //! that draw only the sequential door; the robot executes `blended`.
+  path::DoorPath path;
+  //! The executed blended door path (cell heights.door == Blended), times from the move's start.
+  std::optional<path::BlendedDoorPath> blended;
   kinematics::JointVector start_joints{kinematics::JointVector::Zero()};  //!< joints at P1 [rad, mm]
   //! Joints at P4 [rad, mm]; q4 runs linearly from start_joints[3] to end_joints[3] over the
   //! level segment (RotationMode::Joint).
@@ -74,11 +80,32 @@ struct DoorMove {
   double theta_start{0.0};     //!< direction of P1 from the base axis, base frame [rad] (anchor)
   double beta_start{0.0};      //!< atan2(a2 sin q2, a1 + a2 cos q2) at P1 [rad] (anchor)
   double q2_principal_start{0.0};  //!< principal value of q2 at P1 [rad] (anchor)
+
+  //! Duration of the executed move [s]: the blended path's T_total or the door path's.
+  [[nodiscard]] double duration() const noexcept {
+    return blended ? blended->times.t_total : path.times.t_total;
+  }
+  //! Path time at which the vertical-only start ends [s]: T_up (sequential), t_h0 (blended: the
+  //! level motion starts).
+  [[nodiscard]] double rise_end() const noexcept {
+    return blended ? blended->times.t_level_start : path.times.t_up;
+  }
+  //! Path time at which the final vertical-only descent starts [s]: T_up + T_level (sequential:
+  //! P8), t_h1 (blended: the level motion has ended over the target).
+  [[nodiscard]] double descent_start() const noexcept {
+    return blended ? blended->times.t_level_end : path.times.t_up + path.times.t_level;
+  }
 };
 
 //! A DoorMove for `path` started with joints `start_joints` and ending with `end_joints` (the
 //! joint check's end joints, whose q4 is the interpolation target).
 [[nodiscard]] DoorMove make_door_move(const kinematics::ScaraParameters& robot, path::DoorPath path,
+                                      const kinematics::JointVector& start_joints,
+                                      const kinematics::JointVector& end_joints);
+//! The same for an executed blended path (DoorMove::blended); `path` is the sequential door path
+//! between the same points (see DoorMove::path).
+[[nodiscard]] DoorMove make_door_move(const kinematics::ScaraParameters& robot, path::DoorPath path,
+                                      std::optional<path::BlendedDoorPath> blended,
                                       const kinematics::JointVector& start_joints,
                                       const kinematics::JointVector& end_joints);
 
@@ -101,6 +128,16 @@ struct DoorMove {
 [[nodiscard]] kinematics::TrajectorySample door_move_sample(const path::DoorPath& path, double q4_start,
                                                             double q4_end, double t) noexcept;
 
+//! Tool point and q4 of a blended door path at path time t [s] (clamped to [0, T_total]):
+//! q4 = q4_start + (q4_end - q4_start) * s_level / L (linear in the level motion's progress, as
+//! on the sequential level segment; q4_start before the level motion, q4_end after it).
+[[nodiscard]] kinematics::TrajectorySample blended_move_sample(const path::BlendedDoorPath& path, double q4_start,
+                                                               double q4_end, double t) noexcept;
+
+//! The executed move's tool point and q4 at path time t [s]: blended_move_sample() of
+//! move.blended, or door_move_sample() of move.path.
+[[nodiscard]] kinematics::TrajectorySample door_move_sample(const DoorMove& move, double t) noexcept;
+
 //! Joints of `move` at path time t [s] (clamped): the tool point of door_move_sample() through
 //! inverse kinematics with the move's elbow; q1 and q2 continue from start_joints without a turn
 //! jump (the horizontal projection of a door path is a straight segment, which sees the base
@@ -118,16 +155,19 @@ struct TimelineEntry {
   kinematics::JointVector joints{kinematics::JointVector::Zero()};  //!< joints of a resting entry [rad, mm]
   //! PickMove / PlaceMove: the door path and its joint data (shared, immutable); null otherwise.
   std::shared_ptr<const DoorMove> move;
-  //! PickMove: path time at which the robot stops above the pick point and holds (= T_up +
-  //! T_level: P8, the start of the straight descent, L_down - r_eff above the belt) [s].
+  //! PickMove: path time at which the robot stops and holds [s]. Sequential door: T_up + T_level
+  //! (P8, the start of the straight descent, L_down - r_eff above the belt). Blended door: 0 (the
+  //! tool is never at rest inside a blended path: it holds at its start, i.e. the move starts later,
+  //! as a controller's Jump does).
   double hold_at{0.0};
   double hold_duration{0.0};  //!< PickMove: how long it holds there (the prediction's wait) [s]
 
   [[nodiscard]] double end() const noexcept { return start + duration; }
   //! Path time of the door move at entry time tau = t - start [s] (the hold removed).
   [[nodiscard]] double path_time(double tau) const noexcept;
-  //! Time of the phase change inside the entry [s]: PickMove to_pick -> down (start + hold_at +
-  //! hold_duration), PlaceMove up -> to_place (start + T_up); end() for the other kinds.
+  //! Time of the phase change inside the entry [s]: PickMove to_pick -> down (the descent start,
+  //! DoorMove::descent_start(), shifted by the hold when it is at or after hold_at), PlaceMove up ->
+  //! to_place (start + DoorMove::rise_end()); end() for the other kinds.
   [[nodiscard]] double phase_change() const noexcept;
 };
 

@@ -63,6 +63,11 @@ struct PickCycle {
   kinematics::JointVector place_joints{kinematics::JointVector::Zero()};  //!< joints at the place point
   path::DoorPath pick_path;   //!< the checked pick move (without the hold; times from its start)
   path::DoorPath place_path;  //!< the checked place move
+  //! Blended door (cell heights.door == Blended): the executed pick move; pick_path then is the
+  //! sequential door path between the same points (for views that draw only that door).
+  std::optional<path::BlendedDoorPath> pick_blended;
+  //! Blended door: the executed place move (place_path: the sequential one, as above).
+  std::optional<path::BlendedDoorPath> place_blended;
   double time_scale{1.0};     //!< slow-down factor of the pick move's limits (1 = none)
   double place_scale{1.0};    //!< slow-down factor of the place move's limits (1 = none)
   pick::PredictionResult prediction;  //!< the prediction that was executed (times relative to decision_time)
