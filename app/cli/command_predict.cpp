@@ -11,6 +11,14 @@
 //     the problem is the one mapping of cell/pick_problem.hpp (either belt direction, any base
 //     pose). Without --cell the built-in default cell is the cell. E, D, --base and the window are
 //     cell-frame coordinates; pick, critical points and intervals are printed in the cell frame.
+//   predict ... --door sequential|blended [--start-height H --end-height H]: the door-path model
+//     (default: the cell's /heights/door) and the pick move's arch heights (default: the cell's
+//     /heights/pick_arch), each in (0, top height] (start: the pick move's rise above E, end: its
+//     descent onto the workpiece); blended only.
+//   predict ... --path-samples FILE.csv: writes t,x,y,z,speed of the whole door path (E -> pick
+//     point) at the cell's T_s (/strategy/sample_period) and at its end: cell frame, z relative
+//     to the pick surface (conveyor surface_z), speed = 3D speed [mm/s]. An unreachable workpiece
+//     has no door path: the file then holds the header only ("path_samples" in the JSON says so).
 //   predict-batch --in FILE.csv [--out FILE.csv]
 //     columns xe,ye,xd,yd,vc,vmax,amax,jmax,lup,ldown,base_x,base_y,r_min,r_max,x_min,x_max in
 //     any order, optional method (default proposed) and radius; other columns passed through.
@@ -34,6 +42,8 @@
 #include "pickline/cell/cell_json.hpp"
 #include "pickline/cell/pick_problem.hpp"
 #include "pickline/kinematics/scara.hpp"
+#include "pickline/path/blended_door_path.hpp"
+#include "pickline/path/door_path.hpp"
 #include "predict_common.hpp"
 
 namespace pickline::cli {
@@ -61,6 +71,7 @@ struct PredictOptions {
   std::optional<std::string> vmax, amax, jmax, vmax_z, amax_z, jmax_z, lup, ldown, radius;
   std::optional<std::string> base, r_min, r_max, x_min, x_max;
   std::optional<std::string> cell;
+  std::optional<std::string> door, start_height, end_height, path_samples;
 };
 
 // The cell of --cell, or the built-in default cell when none is given.
@@ -122,6 +133,55 @@ constexpr std::array<CellOption, 8> kCellOptions{{
     {"--radius", &PredictOptions::radius, "/heights/arc_radius"},
 }};
 
+// --path-samples: the door path that executes the prediction, in the cell frame (from E, cell
+// frame, to the pick point), sampled at the cell's T_s and at its end; z relative to the pick
+// surface. Returns the number of rows written (0 for an unreachable workpiece: header only).
+std::size_t write_path_samples(const cell::Cell& c, const cell::CellPoint& e, const PredictionInput& in,
+                               const PredictionResult& r, const std::string& file) {
+  std::string out = "t,x,y,z,speed\n";
+  std::size_t rows = 0;
+  if (r.reachable) {
+    const cell::CellPoint pick = cell::pick_point_in_cell(c, r);
+    const double period = c.strategy.sample_period;
+    const double surface = c.conveyor.surface_z;
+    auto row = [&](double t, double x, double y, double z, double speed) {
+      out += fmt::format("{},{},{},{},{}\n", finite_text(t, "a sample time", 12), finite_text(x, "a sample x", 12),
+                         finite_text(y, "a sample y", 12), finite_text(z - surface, "a sample z", 12),
+                         finite_text(speed, "a sample speed", 12));
+      ++rows;
+    };
+    auto too_many = [&](double duration) {
+      return UsageError{fmt::format("--path-samples: the door path lasts {} s: at /strategy/sample_period = {} s "
+                                    "that is more samples than the limit of {}",
+                                    format_value(duration), format_value(period), motion::kMaxSamples)};
+    };
+    if (in.door == path::DoorKind::Blended) {
+      path::BlendedDoorInput b;
+      b.start = {e.x, e.y, e.z};
+      b.target_x = pick.x;
+      b.target_y = pick.y;
+      b.up_height = in.up_height;
+      b.down_height = in.down_height;
+      b.arch = in.arch;
+      b.limits = in.limits;
+      const path::BlendedDoorResult plan = path::plan_blended_door_path(b);
+      if (!plan.ok()) throw UsageError{"--path-samples: " + plan.error.message};
+      const auto samples = plan.path.sample(period);
+      if (samples.empty()) throw too_many(plan.path.times.t_total);
+      for (const auto& s : samples) row(s.t, s.x, s.y, s.z, s.speed);
+    } else {
+      const path::DoorPathResult plan = path::plan_door_path(path::door_move_input(
+          {e.x, e.y, e.z}, pick.x, pick.y, in.up_height, in.down_height, in.blend_radius, in.limits));
+      if (!plan.ok()) throw UsageError{"--path-samples: " + plan.error.message};
+      const auto samples = plan.path.sample(period);
+      if (samples.empty()) throw too_many(plan.path.times.t_total);
+      for (const auto& s : samples) row(s.t, s.x, s.y, s.z, s.speed);
+    }
+  }
+  write_output(out, file, "--path-samples");
+  return rows;
+}
+
 void run_predict(const PredictOptions& o) {
   // Every flag is parsed before the cell is read, so a bad flag is reported as such.
   const EffectorValue e = effector_value(*o.effector);
@@ -139,8 +199,21 @@ void run_predict(const PredictOptions& o) {
   const auto x_min = real("--x-min", o.x_min), x_max = real("--x-max", o.x_max);
   const auto lup = real("--lup", o.lup), ldown = real("--ldown", o.ldown);
   const auto r_min = real("--r-min", o.r_min), r_max = real("--r-max", o.r_max);
+  std::optional<path::DoorKind> door;
+  if (o.door) {
+    door = path::door_kind_from_string(*o.door);
+    if (!door) throw UsageError{fmt::format("--door: unknown door model {} (sequential or blended)", quote_value(*o.door))};
+  }
+  const auto start_height = real("--start-height", o.start_height);
+  const auto end_height = real("--end-height", o.end_height);
+  const std::string samples_path = o.path_samples ? path_option("--path-samples", o.path_samples) : std::string();
 
   cell::Cell c = cell_option(o.cell);
+  if (door) c.heights.door = *door;
+  if ((start_height || end_height) && c.heights.door != path::DoorKind::Blended)
+    throw UsageError{fmt::format("{}: arch heights need the blended door (--door blended, or a cell with "
+                                 "/heights/door \"blended\"); the door is sequential",
+                                 start_height ? "--start-height" : "--end-height")};
   std::vector<std::pair<std::string, std::string>> given;  // pointer -> option
   for (std::size_t i = 0; i < kCellOptions.size(); ++i) {
     const CellOption& f = kCellOptions[i];
@@ -195,10 +268,34 @@ void run_predict(const PredictOptions& o) {
   // A workspace annulus given by hand replaces the cell's arm: the level-move rule then checks the
   // given inner circle only (the arm's q2 limits would put the cell's circle back).
   if (own_annulus) in.arm.reset();
+  if (in.door == path::DoorKind::Blended) {
+    // The arch heights of the pick move: (0, top height] above E (start) and the workpiece (end).
+    // The cell's are clamped to the move's rise (cell::pick_move_arch); a flag must fit.
+    auto arch_flag = [](const char* option, double value, double top, const char* what) {
+      if (!(value > 0.0 && value <= top))
+        throw UsageError{fmt::format("{}: the {} must be in (0, {}] mm (the pick move's top height {}), got {}",
+                                     option, what, format_value(top),
+                                     std::string_view(option) == "--start-height" ? "above E" : "above the belt",
+                                     format_value(value))};
+      return value;
+    };
+    if (start_height) in.arch.start_height = arch_flag("--start-height", *start_height, in.up_height, "start height");
+    if (end_height) in.arch.end_height = arch_flag("--end-height", *end_height, in.down_height, "end height");
+    in.arch.start_height = std::min(in.arch.start_height, in.up_height);  // --lup below the cell's arch
+    in.arch.end_height = std::min(in.arch.end_height, in.down_height);
+  }
   const PredictionResult r = pick::predict(in, method);
   if (r.status == pick::PredictionStatus::InvalidInput)
     throw UsageError{with_option(r.error, predict_option_for_field(r.error.field)).message};
-  write_stdout(checked_dump(prediction_json(in, r, &c)) + "\n");
+  nlohmann::json j = prediction_json(in, r, &c);
+  j["door"] = path::to_string(in.door);
+  if (in.door == path::DoorKind::Blended)
+    j["arch"] = {{"start_height", in.arch.start_height}, {"end_height", in.arch.end_height}};
+  if (o.path_samples) {
+    const std::size_t rows = write_path_samples(c, effector.position, in, r, samples_path);
+    j["path_samples"] = {{"file", samples_path}, {"samples", rows}, {"period", c.strategy.sample_period}};
+  }
+  write_stdout(checked_dump(j) + "\n");
 }
 
 // ---- predict-batch -------------------------------------------------------------------------
@@ -328,6 +425,18 @@ const CommandRegistration kPredict{[](CLI::App& root) {
   add_text_option(cmd, "--cell", o->cell,
                   "cell JSON: limits, heights, arc radius, belt speed, workspace and window from the cell "
                   "(default: the built-in default cell; flags given as well override it)");
+  add_text_option(cmd, "--door", o->door,
+                  "door-path model: sequential (the paper's eq. (1)) or blended (Jump with arch heights) "
+                  "(default: the cell's /heights/door)");
+  add_text_option(cmd, "--start-height", o->start_height,
+                  "blended door: rise above E before the level motion may begin [mm], in (0, top height] "
+                  "(default: the cell's /heights/pick_arch/start_height)");
+  add_text_option(cmd, "--end-height", o->end_height,
+                  "blended door: height above the workpiece the level motion ends at [mm], in (0, top height] "
+                  "(default: the cell's /heights/pick_arch/end_height)");
+  add_text_option(cmd, "--path-samples", o->path_samples,
+                  "write t,x,y,z,speed of the door path at the cell's T_s to FILE.csv (cell frame, z relative "
+                  "to the pick surface)");
   cmd->callback([o] { run_predict(*o); });
 
   auto in = std::make_shared<std::optional<std::string>>();

@@ -29,6 +29,8 @@ void add_sim_flags(CLI::App* cmd, SimOptions& o) {
       ->check(CLI::IsMember({"fifo", "edf", "stf", "horizon"}));
   add_text_option(cmd, "--horizon", o.horizon_text,
                   "detections the horizon policy sequences per decision, 1 to 10 (default: the cell's)");
+  cmd->add_option("--door", o.door, "door-path model of the pick and place moves (default: the cell's /heights/door)")
+      ->check(CLI::IsMember({"sequential", "blended"}));
   cmd->add_option("--stream", o.stream, "arrival process")
       ->check(CLI::IsMember({"regular", "poisson", "burst"}));
   add_text_option(cmd, "--rate", o.rate_text, "mean arrival rate [workpieces/min], in (0, 60000] (default 10)");
@@ -56,6 +58,8 @@ void parse_sim_numbers(SimOptions& o, std::uint64_t max_count) {
 }
 
 void apply_sim_options(const SimOptions& o, cell::Cell& cell, sim::SimulationConfig& config) {
+  if (o.door == "sequential") cell.heights.door = path::DoorKind::Sequential;
+  if (o.door == "blended") cell.heights.door = path::DoorKind::Blended;
   if (o.method == "proposed") cell.strategy.method = pick::Method::Proposed;
   if (o.method == "ni") cell.strategy.method = pick::Method::Ni;
   if (o.method == "exhaustive") cell.strategy.method = pick::Method::Exhaustive;

@@ -26,6 +26,7 @@ struct SimOptions {
   std::string stream{"regular"};
   std::string handling;
   std::string kind;
+  std::string door;  // --door sequential|blended (empty: the cell's /heights/door)
   // Converted values (parse_sim_numbers); the defaults apply when a text is absent.
   std::size_t count{1000};
   std::uint64_t seed{1};
