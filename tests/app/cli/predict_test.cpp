@@ -180,7 +180,7 @@ TEST(CliCompare, WritesCasesAndSummary) {
   const auto summary = csv_rows(read_file(dir / "summary.csv"));
   ASSERT_FALSE(summary.empty());
   EXPECT_EQ(summary[0], (std::vector<std::string>{"set", "method", "cases", "reachable", "mean_t_total",
-                                                  "mean_solve_ns"}));
+                                                  "mean_solve_ns", "mean_pick_time", "door"}));
   EXPECT_EQ(summary.size(), 1u + 13u * 3u);
   // Proposed and exhaustive agree on every case of the study.
   for (std::size_t i = 1; i + 2 < cases.size(); i += 3) {

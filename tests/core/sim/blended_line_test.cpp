@@ -1,7 +1,7 @@
 // The line simulation with the blended door path (cell heights.door = "blended", issue 12
 // section 1): the robot executes blended pick and place moves; at 1 ms samples of every executed
-// move the level and vertical limits hold and z stays at or above the move's start / end height
-// whenever the tool is horizontally away from the move's start / end point; the tool is on the
+// move the level and vertical limits hold and z stays at or above the move's start and end height
+// whenever the tool is horizontally away from both its start and its end point; the tool is on the
 // workpiece at every pick instant; the blended line cycles faster than the sequential one on the
 // same stream; a sequential cell executes no blended move.
 #include <gtest/gtest.h>
@@ -61,10 +61,9 @@ void check_move(const pc::Cell& cell, const ps::DoorMove& m, double h_start, dou
   for (std::size_t k = 0; k < s.size(); ++k) {
     const bool left = std::hypot(s[k].x - b.p1.x, s[k].y - b.p1.y) > 1e-9;
     const bool off = std::hypot(s[k].x - b.p4.x, s[k].y - b.p4.y) > 1e-9;
-    if (left) {
+    // Horizontally between the points (left P1, not yet over P4): above both heights.
+    if (left && off) {
       EXPECT_GE(s[k].z, b.p1.z + h_start - 1e-9) << "t=" << s[k].t;
-    }
-    if (off) {
       EXPECT_GE(s[k].z, b.p4.z + h_end - 1e-9) << "t=" << s[k].t;
     }
     EXPECT_LE(s[k].z, b.top_z + 1e-9);
