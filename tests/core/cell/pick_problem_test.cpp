@@ -259,8 +259,9 @@ TEST(PickProblem, BlendedDoorOnBothBeltDirections) {
     const auto in = pc::prediction_input(c, e, d);
     EXPECT_EQ(in.door, pickline::path::DoorKind::Blended);
     EXPECT_EQ(in.arch, c.heights.pick_arch);  // E at belt height: the rise is L_down, no clamping
-    for (const pc::Cell* cell : {&c, &t}) {
-      const auto p = pc::prediction_input(*cell, cell == &c ? e : et, cell == &c ? d : dt);
+    const pc::Cell& cc = c;
+    for (const pc::Cell* cell : {&cc, &t}) {
+      const auto p = pc::prediction_input(*cell, cell == &cc ? e : et, cell == &cc ? d : dt);
       const auto a = pickline::pick::predict(p, pickline::pick::Method::Proposed);
       const auto b = pickline::pick::predict(p, pickline::pick::Method::Exhaustive);
       ASSERT_EQ(a.status, b.status) << i;
