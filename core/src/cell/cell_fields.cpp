@@ -34,6 +34,7 @@ constexpr std::array<std::string_view, 3> kMethodNames{"proposed", "ni", "exhaus
 constexpr std::array<std::string_view, 4> kPolicyNames{"fifo", "edf", "stf", "horizon"};
 constexpr std::array<std::string_view, 2> kHandlingNames{"reject", "slow_down"};
 constexpr std::array<std::string_view, 3> kElbowNames{"nearest", "prefer_positive", "prefer_negative"};
+constexpr std::array<std::string_view, 2> kPickModeNames{"static", "tracking"};
 
 // Accessors of a double member (`i` is the list index, used by place-point rows).
 #define PL_NUMBER(member)                                                               \
@@ -159,6 +160,8 @@ const CellField kCellFields[] = {
     {"/strategy/horizon", "horizon (detections per decision)", "", FieldKind::Integer, closed(1, kMaxHorizon), {}, 3,
      [](const Cell& c, std::size_t) { return static_cast<double>(c.strategy.horizon); },
      [](Cell& c, std::size_t, double v) { c.strategy.horizon = static_cast<int>(v); }},
+    {"/strategy/pick_mode", "pick mode", "", FieldKind::Choice, {}, kPickModeNames, 4,
+     PL_CHOICE(strategy.pick_mode, pick::PickMode)},
 
     {"/line/pitch", "robot pitch along the belt", "mm", FieldKind::Number, closed(1.0, 1.0e5), {}, 3, PL_NUMBER(line.pitch)},
     {"/line/robots/*/offset_x", "line robot offset along x", "mm", FieldKind::Number, coordinate(), {}, 3,

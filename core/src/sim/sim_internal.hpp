@@ -89,6 +89,8 @@ struct PickPlan {
   pick::LevelMoveBlock place_blocked{pick::LevelMoveBlock::None};  // the place move's level line
   path::DoorPath pick_path;   // the checked pick move (Planned only)
   path::DoorPath place_path;  // the checked place move (Planned only)
+  // Tracking pick mode: the checked motion (Planned only; the door paths are then empty).
+  std::shared_ptr<const TrackingMotion> tracking;
 };
 
 [[nodiscard]] PickPlan plan_pick(const cell::Cell& cell, const BeltFrame& frame, const RobotState& robot,
@@ -97,6 +99,14 @@ struct PickPlan {
 // position = frame.position_in_cell(w, now).
 [[nodiscard]] PickPlan plan_pick(const cell::Cell& cell, const RobotState& robot, const Workpiece& w,
                                  const cell::CellPoint& position, std::size_t place_index);
+
+// The tracking pick of piece w now at `position` (cell frame) from the robot's present state,
+// leaving to place point `place_index` (step3_tracking_pick_planning.cpp, docs/tracking-pick.md):
+// pick::plan_tracking_pick on the one mapping, the descent onto the place point checked for q3.
+// prediction carries the plan's times (pick_time = start of the grip, wait_time = the meeting's
+// delay after the limits' earliest, t_total = pick_time - wait_time, iterations = joint checks).
+[[nodiscard]] PickPlan plan_tracking(const cell::Cell& cell, const RobotState& robot, const Workpiece& w,
+                                     const cell::CellPoint& position, std::size_t place_index);
 
 // The prediction problem for piece w from the robot's present point at time `now` (unscaled
 // limits; cell::prediction_input, the one mapping, with the robot's present joints for the arm of

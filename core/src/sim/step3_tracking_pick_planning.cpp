@@ -3,6 +3,7 @@
 // with the static pick of plan_pick (docs/tracking-pick.md, section 8).
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "pickline/sim/tracking_pick_planning.hpp"
 #include "sim_internal.hpp"
@@ -65,6 +66,86 @@ TrackingPickSummary plan_tracking_pick_from_place(const cell::Cell& cell, std::s
   out.cycle_time = out.plan.duration + out.place_descent.duration + cell.strategy.release_time;
   return out;
 }
+
+namespace detail {
+
+PickPlan plan_tracking(const cell::Cell& cell, const RobotState& robot, const Workpiece& w,
+                       const cell::CellPoint& position, std::size_t place_index) {
+  (void)w;  // the tracking pick holds q4 (the tool's rotation is not matched to the piece)
+  PickPlan out;
+  const cell::PlacePoint& to = cell.output.place_points[place_index];
+  const cell::EffectorState effector{{robot.x, robot.y, robot.z}, robot.q};
+  const pick::TrackingPickInput in = tracking_pick_input(
+      cell, effector, cell::WorkpieceState{{position.x, position.y, cell.conveyor.surface_z}}, to);
+  auto motion = std::make_shared<TrackingMotion>();
+  motion->plan = pick::plan_tracking_pick(in);
+  const pick::TrackingPickPlan& p = motion->plan;
+  pick::PredictionResult& pr = out.prediction;
+  pr.method = cell.strategy.method;
+  pr.iterations = p.candidates;
+  switch (p.status) {
+    case pick::TrackingPickStatus::Planned: pr.status = pick::PredictionStatus::Reachable; break;
+    case pick::TrackingPickStatus::InvalidInput: pr.status = pick::PredictionStatus::InvalidInput; break;
+    case pick::TrackingPickStatus::NoIntersection: pr.status = pick::PredictionStatus::NoIntersection; break;
+    case pick::TrackingPickStatus::AlreadyPassed: pr.status = pick::PredictionStatus::AlreadyPassed; break;
+    default: pr.status = pick::PredictionStatus::TooLate; break;
+  }
+  pr.error = p.error;
+  if (!p.planned()) {
+    out.outcome = p.status == pick::TrackingPickStatus::JointLimit ? PlanOutcome::JointLimit : PlanOutcome::Unreachable;
+    return out;
+  }
+  const cell::BeltFrame frame = cell::belt_frame(cell.conveyor);
+  motion->belt_sign = frame.sign;
+  motion->start_joints = robot.q;
+  motion->place_descent = [&] {
+    motion::ScurveInput d;
+    d.distance = std::max(p.lift_z - to.z, 0.0);
+    d.limits = cell::vertical_limits(cell);
+    return motion::plan_scurve(d).profile;
+  }();
+  // The descent onto the place point: q3 within its range, its rates within joint 3's limits.
+  const pk::JointRange zr = cell.robot.joint_limits[pk::kZJoint];
+  double a_peak = 0.0;
+  for (const auto& b : motion->place_descent.boundaries) a_peak = std::max(a_peak, std::abs(b.a));
+  const double tol = 1.0 + 1e-6;
+  if (!zr.contains(to.z - cell.robot.base.z, 1e-9) ||
+      motion->place_descent.v_peak > cell.robot.joint_max_velocity[pk::kZJoint] * tol ||
+      a_peak > cell.robot.joint_max_acceleration[pk::kZJoint] * tol) {
+    out.outcome = PlanOutcome::JointLimit;
+    return out;
+  }
+  pr.reachable = true;
+  pr.pick_point = p.grip_point;
+  pr.pick_time = p.grip_start;
+  pr.wait_time = std::max(0.0, p.meet_time - p.earliest_meet);
+  pr.t_total = pr.pick_time - pr.wait_time;
+  pr.t_up = p.rise.duration;
+  pr.t_down = p.follow.t_grip_start;
+  pr.t_level = pr.t_total - pr.t_up - pr.t_down;
+  pr.at_entry = p.at_entry;
+  pr.level_distance = std::hypot(p.meeting.x - p.start.x, p.meeting.y - p.start.y);
+  const cell::CellPoint grip = frame.to_cell(p.grip_point, p.grip_z);
+  out.pick_x = grip.x;
+  out.pick_y = grip.y;
+  const pk::Elbow elbow = robot.q[1] >= 0.0 ? pk::Elbow::Positive : pk::Elbow::Negative;
+  auto joints_at = [&](double x, double y, double z) {
+    pk::JointVector q = pk::inverse_with_elbow(cell.robot, pk::Pose{x, y, z, 0.0}, elbow, robot.q).q;
+    q[3] = robot.q[3];
+    return q;
+  };
+  out.pick_joints = joints_at(grip.x, grip.y, grip.z);
+  out.place_joints = joints_at(to.x, to.y, to.z);
+  const double base = cell.robot.base.yaw;
+  out.pick_rotation = base + out.pick_joints[0] + out.pick_joints[1] + out.pick_joints[3];
+  out.place_rotation = base + out.place_joints[0] + out.place_joints[1] + out.place_joints[3];
+  out.place_duration = motion->duration() - p.grip_end;
+  out.tracking = std::move(motion);
+  out.outcome = PlanOutcome::Planned;
+  return out;
+}
+
+}  // namespace detail
 
 namespace {
 

@@ -161,7 +161,9 @@ SchedulerStep PickScheduler::step(double t) {
   std::vector<bool> remove(queue_.size(), false);
   for (std::size_t qi : order) {
     Entry& q = queue_[qi];
-    plan = detail::plan_pick(cell_, frame, robot, q.piece, t, robot_.next_place);
+    plan = cell_.strategy.pick_mode == pick::PickMode::Tracking
+               ? detail::plan_tracking(cell_, robot, q.piece, frame.position_in_cell(q.piece, t), robot_.next_place)
+               : detail::plan_pick(cell_, frame, robot, q.piece, t, robot_.next_place);
     if (plan.outcome == detail::PlanOutcome::Planned) {
       chosen = qi;
       break;
@@ -202,6 +204,17 @@ SchedulerStep PickScheduler::step(double t) {
     c.time_scale = plan.time_scale;
     c.place_scale = plan.place_scale;
     c.prediction = plan.prediction;
+    c.busy = plan.prediction.t_total + cell_.strategy.grip_time + c.place_path.times.t_total +
+             cell_.strategy.release_time;
+    if (plan.tracking) {
+      const pick::TrackingPickPlan& tp = plan.tracking->plan;
+      c.hold = 0.0;
+      c.grip_end = t + tp.grip_end;
+      c.place_end = t + plan.tracking->duration();
+      c.release_end = c.place_end + cell_.strategy.release_time;
+      c.busy = c.release_end - t - plan.prediction.wait_time;
+      c.tracking = plan.tracking;
+    }
 
     robot_.point = c.place_point;
     robot_.rotation = c.place_rotation;

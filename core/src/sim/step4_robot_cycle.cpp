@@ -178,8 +178,7 @@ void LineSimulation::Impl::commit(const PickCycle& c) {
   e.time_scale = std::min(c.time_scale, c.place_scale);
   e.prediction_iterations = c.prediction.iterations;
   decided[id] = 1;
-  busy_time += c.prediction.t_total + cell.strategy.grip_time + c.place_path.times.t_total +
-               cell.strategy.release_time;
+  busy_time += c.busy;
 
   // Timeline: idle until now, then the four entries of the cycle.
   const double idle_from = timeline.end_time();
@@ -199,7 +198,11 @@ void LineSimulation::Impl::commit(const PickCycle& c) {
   pm.workpiece = id;
   pm.point = c.start;
   pm.joints = c.start_joints;
-  pm.move = std::make_shared<const DoorMove>(make_door_move(cell.robot, c.pick_path, c.start_joints, c.pick_joints));
+  if (c.tracking) {
+    pm.tracking = c.tracking;
+  } else {
+    pm.move = std::make_shared<const DoorMove>(make_door_move(cell.robot, c.pick_path, c.start_joints, c.pick_joints));
+  }
   // The prediction's wait: the robot holds at the end of the level segment, above the pick point,
   // and descends so that it reaches the belt exactly at the pick instant.
   pm.hold_at = c.pick_path.times.t_up + c.pick_path.times.t_level;
@@ -213,6 +216,10 @@ void LineSimulation::Impl::commit(const PickCycle& c) {
   grip.workpiece = id;
   grip.point = c.pick_point;
   grip.joints = c.pick_joints;
+  if (c.tracking) {  // the tool follows the workpiece during the grip
+    grip.tracking = c.tracking;
+    grip.tracking_time = c.pick_time - c.decision_time;
+  }
   timeline.entries.push_back(std::move(grip));
 
   TimelineEntry place;
@@ -222,8 +229,14 @@ void LineSimulation::Impl::commit(const PickCycle& c) {
   place.workpiece = id;
   place.point = c.pick_point;
   place.joints = c.pick_joints;
-  place.move =
-      std::make_shared<const DoorMove>(make_door_move(cell.robot, c.place_path, c.pick_joints, c.place_joints));
+  if (c.tracking) {
+    place.duration = c.place_end - c.grip_end;
+    place.tracking = c.tracking;
+    place.tracking_time = c.grip_end - c.decision_time;
+  } else {
+    place.move =
+        std::make_shared<const DoorMove>(make_door_move(cell.robot, c.place_path, c.pick_joints, c.place_joints));
+  }
   timeline.entries.push_back(std::move(place));
 
   TimelineEntry release;

@@ -322,8 +322,7 @@ LineResult simulate_line(const std::vector<cell::Cell>& given, const SimulationC
       e.prediction_iterations = c.prediction.iterations;
       picked_by[id] = static_cast<int>(k);
       line_decided(id, static_cast<int>(k));
-      const cell::PickStrategy& st = cells[k].strategy;
-      r.busy += c.prediction.t_total + st.grip_time + c.place_path.times.t_total + st.release_time;
+      r.busy += c.busy;
       ++r.stats.picked;
       r.cycle_sum += e.cycle_time;
       r.free_at = c.release_end;

@@ -133,9 +133,30 @@ pk::JointVector door_move_joints(const pk::ScaraParameters& robot, const DoorMov
 }
 
 double TimelineEntry::phase_change() const noexcept {
+  if (tracking && kind == MoveKind::PickMove) return start + (tracking->plan.meet_time - tracking_time);
+  if (tracking && kind == MoveKind::PlaceMove) return start + (tracking->plan.leave_start - tracking_time);
   if (kind == MoveKind::PickMove) return start + hold_at + hold_duration;
   if (kind == MoveKind::PlaceMove && move) return start + move->path.times.t_up;
   return end();
+}
+
+pk::TrajectorySample TrackingMotion::at(double t) const noexcept {
+  t = std::clamp(t, 0.0, duration());
+  pk::TrajectorySample out;
+  out.t = t;
+  out.rotation = start_joints[3];
+  if (t <= plan.duration) {
+    const path::TrackingSample s = plan.at(t);
+    out.x = belt_sign * s.x;
+    out.y = belt_sign * s.y;
+    out.z = s.z;
+  } else {
+    const path::TrackingSample s = plan.at(plan.duration);
+    out.x = belt_sign * s.x;
+    out.y = belt_sign * s.y;
+    out.z = plan.lift_z - place_descent.at(t - plan.duration).s;
+  }
+  return out;
 }
 
 double TimelineEntry::path_time(double tau) const noexcept {
@@ -152,7 +173,15 @@ RobotSample evaluate(const pk::ScaraParameters& robot, const TimelineEntry& e, d
   out.workpiece = e.workpiece;
   const double tau = t - e.start;
   const bool door = (e.kind == MoveKind::PickMove || e.kind == MoveKind::PlaceMove) && e.move;
-  if (door) {
+  if (e.tracking) {
+    const TrackingMotion& m = *e.tracking;
+    const pk::TrajectorySample p = m.at(e.tracking_time + tau);
+    const pk::Elbow elbow = m.start_joints[1] >= 0.0 ? pk::Elbow::Positive : pk::Elbow::Negative;
+    const pk::IkResult ik = pk::inverse_with_elbow(robot, pk::Pose{p.x, p.y, p.z, 0.0}, elbow, m.start_joints);
+    out.q = ik.q;  // reachable: the plan's joint check held every 1 ms sample
+    out.q[3] = p.rotation;
+    out.tcp = {p.x, p.y, p.z, tool_rotation(robot, out.q)};
+  } else if (door) {
     const DoorMove& m = *e.move;
     const auto p = door_move_sample(m.path, m.start_joints[3], m.end_joints[3], e.path_time(tau));
     out.q = joints_at(robot, m, p);

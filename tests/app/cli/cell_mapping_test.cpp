@@ -93,7 +93,7 @@ TEST(CliCellMapping, MalformedCellFilesExitTwoNamingThePointer) {
   const std::string text = read_file(kDefaultCell);
   // 100,000 nested arrays at /version: refused, not dumped (it used to overflow the stack).
   const std::string nested = write_cell(
-      "nested.json", replaced(text, "\"version\": 3", "\"version\": " + std::string(100000, '[') + std::string(100000, ']')));
+      "nested.json", replaced(text, "\"version\": 4", "\"version\": " + std::string(100000, '[') + std::string(100000, ']')));
   for (const char* command : {"simulate --count 5 --cell", "predict --effector 0,200 --workpiece -600,400 --cell"}) {
     const auto r = run_cli(std::string(command) + " '" + nested + "'");
     expect_one_line_error(r, "/version/0/0/0");

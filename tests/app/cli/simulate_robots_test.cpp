@@ -61,7 +61,7 @@ TEST(CliSimulateRobots, DenseStreamUsesBothRobots) {
 TEST(CliSimulateRobots, RobotsListedInTheCellFile) {
   const auto dir = temp_dir();
   auto cell = nlohmann::json::parse(read_file(std::string(PICKLINE_SOURCE_DIR) + "/resources/default_cell.json"));
-  cell["version"] = 3;
+  cell["version"] = 4;
   cell["line"]["robots"] = nlohmann::json::array({{{"offset_x", 0.0}}, {{"offset_x", 1000.0}}, {{"offset_x", 2000.0}}});
   write_file(dir / "line.json", cell.dump(2));
   const auto r = run_cli("simulate --cell " + (dir / "line.json").string() + " --count 100 --rate 30");

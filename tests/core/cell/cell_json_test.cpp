@@ -129,13 +129,15 @@ TEST(Cell, BadFilesNameTheJsonPath) {
       {"/output/place_points", ordered_json::array(), "/output/place_points", "1 to 1000"},
       {"/strategy/method", "magic", "/strategy/method", "\"proposed\", \"ni\", \"exhaustive\""},
       {"/strategy/sample_period", 0.0, "/strategy/sample_period", "[1e-05, 0.1] s"},
-      {"/version", 4, "/version", "[1, 3] (this build reads versions 1 to 3), got 4"},
+      {"/version", 5, "/version", "[1, 4] (this build reads versions 1 to 4), got 5"},
+      {"/strategy/pick_mode", "moving", "/strategy/pick_mode", "\"static\", \"tracking\""},
+      {"/version", 3, "/strategy/pick_mode", "/strategy/pick_mode is not a member of /strategy"},
       {"/version", 2, "/line", "/line is not a member of /"},
       {"/strategy/horizon", 11, "/strategy/horizon", "[1, 10]"},
       {"/strategy/policy", "best", "/strategy/policy", "\"horizon\""},
       {"/line/pitch", 0.5, "/line/pitch", "[1, 100000] mm"},
       {"/version", 1, "/heights/up_height", "not a member of a version 1 file"},
-      {"/version", 0, "/version", "[1, 3]"},
+      {"/version", 0, "/version", "[1, 4]"},
       {"/version", 1.5, "/version", "integer"},
       {"/format", "other", "/format", "pickline-cell"},
       {"/robot/typo", 1.0, "/robot/typo", "not a member"},
@@ -262,7 +264,7 @@ TEST(CellFiles, DeepNestingIsRefusedWithItsPointerNotEchoed) {
   // 100,000 nested arrays at /version used to be echoed with a recursive dump (stack overflow).
   auto j = ordered_json::parse(pc::default_cell_json());
   std::string text = j.dump();
-  const std::string version = "\"version\":3";
+  const std::string version = "\"version\":4";
   const auto at = text.find(version);
   ASSERT_NE(at, std::string::npos);
   text.replace(at, version.size(), "\"version\":" + std::string(100000, '[') + std::string(100000, ']'));
@@ -367,18 +369,19 @@ TEST(CellVersions, Version1FilesAreMigratedOnRead) {
   EXPECT_EQ(r.cell.version, pc::kCellFormatVersion);
   // Written back as the current version with the new names.
   const std::string v2 = pc::to_json_text(r.cell);
-  EXPECT_NE(v2.find("\"version\": 3"), std::string::npos);
+  EXPECT_NE(v2.find("\"version\": 4"), std::string::npos);
   EXPECT_NE(v2.find("\"up_height\": 80.0"), std::string::npos);
   EXPECT_NE(v2.find("\"down_height\": 80.0"), std::string::npos);
   EXPECT_EQ(v2.find("lift_height"), std::string::npos);
   // The migration is the renaming only: every other byte is the same.
-  // The migration is the renaming plus the members of version 3 with their defaults.
+  // The migration is the renaming plus the members of versions 3 and 4 with their defaults.
   std::string renamed = v1;
-  renamed.replace(renamed.find("\"version\": 1"), 12, "\"version\": 3");
+  renamed.replace(renamed.find("\"version\": 1"), 12, "\"version\": 4");
   renamed.replace(renamed.find("lift_height"), 11, "up_height");
   renamed.replace(renamed.find("lower_height"), 12, "down_height");
   auto expected = ordered_json::parse(renamed);
   expected["strategy"]["horizon"] = 6;
+  expected["strategy"]["pick_mode"] = "static";
   expected["line"] = {{"pitch", 800.0}, {"robots", ordered_json::array()}};
   EXPECT_EQ(expected, ordered_json::parse(v2));
 

@@ -21,12 +21,13 @@
 #include "pickline/path/door_path.hpp"
 #include "pickline/pick/prediction.hpp"
 #include "pickline/pick/prediction_input.hpp"
+#include "pickline/pick/tracking_prediction.hpp"
 
 namespace pickline::cell {
 
 //! Version written by save and the newest one load accepts (load also reads older versions and
 //! migrates them: docs/cell-format.md, "Versions").
-inline constexpr int kCellFormatVersion = 3;
+inline constexpr int kCellFormatVersion = 4;
 //! Value of the "format" member that identifies a cell file.
 inline constexpr std::string_view kCellFormatName = "pickline-cell";
 
@@ -126,6 +127,8 @@ struct PickStrategy {
   double release_time{0.05};    //!< release dwell at the place point [s], in [0, 10]
   double sample_period{0.001};  //!< T_s for the joint-feasibility sampling [s], in [1e-5, 0.1]
   int horizon{6};  //!< detections the horizon policy sequences per decision [-], in [1, kMaxHorizon]
+  //! Static (the paper's pick at rest) or tracking (meet, follow, leave: docs/tracking-pick.md) (format version 4)
+  pick::PickMode pick_mode{pick::PickMode::Static};
   bool operator==(const PickStrategy&) const = default;
 };
 

@@ -33,6 +33,7 @@
 #include "pickline/kinematics/joint_feasibility.hpp"
 #include "pickline/kinematics/scara.hpp"
 #include "pickline/path/door_path.hpp"
+#include "pickline/pick/tracking_prediction.hpp"
 
 namespace pickline::sim {
 
@@ -108,6 +109,22 @@ struct DoorMove {
 [[nodiscard]] kinematics::JointVector door_move_joints(const kinematics::ScaraParameters& robot,
                                                        const DoorMove& move, double t) noexcept;
 
+//! A tracking pick as the robot executes it (cell setting /strategy/pick_mode = tracking;
+//! docs/tracking-pick.md): the plan (rise, intercept, follow, leave; belt frame, times from the
+//! decision), then the vertical descent onto the place point. Its PickMove, GripDwell and PlaceMove
+//! entries all point at it: the tool moves during the grip dwell (it follows the workpiece).
+struct TrackingMotion {
+  pick::TrackingPickPlan plan;           //!< the checked plan (belt frame, t = 0 at the decision)
+  double belt_sign{1.0};                 //!< cell::BeltFrame::sign: +1 belt frame = cell frame, -1 turned by pi
+  motion::ScurveProfile place_descent;   //!< from the leave's end (lift height) down to the place point
+  kinematics::JointVector start_joints{kinematics::JointVector::Zero()};  //!< joints at the decision; elbow and q4 held
+
+  //! plan.duration + place_descent.duration [s].
+  [[nodiscard]] double duration() const noexcept { return plan.duration + place_descent.duration; }
+  //! Tool point (cell frame) and q4 at time t since the decision [s] (clamped to [0, duration()]).
+  [[nodiscard]] kinematics::TrajectorySample at(double t) const noexcept;
+};
+
 //! One entry of the timeline.
 struct TimelineEntry {
   MoveKind kind{MoveKind::Wait};         //!< what the robot does
@@ -122,12 +139,17 @@ struct TimelineEntry {
   //! T_level: P8, the start of the straight descent, L_down - r_eff above the belt) [s].
   double hold_at{0.0};
   double hold_duration{0.0};  //!< PickMove: how long it holds there (the prediction's wait) [s]
+  //! Tracking pick mode: the motion of the PickMove, GripDwell and PlaceMove entries (then `move`
+  //! is null); the tool point comes from it, the joints by inverse kinematics with its elbow.
+  std::shared_ptr<const TrackingMotion> tracking;
+  double tracking_time{0.0};  //!< time of `tracking` at the entry's start [s]
 
   [[nodiscard]] double end() const noexcept { return start + duration; }
   //! Path time of the door move at entry time tau = t - start [s] (the hold removed).
   [[nodiscard]] double path_time(double tau) const noexcept;
   //! Time of the phase change inside the entry [s]: PickMove to_pick -> down (start + hold_at +
-  //! hold_duration), PlaceMove up -> to_place (start + T_up); end() for the other kinds.
+  //! hold_duration; tracking: the meet instant), PlaceMove up -> to_place (start + T_up; tracking:
+  //! the end of the lift); end() for the other kinds.
   [[nodiscard]] double phase_change() const noexcept;
 };
 

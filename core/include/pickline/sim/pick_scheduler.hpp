@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "pickline/path/door_path.hpp"
 #include "pickline/pick/prediction.hpp"
 #include "pickline/sim/line_simulation.hpp"
+#include "pickline/sim/move_timeline.hpp"
 #include "pickline/sim/workpiece_stream.hpp"
 
 namespace pickline::sim {
@@ -66,6 +68,13 @@ struct PickCycle {
   double time_scale{1.0};     //!< slow-down factor of the pick move's limits (1 = none)
   double place_scale{1.0};    //!< slow-down factor of the place move's limits (1 = none)
   pick::PredictionResult prediction;  //!< the prediction that was executed (times relative to decision_time)
+  //! Tracking pick mode (/strategy/pick_mode): the executed motion from the decision to the place
+  //! point (pick_path and place_path are then empty; pick_time is the start of the grip, while the
+  //! tool follows the workpiece); null for a static pick.
+  std::shared_ptr<const TrackingMotion> tracking;
+  //! Motion and dwell time of the cycle [s] (the robot's busy time; the prediction's wait excluded):
+  //! static T_total + grip + place T_total + release.
+  double busy{0.0};
 };
 
 //! A workpiece the scheduler gave up.
