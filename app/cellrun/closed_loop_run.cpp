@@ -273,7 +273,13 @@ ClosedLoop::ClosedLoop(const RunConfig& config)
       // while receives a burst of late packets, and the fastest one from before must still count.
       m_clock(config.timeScale, static_cast<std::size_t>(std::clamp(256.0 * config.timeScale, 256.0, 65536.0))),
       m_belt(config.cell.conveyor.speed, 400, 50.0),
-      m_scheduler(config.cell) {
+      // The controller link executes door moves (Jump) only: a tracking cell is planned as static
+      // here (pickline-cli run refuses it; docs/tracking-pick.md section 9).
+      m_scheduler([&] {
+        cell::Cell c = config.cell;
+        c.strategy.pick_mode = pick::PickMode::Static;
+        return c;
+      }()) {
   if (m_config.hooks) m_config.hooks->attach(m_manager);  // issue 10 hook: before any link exists
   comms::DobotSessionConfig rc;
   rc.host = m_config.robotHost;

@@ -108,6 +108,10 @@ RunConfig make_config(const RunOptions& o) {
   if (c.cell.conveyor.direction != cell::BeltDirection::PositiveX &&
       c.cell.conveyor.direction != cell::BeltDirection::NegativeX)
     throw UsageError{"--cell: unknown belt direction"};
+  // Issue 12 section 2, step 4 (the controller executing a tracking pick) is not built yet.
+  if (c.cell.strategy.pick_mode != pick::PickMode::Static)
+    throw UsageError{"--cell: /strategy/pick_mode \"tracking\" is not executed over the controller link yet "
+                     "(simulate --pick-mode tracking plans it; docs/tracking-pick.md section 9): use \"static\""};
   c.count = o.count;
   c.eventsPath = o.events;
   if (!c.eventsPath.empty()) {

@@ -236,6 +236,7 @@ nlohmann::ordered_json run_json(const cell::Cell& c, const sim::SimulationConfig
   j["method"] = std::string(pick::to_string(c.strategy.method));
   j["policy"] = std::string(cell::to_string(c.strategy.policy));
   if (c.strategy.policy == cell::SchedulingPolicy::Horizon) j["horizon"] = c.strategy.horizon;
+  if (c.strategy.pick_mode != pick::PickMode::Static) j["pick_mode"] = std::string(pick::to_string(c.strategy.pick_mode));
   j["joint_limits"] = std::string(kinematics::to_string(c.strategy.joint_limit_handling));
   j["stream"] = std::string(sim::to_string(config.stream.kind));
   j["rate_per_min"] = config.stream.rate;

@@ -34,6 +34,10 @@ void add_sim_flags(CLI::App* cmd, SimOptions& o) {
   add_text_option(cmd, "--rate", o.rate_text, "mean arrival rate [workpieces/min], in (0, 60000] (default 10)");
   cmd->add_option("--joint-limits", o.handling, "joint-limit handling (default: the cell's)")
       ->check(CLI::IsMember({"reject", "slow_down"}));
+  cmd->add_option("--pick-mode", o.pick_mode,
+                  "static (the paper's pick at rest) or tracking (meet, follow, leave: docs/tracking-pick.md); "
+                  "default: the cell's")
+      ->check(CLI::IsMember({"static", "tracking"}));
   cmd->add_option("--kind", o.kind, "only this workpiece kind (default: all five)")
       ->check(CLI::IsMember({"white_round", "green_round", "pcb_cable", "red_square", "blue_triangle"}));
   add_text_option(cmd, "--burst-size", o.burst_size_text, "workpieces per burst (burst stream), 1 to 1000");
@@ -69,6 +73,7 @@ void apply_sim_options(const SimOptions& o, cell::Cell& cell, sim::SimulationCon
                                    cell::to_string(cell.strategy.policy))};
     cell.strategy.horizon = o.horizon;
   }
+  if (const auto mode = pick::pick_mode_from_string(o.pick_mode)) cell.strategy.pick_mode = *mode;
   if (o.handling == "reject") cell.strategy.joint_limit_handling = kinematics::JointLimitHandling::Reject;
   if (o.handling == "slow_down")
     cell.strategy.joint_limit_handling = kinematics::JointLimitHandling::SlowDown;

@@ -25,6 +25,7 @@ struct SimOptions {
   std::string policy;
   std::string stream{"regular"};
   std::string handling;
+  std::string pick_mode;  //!< --pick-mode static|tracking (empty: the cell's)
   std::string kind;
   // Converted values (parse_sim_numbers); the defaults apply when a text is absent.
   std::size_t count{1000};
