@@ -131,8 +131,12 @@ TEST(TrackingPrediction, JoinsAreContinuousAndLimitsHold) {
       ASSERT_LE(std::abs(p.az), vz.max_acceleration * r) << t;
       ASSERT_LE(std::abs(p.jz), vz.max_jerk * r) << t;
       // Clearance: horizontal motion only at the approach or the lift height.
-      if (std::hypot(p.vx, p.vy) > 1e-6 && t < plan.meet_time) ASSERT_NEAR(p.z, plan.approach_z, 1e-9) << t;
-      if (t > plan.leave_start) ASSERT_NEAR(p.z, plan.lift_z, 1e-9) << t;
+      if (std::hypot(p.vx, p.vy) > 1e-6 && t < plan.meet_time) {
+        ASSERT_NEAR(p.z, plan.approach_z, 1e-9) << t;
+      }
+      if (t > plan.leave_start) {
+        ASSERT_NEAR(p.z, plan.lift_z, 1e-9) << t;
+      }
     }
   }
 }
@@ -160,7 +164,7 @@ double brute_force_meet(const TrackingPickInput& in) {
 
 TEST(TrackingPrediction, EarliestMeetAgainstBruteForce) {
   std::mt19937_64 rng(testing::property_seed());
-  std::uniform_real_distribution<double> ex(-300.0, 300.0), ey(150.0, 250.0), dx(-1200.0, -100.0),
+  std::uniform_real_distribution<double> ex(-300.0, 300.0), ey(150.0, 250.0), dx(-1200.0, 250.0),
       vc(40.0, 250.0), lim(0.0, 1.0);
   const std::size_t cases = testing::property_cases(30);
   int planned = 0, entry = 0, late = 0;
@@ -258,12 +262,20 @@ TEST(TrackingPrediction, JointCheckHoldsTheRobotsLimits) {
   EXPECT_GE(plan.meet_time, free_plan.meet_time - 1e-12);
   expect_within_joint_limits(robot, plan, ik0.q);
 
-  // A slow q1: the earliest meetings break it; the plan found holds it (or none exists).
-  robot.joint_max_velocity[0] = 0.9;
+  // q1 limited to 80 % of the plan's own peak: that meeting breaks it, the plan found later holds
+  // it (or none exists). The workpiece at the entry, so that the first meeting is the limits' earliest.
+  in.problem.workpiece = {-350.0, 400.0};
+  const TrackingPickPlan fast = plan_tracking_pick(in);
+  ASSERT_TRUE(fast.planned());
+  ASSERT_FALSE(fast.at_entry);
+  ASSERT_GT(fast.joints.peak_velocity[0], 0.1);
+  expect_within_joint_limits(robot, fast, ik0.q);
+  robot.joint_max_velocity[0] = 0.8 * fast.joints.peak_velocity[0];
   in.robot = robot;
   const TrackingPickPlan slow = plan_tracking_pick(in);
   if (slow.planned()) {
-    EXPECT_GT(slow.meet_time, plan.meet_time);
+    EXPECT_GT(slow.meet_time, fast.meet_time);
+    EXPECT_GT(slow.candidates, 1);
     expect_within_joint_limits(robot, slow, ik0.q);
   } else {
     EXPECT_EQ(slow.status, TrackingPickStatus::JointLimit);

@@ -78,15 +78,8 @@ TEST(TrackingModeSimulation, MirroredBelt) {
   b.output.center_y = -b.output.center_y;
   ASSERT_TRUE(b.validate().ok()) << b.validate().message;
   check_run(b, config(40, 20.0));
-  // The turned cell picks exactly as the original.
-  cell::Cell a = cell::default_cell();
-  a.strategy.pick_mode = pick::PickMode::Tracking;
-  SimulationConfig c = config(40, 20.0);
-  c.record_timeline = false;
-  const SimulationResult ra = simulate(a, c), rb = simulate(b, c);
-  ASSERT_TRUE(ra.ok() && rb.ok());
-  EXPECT_EQ(ra.stats.picked, rb.stats.picked);
-  EXPECT_NEAR(ra.stats.cycle_mean, rb.stats.cycle_mean, 1e-9);
+  // (The stream's lanes are not mirrored with the cell, so the figures of the two runs differ; the
+  // plan's own mirror symmetry is TrackingPickPlanning.MirroredBeltGivesTheMirroredPlan.)
 }
 
 TEST(TrackingModeSimulation, StaticModeIsTheDefault) {
