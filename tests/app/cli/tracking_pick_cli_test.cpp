@@ -43,7 +43,8 @@ TEST(CliTrackingPick, CellSettingAndRunRefusesIt) {
   const auto sim = run_cli("simulate --count 20 --rate 10 --cell " + (dir / "tracking.json").string());
   ASSERT_EQ(sim.status, 0) << sim.err;
   EXPECT_EQ(nlohmann::json::parse(sim.out)["pick_mode"], "tracking");
-  const auto run = run_cli("run --cell " + (dir / "tracking.json").string());
+  const auto run = run_cli("run --robot 127.0.0.1 --encoder 127.0.0.1:1502 --detections 127.0.0.1:9999 --cell " +
+                           (dir / "tracking.json").string());
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("/strategy/pick_mode"), std::string::npos) << run.err;
 }
