@@ -134,6 +134,7 @@ TEST(Cell, BadFilesNameTheJsonPath) {
       {"/heights/door", "arched", "/heights/door", "one of \"sequential\", \"blended\""},
       {"/heights/pick_arch/start_height", 0.0, "/heights/pick_arch/start_height", "(0, 1000] mm, got 0"},
       {"/heights/place_arch/end_height", 1001.0, "/heights/place_arch/end_height", "(0, 1000] mm"},
+      {"/strategy/pick_mode", "moving", "/strategy/pick_mode", "\"static\", \"tracking\""},
       {"/version", 2, "/line", "/line is not a member of /"},
       {"/strategy/horizon", 11, "/strategy/horizon", "[1, 10]"},
       {"/strategy/policy", "best", "/strategy/policy", "\"horizon\""},
@@ -383,6 +384,7 @@ TEST(CellVersions, Version1FilesAreMigratedOnRead) {
   renamed.replace(renamed.find("lower_height"), 12, "down_height");
   auto expected = ordered_json::parse(renamed);
   expected["strategy"]["horizon"] = 6;
+  expected["strategy"]["pick_mode"] = "static";
   expected["line"] = {{"pitch", 800.0}, {"robots", ordered_json::array()}};
   expected["heights"]["door"] = "sequential";
   expected["heights"]["pick_arch"] = {{"start_height", 20.0}, {"end_height", 20.0}};

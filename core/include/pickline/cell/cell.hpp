@@ -23,6 +23,7 @@
 #include "pickline/path/door_path.hpp"
 #include "pickline/pick/prediction.hpp"
 #include "pickline/pick/prediction_input.hpp"
+#include "pickline/pick/tracking_prediction.hpp"
 
 namespace pickline::cell {
 
@@ -143,6 +144,8 @@ struct PickStrategy {
   double release_time{0.05};    //!< release dwell at the place point [s], in [0, 10]
   double sample_period{0.001};  //!< T_s for the joint-feasibility sampling [s], in [1e-5, 0.1]
   int horizon{6};  //!< detections the horizon policy sequences per decision [-], in [1, kMaxHorizon]
+  //! Static (the paper's pick at rest) or tracking (meet, follow, leave: docs/tracking-pick.md) (format version 4)
+  pick::PickMode pick_mode{pick::PickMode::Static};
   bool operator==(const PickStrategy&) const = default;
 };
 
