@@ -2,6 +2,8 @@
 // simulation and writes picks per minute and miss rate per grid point as CSV. The points are
 // shared out to --threads std::threads through an atomic counter; the output is in grid order
 // and the same for any thread count (each point is its own deterministic simulation).
+// `--shard K/N` evaluates only shard K's contiguous rows and writes a part file that `sweep-merge`
+// joins into the single run's output, byte for byte (shard_parts.hpp, docs/sharding.md).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -27,6 +29,7 @@
 #include "pickline/pick/prediction_input.hpp"
 #include "pickline/sim/line_simulation.hpp"
 #include "pickline/sim/parameter_sweep.hpp"
+#include "shard_parts.hpp"
 #include "sim_common.hpp"
 
 namespace pickline::cli {
@@ -36,7 +39,7 @@ struct SweepOptions {
   SimOptions sim;
   // Lists as typed (each text may hold several comma-separated values); empty: the default.
   std::vector<std::string> F_text, a_max_text, J_max_text, v_c_text;
-  std::optional<std::string> threads_text, out_path;
+  std::optional<std::string> threads_text, out_path, shard_text;
   bool timing{false};
 };
 
@@ -115,6 +118,10 @@ void run_sweep(const SweepOptions& o, const CLI::App& cmd) {
                                  sim.count, points, points * sim.count, limits::kMaxSweepWorkpieces,
                                  limits::kMaxSweepWorkpieces / points)};
 
+  const std::optional<ShardSpec> shard =
+      o.shard_text ? std::optional<ShardSpec>(shard_option("--shard", *o.shard_text)) : std::nullopt;
+  if (shard && out_path.empty())
+    throw UsageError{"--shard: needs --out FILE (the part file that sweep-merge joins)"};
   const cell::Cell base = load_cell_option(sim.cell_path);
   cell::Cell probe = base;
   sim::SimulationConfig config;
@@ -128,8 +135,11 @@ void run_sweep(const SweepOptions& o, const CLI::App& cmd) {
       for (double j : J_max)
         for (double vc : v_c) grid.push_back({f, a, j, vc});
 
+  // The rows this run evaluates: all, or shard K's contiguous block.
+  const RowRange rows = shard ? shard_rows(*shard, grid.size()) : RowRange{0, grid.size()};
   std::vector<std::string> lines(grid.size());
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> next{rows.first};
+  const std::size_t row_end = rows.first + rows.count;
   std::atomic<bool> stop{false};
   std::mutex failure_mutex;
   std::optional<WorkerFailure> failure;
@@ -138,7 +148,7 @@ void run_sweep(const SweepOptions& o, const CLI::App& cmd) {
   auto worker = [&]() noexcept {
     std::size_t i = 0;
     try {
-      for (i = next.fetch_add(1); i < grid.size() && !stop.load(); i = next.fetch_add(1)) {
+      for (i = next.fetch_add(1); i < row_end && !stop.load(); i = next.fetch_add(1)) {
         const Point& p = grid[i];
         // The same point evaluation as the GUI's sweep view (core/sim/parameter_sweep.hpp).
         const auto r = sim::simulate_sweep_point(probe, config, {p.F, p.a, p.J, p.vc});
@@ -180,7 +190,7 @@ void run_sweep(const SweepOptions& o, const CLI::App& cmd) {
     }
   };
   unsigned threads = requested_threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : requested_threads;
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, grid.size()));
+  threads = static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(threads, rows.count)));
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
   pool.reserve(threads);
@@ -200,13 +210,25 @@ void run_sweep(const SweepOptions& o, const CLI::App& cmd) {
                                      failure->point + 1, p.F, p.a, p.J, p.vc, failure->cause())};
   }
 
-  std::string out =
+  const std::string header =
       "F,a_max,J_max,v_c,generated,picked,missed,miss_rate,picks_per_min,cycle_mean_s,utilization,error\n";
-  out.reserve(out.size() + grid.size() * 96);
-  for (const auto& l : lines) out += l + "\n";
+  std::string out;
+  if (shard) {
+    // Everything the rows depend on: the cell and config as applied, and the four lists.
+    std::string canonical = "sweep\n" + canonical_run_text(probe, config);
+    for (const auto* list : {&F, &a_max, &J_max, &v_c}) {
+      canonical += "list";
+      for (double v : *list) canonical += fmt::format(" {}", v);
+      canonical += "\n";
+    }
+    out = part_line("sweep", fingerprint(canonical), *shard, rows, grid.size(), 1);
+  }
+  out += header;
+  out.reserve(out.size() + rows.count * 96);
+  for (std::size_t i = rows.first; i < row_end; ++i) out += lines[i] + "\n";
   write_output(out, out_path, "--out");
   if (o.timing)
-    fmt::print(stderr, "sweep: {} points, {} threads, {:.3f} s\n", grid.size(), pool.size() + 1, elapsed);
+    fmt::print(stderr, "sweep: {} points, {} threads, {:.3f} s\n", rows.count, pool.size() + 1, elapsed);
 }
 
 const CommandRegistration kSweep{[](CLI::App& root) {
@@ -221,6 +243,8 @@ const CommandRegistration kSweep{[](CLI::App& root) {
   cmd->add_option("--vc", o->v_c_text, "conveyor speeds v_c [mm/s], comma separated");
   add_text_option(cmd, "--threads", o->threads_text, "worker threads, 1 to 256 (default: all cores)");
   add_text_option(cmd, "--out", o->out_path, "output CSV (default: standard output)");
+  add_text_option(cmd, "--shard", o->shard_text,
+                  "evaluate only shard K of N (K/N, 1 <= K <= N <= 10000) and write a part file for sweep-merge to --out");
   cmd->add_flag("--timing", o->timing, "print the elapsed time on standard error");
   cmd->callback([o, cmd] { run_sweep(*o, *cmd); });
 }};

@@ -96,6 +96,18 @@ void apply_sim_options(const SimOptions& o, cell::Cell& cell, sim::SimulationCon
   }
 }
 
+std::string canonical_run_text(const cell::Cell& cell, const sim::SimulationConfig& config) {
+  std::string kinds;
+  for (const auto k : config.stream.kinds) kinds += fmt::format("{},", static_cast<int>(k));
+  // Doubles in the shortest text that reads back as the same value ({}), so equal values give
+  // equal texts and different values different texts.
+  return fmt::format("pickline-cli {}\ncell {}\ncount {} seed {} stream {} rate {} burst_size {} burst_spacing {} "
+                     "kinds {}\n",
+                     PICKLINE_VERSION, cell::to_json_text(cell), config.count, config.seed,
+                     sim::to_string(config.stream.kind), config.stream.rate, config.stream.burst_size,
+                     config.stream.burst_spacing, kinds);
+}
+
 nlohmann::ordered_json statistics_json(const sim::Statistics& s) {
   nlohmann::ordered_json j;
   j["generated"] = s.generated;

@@ -47,6 +47,11 @@ void apply_sim_options(const SimOptions& o, cell::Cell& cell, sim::SimulationCon
 //! Registers the shared flags on a sub-command.
 void add_sim_flags(CLI::App* cmd, SimOptions& o);
 
+//! A canonical text of everything a simulation's result depends on: the program version, the
+//! cell (its JSON form) and the config (count, seed, stream). Part files fingerprint it
+//! (shard_parts.hpp), so parts of runs with another cell or other options are refused.
+std::string canonical_run_text(const cell::Cell& cell, const sim::SimulationConfig& config);
+
 //! One JSON object with the statistics (generated, picked, missed, miss_causes, picks_per_min,
 //! cycle_mean_s, cycle_p95_s, utilization, ...).
 nlohmann::ordered_json statistics_json(const sim::Statistics& s);
