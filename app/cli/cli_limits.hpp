@@ -37,6 +37,13 @@ inline constexpr std::uint64_t kMaxSweepPoints = 10'000;
 inline constexpr std::uint64_t kMaxSweepWorkpieces = 2'000'000;
 //! Most worker threads of `sweep` (--threads).
 inline constexpr std::uint64_t kMaxSweepThreads = 256;
+//! Most workpieces per simulation of `optimize` (--count; it runs thousands of simulations).
+inline constexpr std::uint64_t kMaxOptimizeCount = 100'000;
+//! Most simulations one `optimize` run may be allowed (--max-evaluations).
+inline constexpr std::uint64_t kMaxOptimizeEvaluations = 1'000'000;
+//! Default cap on the simulations of one `optimize` run (--max-evaluations): about 5 minutes of
+//! one core with 300 workpieces per simulation on the reference machine.
+inline constexpr std::uint64_t kDefaultOptimizeEvaluations = 5'000;
 //! Most timing repetitions per case of `compare` (--repeats).
 inline constexpr std::uint64_t kMaxCompareRepeats = 1'000;
 //! Most cases of a comparison layout (sets x place points x workpieces).
