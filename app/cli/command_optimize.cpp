@@ -34,6 +34,7 @@
 #include "command_registry.hpp"
 #include "option_values.hpp"
 #include "pickline/cell/cell_json.hpp"
+#include "pickline/common/validation.hpp"
 #include "pickline/sim/throughput_optimizer.hpp"
 #include "shard_parts.hpp"
 #include "sim_common.hpp"
@@ -67,6 +68,9 @@ constexpr const char* kGridHeader =
 
 const cell::SchedulingPolicy kAllPolicies[] = {cell::SchedulingPolicy::Fifo, cell::SchedulingPolicy::EarliestDeadline,
                                                cell::SchedulingPolicy::ShortestTime, cell::SchedulingPolicy::Horizon};
+
+// A file name in a message, whole (up to 1024 characters, control characters escaped).
+std::string shown_path(const std::string& path) { return "'" + escape_text(path, 1024) + "'"; }
 
 std::optional<cell::SchedulingPolicy> policy_from_text(std::string_view name) {
   for (const auto p : kAllPolicies)
@@ -104,19 +108,19 @@ std::string row_text(const GridRow& r) {
 std::vector<GridRow> parse_grid(const std::string& text, const std::string& preamble, const std::vector<sim::Design>& designs,
                                 const std::string& source) {
   const auto bad = [&](std::size_t line, const std::string& why) {
-    return UsageError{fmt::format("--grid: {} line {}: {}", quote_value(source), line, why)};
+    return UsageError{fmt::format("--grid: {} line {}: {}", shown_path(source), line, why)};
   };
   if (text.compare(0, preamble.size(), preamble) != 0) {
     if (text.rfind("# pickline-part ", 0) == 0)
       throw UsageError{fmt::format("--grid: {} is one part of a sharded grid: join the parts with "
                                    "`pickline-cli sweep-merge part_*.csv --out grid.csv` first",
-                                   quote_value(source))};
+                                   shown_path(source))};
     if (text.rfind(kGridMagic, 0) == 0)
       throw UsageError{fmt::format("--grid: {} was made with another cell, other options or another version "
                                    "(its fingerprint differs from this run's: {})",
-                                   quote_value(source), preamble.substr(0, preamble.find('\n')))};
+                                   shown_path(source), preamble.substr(0, preamble.find('\n')))};
     throw UsageError{fmt::format("--grid: {} is not a grid file of `optimize --grid-out` (line 1 must start with '{}')",
-                                 quote_value(source), kGridMagic)};
+                                 shown_path(source), kGridMagic)};
   }
   std::vector<GridRow> rows;
   rows.reserve(designs.size());
@@ -170,7 +174,7 @@ std::vector<GridRow> parse_grid(const std::string& text, const std::string& prea
   }
   if (rows.size() != designs.size())
     throw UsageError{fmt::format("--grid: {} has {} rows, this run has {} designs (the file is cut short)",
-                                 quote_value(source), rows.size(), designs.size())};
+                                 shown_path(source), rows.size(), designs.size())};
   return rows;
 }
 

@@ -11,6 +11,7 @@
 #include "cli_output.hpp"
 #include "command_registry.hpp"
 #include "option_values.hpp"
+#include "pickline/common/validation.hpp"
 
 namespace pickline::cli {
 namespace {
@@ -30,8 +31,12 @@ struct Part {
   std::string text;  // owns the views (kept alive by the vector of parts, moved before views are made)
 };
 
+// A file name in a message: whole (up to 1024 characters, control characters escaped), so that
+// the file is named even in a deep directory.
+std::string shown(const std::string& path) { return "'" + escape_text(path, 1024) + "'"; }
+
 [[noreturn]] void bad_part(const std::string& path, const std::string& what) {
-  throw UsageError{fmt::format("sweep-merge: {}: {}", quote_value(path), what)};
+  throw UsageError{fmt::format("sweep-merge: {}: {}", shown(path), what)};
 }
 
 std::size_t part_number(const std::string& path, std::string_view key, std::string_view value) {
@@ -153,15 +158,15 @@ std::string merge_parts(const std::vector<std::string>& paths) {
   std::vector<const Part*> by_shard(ref.shard.n, nullptr);
   for (const Part& p : parts) {
     if (p.command != ref.command)
-      bad_part(p.path, fmt::format("is a part of `{}`, {} is a part of `{}`", p.command, quote_value(ref.path), ref.command));
+      bad_part(p.path, fmt::format("is a part of `{}`, {} is a part of `{}`", p.command, shown(ref.path), ref.command));
     if (p.fingerprint != ref.fingerprint)
       bad_part(p.path, fmt::format("comes from a different run than {} (fingerprint {} vs {}: other cell, options or "
                                    "version)",
-                                   quote_value(ref.path), p.fingerprint, ref.fingerprint));
+                                   shown(ref.path), p.fingerprint, ref.fingerprint));
     if (p.shard.n != ref.shard.n || p.total != ref.total)
       bad_part(p.path, fmt::format("is shard {}/{} of {} rows, {} is shard {}/{} of {} rows", p.shard.k, p.shard.n,
-                                   p.total, quote_value(ref.path), ref.shard.k, ref.shard.n, ref.total));
-    if (p.preamble != ref.preamble) bad_part(p.path, fmt::format("its header lines differ from those of {}", quote_value(ref.path)));
+                                   p.total, shown(ref.path), ref.shard.k, ref.shard.n, ref.total));
+    if (p.preamble != ref.preamble) bad_part(p.path, fmt::format("its header lines differ from those of {}", shown(ref.path)));
     const RowRange want = shard_rows(p.shard, p.total);
     if (p.rows.first != want.first || p.rows.count != want.count)
       bad_part(p.path, fmt::format("claims rows {}..{} but shard {}/{} of {} rows is rows {}..{} (overlapping or edited part)",
@@ -173,7 +178,7 @@ std::string merge_parts(const std::vector<std::string>& paths) {
     const Part*& slot = by_shard[p.shard.k - 1];
     if (slot)
       bad_part(p.path, fmt::format("is shard {}/{}, and so is {} (a part given twice)", p.shard.k, p.shard.n,
-                                   quote_value(slot->path)));
+                                   shown(slot->path)));
     slot = &p;
   }
   std::string missing;
