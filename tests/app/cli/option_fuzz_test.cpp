@@ -60,6 +60,14 @@ const std::vector<Command>& commands() {
        {{"--count", Kind::Integer}, {"--seed", Kind::Integer}, {"--rate", Kind::Real}, {"--burst-size", Kind::Integer},
         {"--burst-spacing", Kind::Real}, {"--threads", Kind::Integer}, {"--F", Kind::List}, {"--amax", Kind::List},
         {"--jmax", Kind::List}, {"--vc", Kind::List}}},
+      {"optimize",
+       {{"--target-rate", "5"}, {"--policy", "fifo"}, {"--count", "5"}, {"--levels", "1"}, {"--rate-step", "1"},
+        {"--max-rate", "10"}, {"--threads", "1"}},
+       {{"--target-rate", Kind::Real}, {"--count", Kind::Integer}, {"--seed", Kind::Integer},
+        {"--levels", Kind::Integer}, {"--rate-step", Kind::Real}, {"--max-rate", Kind::Real},
+        {"--tolerance", Kind::Real}, {"--max-evaluations", Kind::Integer}, {"--threads", Kind::Integer},
+        {"--burst-size", Kind::Integer}, {"--burst-spacing", Kind::Real}, {"--range-F", Kind::List},
+        {"--range-amax", Kind::List}, {"--range-jmax", Kind::List}}},
   };
   return list;
 }
@@ -189,7 +197,7 @@ TEST_P(OptionFuzz, BadValuesAreUsageErrorsNamingTheOption) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryCommand, OptionFuzz, ::testing::Range<std::size_t>(0, 6),
+INSTANTIATE_TEST_SUITE_P(EveryCommand, OptionFuzz, ::testing::Range<std::size_t>(0, 7),
                          [](const ::testing::TestParamInfo<std::size_t>& param) {
                            std::string n = commands()[param.param].name;
                            for (char& ch : n)
