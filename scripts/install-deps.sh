@@ -27,6 +27,8 @@ PACKAGES=(
   clang libclang-rt-14-dev
   # headless GUI runs (tests, screenshots)
   xvfb xauth
+  # running `sweep --shard K/N` / `optimize --shard K/N` on local cores (README, docs/sharding.md)
+  parallel
 )
 
 # One dpkg-query for the whole list; a package it does not know is simply absent from its answer.
