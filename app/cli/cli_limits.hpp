@@ -43,7 +43,7 @@ inline constexpr std::uint64_t kMaxOptimizeCount = 100'000;
 inline constexpr std::uint64_t kMaxOptimizeEvaluations = 1'000'000;
 //! Default cap on the simulations of one `optimize` run (--max-evaluations): about 5 minutes of
 //! one core with 300 workpieces per simulation on the reference machine.
-inline constexpr std::uint64_t kDefaultOptimizeEvaluations = 5'000;
+inline constexpr std::uint64_t kDefaultOptimizeEvaluations = 12'000;
 //! Most timing repetitions per case of `compare` (--repeats).
 inline constexpr std::uint64_t kMaxCompareRepeats = 1'000;
 //! Most cases of a comparison layout (sets x place points x workpieces).

@@ -373,7 +373,11 @@ void run_optimize(const OptimizeOptions& o) {
   std::vector<cell::SchedulingPolicy> policies;
   if (so.policy.empty()) policies.assign(std::begin(kAllPolicies), std::end(kAllPolicies));
   else policies.push_back(base.strategy.policy);
-  const std::vector<sim::DoorModel> doors = sim::door_models(base);
+  // --door restricts the search to that model (as --policy does for the policy).
+  const sim::DoorModel base_door =
+      base.heights.door == path::DoorKind::Blended ? sim::DoorModel::Blended : sim::DoorModel::Sequential;
+  const std::vector<sim::DoorModel> doors =
+      so.door.empty() ? sim::door_models(base) : std::vector<sim::DoorModel>{base_door};
   const auto F_levels = sim::geometric_levels(box.lower.max_velocity, box.upper.max_velocity, levels);
   const auto a_levels = sim::geometric_levels(box.lower.max_acceleration, box.upper.max_acceleration, levels);
   const auto J_levels = sim::geometric_levels(box.lower.max_jerk, box.upper.max_jerk, levels);
@@ -560,7 +564,7 @@ void run_optimize(const OptimizeOptions& o) {
   j["verification"] = ver;
   // The cell's own limits (its policy as loaded or given).
   for (const auto& r : rows)
-    if (r.from_cell && r.design.policy == base.strategy.policy) {
+    if (r.from_cell && r.design.policy == base.strategy.policy && r.design.door == base_door) {
       nlohmann::ordered_json own = design_json(r.design, box);
       own["zero_miss_rate_per_min"] = r.rate;
       j["cell_limits"] = own;
@@ -644,7 +648,7 @@ const CommandRegistration kOptimize{[](CLI::App& root) {
   add_text_option(cmd, "--rate-step", o->rate_step_text, "rate grid step [1/min], in [0.001, 1000] (default 0.25)");
   add_text_option(cmd, "--max-rate", o->max_rate_text, "highest rate tried [1/min], in [step, 60000] (default 240)");
   add_text_option(cmd, "--tolerance", o->tolerance_text, "relative resolution of the refinement, in [0.001, 0.5] (default 0.01)");
-  add_text_option(cmd, "--max-evaluations", o->max_evaluations_text, "cap on simulations, 1 to 1000000 (default 5000)");
+  add_text_option(cmd, "--max-evaluations", o->max_evaluations_text, "cap on simulations, 1 to 1000000 (default 12000)");
   add_text_option(cmd, "--threads", o->threads_text, "worker threads of the grid, 1 to 256 (default: all cores)");
   add_text_option(cmd, "--range-F", o->range_F_text, "search F in LO,HI [mm/s] (default: from the joint limits)");
   add_text_option(cmd, "--range-amax", o->range_a_text, "search a_max in LO,HI [mm/s^2] (default: from the joint limits)");

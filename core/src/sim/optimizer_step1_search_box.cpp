@@ -14,19 +14,21 @@ std::string_view to_string(DoorModel door) noexcept {
   switch (door) {
     case DoorModel::Sequential:
       return "sequential";
+    case DoorModel::Blended:
+      return "blended";
   }
   return "sequential";
 }
 
 std::optional<DoorModel> door_model_from_string(std::string_view name) noexcept {
   if (name == "sequential") return DoorModel::Sequential;
+  if (name == "blended") return DoorModel::Blended;
   return std::nullopt;
 }
 
 std::vector<DoorModel> door_models(const cell::Cell& /*cell*/) {
-  // The cell model has no door setting yet (only the paper's sequential path). A blended door
-  // model in the cell adds its value here and its setting in apply_design().
-  return {DoorModel::Sequential};
+  // Both door models of the cell (/heights/door); the blended one keeps the cell's arch heights.
+  return {DoorModel::Sequential, DoorModel::Blended};
 }
 
 Validation LimitBox::validate() const {
@@ -113,7 +115,7 @@ cell::Cell apply_design(const cell::Cell& cell, const Design& design) {
   cell::Cell c = cell;
   c.motion = design.limits;
   c.strategy.policy = design.policy;
-  // design.door: the sequential door path is the only model of the cell (door_models()).
+  c.heights.door = design.door == DoorModel::Blended ? path::DoorKind::Blended : path::DoorKind::Sequential;
   return c;
 }
 

@@ -20,9 +20,9 @@ using testing::run_cli;
 using testing::temp_dir;
 using testing::write_file;
 
-// Small and quick: one policy, 2 levels per limit (9 designs), 60 workpieces per simulation.
+// Small and quick: one policy, one door, 2 levels per limit (9 designs), 60 workpieces per simulation.
 const std::string kFast =
-    " --policy fifo --count 60 --levels 2 --rate-step 0.25 --max-rate 60 --tolerance 0.05 --threads 2";
+    " --policy fifo --door sequential --count 60 --levels 2 --rate-step 0.25 --max-rate 60 --tolerance 0.05 --threads 2";
 
 std::string path(const std::string& name) { return (temp_dir() / name).string(); }
 

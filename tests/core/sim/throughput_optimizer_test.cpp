@@ -214,10 +214,19 @@ TEST(ThroughputOptimizer, InfeasibleStartComesBackUnchanged) {
 
 TEST(ThroughputOptimizer, DoorModelsOfTheCellModel) {
   const auto doors = ps::door_models(pc::Cell{});
-  ASSERT_EQ(doors.size(), 1u);
+  ASSERT_EQ(doors.size(), 2u);
   EXPECT_EQ(ps::to_string(doors[0]), "sequential");
+  EXPECT_EQ(ps::to_string(doors[1]), "blended");
   EXPECT_EQ(ps::door_model_from_string("sequential"), ps::DoorModel::Sequential);
-  EXPECT_FALSE(ps::door_model_from_string("blended").has_value());
+  EXPECT_EQ(ps::door_model_from_string("blended"), ps::DoorModel::Blended);
+  EXPECT_FALSE(ps::door_model_from_string("arched").has_value());
+  // apply_design sets the cell's door (the arch heights stay the cell's).
+  ps::Design d;
+  d.limits = pc::Cell{}.motion;
+  d.door = ps::DoorModel::Blended;
+  const pc::Cell blended = ps::apply_design(pc::Cell{}, d);
+  EXPECT_EQ(blended.heights.door, pickline::path::DoorKind::Blended);
+  EXPECT_EQ(blended.heights.pick_arch.start_height, pc::Cell{}.heights.pick_arch.start_height);
   // apply_design sets the limits and the policy and keeps the rest.
   pc::Cell cell;
   const ps::Design d{{600.0, 2000.0, 40000.0}, pc::SchedulingPolicy::Horizon, ps::DoorModel::Sequential};

@@ -22,17 +22,18 @@
 
 namespace pickline::sim {
 
-//! Door-path model of a design. The cell model has only the paper's sequential door path today;
-//! door_models() lists what the cell offers, so a blended model in the cell becomes one more value.
+//! Door-path model of a design: the cell's /heights/door (path::DoorKind), with the cell's arch
+//! heights for the blended one.
 enum class DoorModel {
   Sequential,  //!< up, then level, then down (paper Figure 3)
+  Blended,     //!< the blended door path (Jump with the cell's arch heights, docs/blended-door-path.md)
 };
 
-//! "sequential".
+//! "sequential" or "blended".
 [[nodiscard]] std::string_view to_string(DoorModel door) noexcept;
-//! Parses "sequential".
+//! Parses "sequential" or "blended".
 [[nodiscard]] std::optional<DoorModel> door_model_from_string(std::string_view name) noexcept;
-//! The door models the cell model supports, in search order (today: {Sequential}).
+//! The door models the cell model supports, in search order: {Sequential, Blended}.
 [[nodiscard]] std::vector<DoorModel> door_models(const cell::Cell& cell);
 
 //! The box the optimizer searches the level-move limits in.
