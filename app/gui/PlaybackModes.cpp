@@ -144,6 +144,7 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   window.resize(1500, 950);
   window.show();
   window.model()->waitForPlan();
+  page->ensureView();  // the 3D view is created when the page is first shown
   if (!page->view()) {
     std::printf("--bench-3d needs an OpenGL platform (xvfb-run, QT_QPA_PLATFORM=xcb)\n");
     return st;
