@@ -223,6 +223,13 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   part("no workpieces");
   view->setAxesVisible(true);
   view->setGridVisible(true);
+  // PICKLINE_BENCH_3D_SHOT=FILE: the view as benchmarked (the first frame, all parts shown) as PNG.
+  if (const QString shot = qEnvironmentVariable("PICKLINE_BENCH_3D_SHOT"); !shot.isEmpty()) {
+    view->setFrame(source->frameAt(t0));
+    view->update();
+    settle(300);
+    if (!view->grabFramebuffer().save(shot)) std::fprintf(stderr, "error: cannot write %s\n", qPrintable(shot));
+  }
   std::printf("3D cell playback, %d frames at %dx%d px, %.0f-%.0f workpieces drawn (min-mean)\n", st.frames,
               view->width(), view->height(), st.piecesMin, st.piecesMean);
   std::printf("frame [ms]: p50 %.2f  p95 %.2f  p99 %.2f  max %.2f   (budget 16 ms)\n", st.p50, st.p95, st.p99, st.max);

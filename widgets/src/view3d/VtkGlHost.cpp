@@ -12,6 +12,8 @@
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkNew.h>
 #include <vtkOpenGLFramebufferObject.h>
+#include <vtkObjectFactory.h>
+#include <vtkOpenGLRenderer.h>
 #include <vtkOpenGLState.h>
 #include <vtkRenderer.h>
 
@@ -19,10 +21,39 @@
 
 namespace pickline::widgets::view3d {
 
+namespace {
+
+// VTK 9.1's renderer draws translucent geometry through order-independent transparency whenever
+// depth peeling is off: float accumulation and revealage targets of the window's size, a depth
+// copy and a full-window composite, every frame (about 10 ms of Mesa's software rasterizer for
+// the 3D cell at 1134 x 646). The cell's translucent parts (camera field of view, pick area, the
+// live arm) are single layers over opaque geometry, so plain alpha blending in draw order looks
+// the same; only overlapping translucent parts may blend in a different order.
+class BlendingRenderer : public vtkOpenGLRenderer {
+ public:
+  static BlendingRenderer* New();
+  vtkTypeMacro(BlendingRenderer, vtkOpenGLRenderer);
+
+  void DeviceRenderTranslucentPolygonalGeometry(vtkFrameBufferObjectBase*) override {
+    auto* state = static_cast<vtkOpenGLRenderWindow*>(this->RenderWindow)->GetState();
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    this->LastRenderingUsedDepthPeeling = 0;
+    this->UpdateTranslucentPolygonalGeometry();  // vtkActor turns depth writes off for these
+  }
+
+ protected:
+  BlendingRenderer() = default;
+  ~BlendingRenderer() override = default;
+};
+vtkStandardNewMacro(BlendingRenderer)
+
+}  // namespace
+
 struct VtkGlHost::Private {
   QOpenGLWidget* q{nullptr};
   vtkNew<vtkGenericOpenGLRenderWindow> window;
-  vtkNew<vtkRenderer> renderer;
+  vtkNew<BlendingRenderer> renderer;
   vtkNew<vtkGenericRenderWindowInteractor> interactor;
   vtkNew<vtkInteractorStyleTrackballCamera> style;
   QSurface* surface{nullptr};
@@ -62,6 +93,10 @@ VtkGlHost::VtkGlHost(QOpenGLWidget* widget) : d(std::make_unique<Private>()) {
   d->interactor->SetRenderWindow(d->window);
   d->interactor->SetInteractorStyle(d->style);
   d->interactor->EnableRenderOff();  // rendering happens in paintGL only
+  // paintGL copies VTK's render framebuffer into the widget's itself (see there): no copy to a
+  // display framebuffer in Frame(), and an opaque background, so that alpha is 1 everywhere.
+  d->window->SetSwapBuffers(0);
+  d->renderer->SetBackgroundAlpha(1.0);
   for (unsigned long ev : {vtkCommand::WindowMakeCurrentEvent, vtkCommand::WindowIsCurrentEvent}) {
     vtkNew<vtkCallbackCommand> cb;
     cb->SetClientData(d.get());
@@ -127,20 +162,20 @@ bool VtkGlHost::paintGL(bool finish) {
   d->window->Render();
   state->Pop();
 
-  // Blit VTK's display framebuffer into the widget's FBO, then force alpha to 1 (VTK leaves 0).
+  // One copy of VTK's render framebuffer into the widget's FBO (same size, nearest: no filtering).
+  // Before, Frame() copied colour and depth into VTK's display framebuffer, that was blitted with
+  // a linear filter and a masked clear set alpha to 1: three full-window passes instead of one.
   QOpenGLExtraFunctions* f = d->q->context()->extraFunctions();
+  auto* source = d->window->GetRenderFramebuffer();
+  const int* size = source->GetLastSize();
+  f->glBindFramebuffer(GL_READ_FRAMEBUFFER, source->GetFBOIndex());
+  f->glReadBuffer(GL_COLOR_ATTACHMENT0);
   f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d->q->defaultFramebufferObject());
   const GLenum buffers[1] = {GL_COLOR_ATTACHMENT0};
   f->glDrawBuffers(1, buffers);
-  const double dpr = d->q->devicePixelRatioF();
-  const int w = static_cast<int>(d->q->width() * dpr), h = static_cast<int>(d->q->height() * dpr);
-  int* size = d->window->GetRenderFramebuffer()->GetLastSize();
-  d->window->BlitDisplayFramebuffer(0, 0, 0, size[0], size[1], 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  f->glDisable(GL_SCISSOR_TEST);
+  f->glBlitFramebuffer(0, 0, size[0], size[1], 0, 0, size[0], size[1], GL_COLOR_BUFFER_BIT, GL_NEAREST);
   f->glBindFramebuffer(GL_FRAMEBUFFER, d->q->defaultFramebufferObject());
-  f->glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
-  f->glClearColor(0.f, 0.f, 0.f, 1.f);
-  f->glClear(GL_COLOR_BUFFER_BIT);
-  f->glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   if (finish) f->glFinish();
   return true;
 }
