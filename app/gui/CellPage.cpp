@@ -91,6 +91,12 @@ void CellPage::ensureView() {
   m_view->setAxesVisible(m_axes->isChecked());
   if (m_haveCell) m_view->setCell(m_cell);
   m_view->setFrame(m_frame);
+  m_view->setLivePose(m_livePose);
+}
+
+void CellPage::setLivePose(const widgets::LiveRobotPose& pose) {
+  m_livePose = pose;
+  if (m_view) m_view->setLivePose(pose);
 }
 
 void CellPage::showEvent(QShowEvent* e) {

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "CellPlayback.h"
+#include "pickline/widgets/LiveRobotPose.h"
 
 class QCheckBox;
 class QComboBox;
@@ -51,6 +52,10 @@ class CellPage : public QWidget {
   //! The frame shown (of the clock's time).
   [[nodiscard]] const widgets::CellFrame& frame() const { return m_frame; }
   [[nodiscard]] const PlaybackSource* playbackSource() const { return m_active.get(); }
+  //! The live robot from the controller's feedback (LiveOverlay::poseChanged): drawn by the 3D
+  //! view as a second arm over the playback (kept for a view created later).
+  void setLivePose(const widgets::LiveRobotPose& pose);
+  [[nodiscard]] const widgets::LiveRobotPose& livePose() const { return m_livePose; }
 
  signals:
   //! A new frame at the clock's time; plotTime: the time on the profile plots' door-path axis.
@@ -75,6 +80,7 @@ class CellPage : public QWidget {
   std::shared_ptr<const sim::RunReplay> m_run;
   std::unique_ptr<PlaybackSource> m_active;
   widgets::CellFrame m_frame;
+  widgets::LiveRobotPose m_livePose;
   cell::Cell m_cell;
 };
 

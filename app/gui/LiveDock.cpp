@@ -5,6 +5,7 @@
 #include <QScrollArea>
 #include <algorithm>
 
+#include "CellPage.h"
 #include "ConnectionPanel.h"
 #include "LiveConnections.h"
 #include "LiveOverlay.h"
@@ -13,7 +14,7 @@
 namespace pickline::gui {
 
 void installLiveDock(QMainWindow* window, WorkbenchModel* model, widgets::WorkspaceView* workspace,
-                     widgets::ProfilePlotWidget* plots, bool useSettings) {
+                     widgets::ProfilePlotWidget* plots, CellPage* cellPage, bool useSettings) {
   auto* live = new LiveConnections(window);
   live->setObjectName(QStringLiteral("liveConnections"));
   auto* panel = new ConnectionPanel(live, useSettings);
@@ -42,6 +43,8 @@ void installLiveDock(QMainWindow* window, WorkbenchModel* model, widgets::Worksp
   overlay->setCell(model->plan().cell);
   QObject::connect(model, &WorkbenchModel::planChanged, overlay,
                    [overlay, model] { overlay->setCell(model->plan().cell); });
+  // The same pose, at the same moments, in the 3D cell (issue 9 section 5).
+  if (cellPage) QObject::connect(overlay, &LiveOverlay::poseChanged, cellPage, &CellPage::setLivePose);
 }
 
 }  // namespace pickline::gui

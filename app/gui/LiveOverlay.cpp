@@ -25,6 +25,7 @@ widgets::LiveRobotPose livePoseInCell(const cell::Cell& cell, const link::RobotS
   p.elbow = {elbow.x, elbow.y};
   p.z = tool.z;
   p.r = state.tool.r + cell.robot.base.yaw;
+  p.joints = state.joints.q;  // QActual: the 3D view's live arm (base-frame joints need no mapping)
   p.tcpSpeed = state.tcp_speed;
   p.condition = link::to_string(state.condition);
   return p;
@@ -44,10 +45,10 @@ LiveOverlay::LiveOverlay(LiveConnections* live, widgets::WorkspaceView* workspac
     m_connectsSeen = status.connects;
     if (!m_live->isActive(LiveSource::Robot)) {
       m_pose = {};
-      m_workspace->setLivePose(m_pose);
+      publish();
     } else if ((!up || reconnected) && m_pose.valid) {
       m_pose.stale = true;  // the last pose of a lost link, greyed until the feedback is back
-      m_workspace->setLivePose(m_pose);
+      publish();
     }
   });
   connect(m_timer, &QTimer::timeout, this, &LiveOverlay::flush);
@@ -55,6 +56,13 @@ LiveOverlay::LiveOverlay(LiveConnections* live, widgets::WorkspaceView* workspac
 }
 
 void LiveOverlay::setFramePeriodMs(int ms) { m_timer->start(std::max(1, ms)); }
+
+// One place hands the pose to every view: the 2D workspace directly, the 3D cell through
+// poseChanged (the 3D cell page forwards it to its view once that exists).
+void LiveOverlay::publish() {
+  m_workspace->setLivePose(m_pose);
+  emit poseChanged(m_pose);
+}
 
 void LiveOverlay::onFeedback(const comms::DobotFeedbackSample& sample) {
   ++m_samples;
@@ -92,13 +100,13 @@ void LiveOverlay::flush() {
     if (m_pose.valid && !m_pose.stale && m_sinceFeedback.isValid() &&
         m_sinceFeedback.elapsed() > m_live->settings().heartbeatMs) {
       m_pose.stale = true;
-      m_workspace->setLivePose(m_pose);
+      publish();
     }
     return;
   }
   m_havePending = false;
   m_pose = livePoseInCell(m_cell, m_latest.state);
-  m_workspace->setLivePose(m_pose);
+  publish();
   if (m_clearPending) {
     m_plots->clearLiveSeries(widgets::ProfilePlotWidget::Quantity::Velocity);
     m_clearPending = false;

@@ -1,7 +1,7 @@
 #pragma once
 //! \file The robot's live feedback drawn over the workbench's views: the arm's pose in the 2D
-//! workspace view (cell frame), and the executed TCP speed over the planned profile in the
-//! velocity plot. The 8 ms feedback is collected as it arrives and handed to the views at most
+//! workspace view (cell frame) and in the 3D cell (poseChanged), and the executed TCP speed over
+//! the planned profile in the velocity plot. The 8 ms feedback is collected as it arrives and handed to the views at most
 //! every `framePeriodMs` (default 33 ms: 30 frames/s), so the GUI paints at a display rate, not
 //! at the packet rate.
 //!
@@ -57,10 +57,14 @@ class LiveOverlay : public QObject {
  signals:
   //! A move started (the live speed series was cleared).
   void moveStarted();
+  //! The pose handed to the workspace view, at the same moments (display rate; stale and cleared
+  //! poses too): the 3D cell connects here.
+  void poseChanged(const pickline::widgets::LiveRobotPose& pose);
 
  private:
   void onFeedback(const comms::DobotFeedbackSample& sample);
   void flush();
+  void publish();
 
   LiveConnections* m_live;
   widgets::WorkspaceView* m_workspace;

@@ -322,7 +322,7 @@ void MainWindow::Private::buildDocks() {
   rdock->raise();
   q->resizeDocks({rdock}, {pickTable->minimumHeight() + 30}, Qt::Vertical);
   // Live: the connection panel (robot, encoder, detections) and the live pose / speed overlay.
-  installLiveDock(q, model, workspace, plots, options.useSettings);
+  installLiveDock(q, model, workspace, plots, cellPage, options.useSettings);
 
   QObject::connect(panel, &widgets::ParametersPanel::parametersEdited, q,
                    [this](const widgets::ParameterSet& before, const widgets::ParameterSet& after,

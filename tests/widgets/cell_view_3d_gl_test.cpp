@@ -1,7 +1,8 @@
 // CellView3D (VTK in a Qt 6 QOpenGLWidget, a real window on xcb / Xvfb): the arm posed by its
 // joints is where the SCARA's closed-form forward kinematics puts it (hand-written here, and
 // kinematics::forward()), the drawn links are where the pixels say they are, workpieces of every
-// kind are drawn, the door move is a tube, camera presets look where they say.
+// kind are drawn, the door move is a tube, camera presets look where they say; the live arm is
+// drawn where its joints put it and greys when its pose goes stale.
 #include <QApplication>
 #include <QSet>
 #include <QtTest>
@@ -98,9 +99,90 @@ class CellView3DTest : public QObject {
     }
     // The live arm is a second chain with its own joints.
     const kin::JointVector live{0.3, -0.8, -40.0, 0.2};
-    view.setLiveJoints(live);
+    pickline::widgets::LiveRobotPose pose;
+    pose.valid = true;
+    pose.joints = {live[0], live[1], live[2], live[3]};
+    view.setLivePose(pose);
     const auto lt = view.drawnLiveToolTip(), lh = handForward(robot, live);
     QVERIFY(std::abs(lt.x - lh.x) < 1e-6 && std::abs(lt.y - lh.y) < 1e-6 && std::abs(lt.z - lh.z) < 1e-6);
+    QVERIFY(view.liveJoints().has_value());
+    view.setLivePose({});
+    QVERIFY(!view.liveJoints().has_value());
+  }
+
+  // The live arm (issue 9 section 5) seen from the top: at the projected mid-point of its link 2
+  // the picture turns orange when a fresh pose comes (against the same picture without a live
+  // pose), grey when the pose goes stale, and after a new pose the old spot is back to the
+  // picture without a live arm while the new one is orange.
+  void liveArmIsDrawnAndGreysWhenStale() {
+    CellView3D view;
+    view.resize(900, 700);
+    const auto cell = pickline::cell::default_cell();
+    const auto& robot = cell.robot;
+    view.setCell(cell);
+    view.setAxesVisible(false);
+    view.setGridVisible(false);
+    view.setCameraPreset(CellView3D::CameraPreset::Top);
+    pickline::widgets::CellFrame f;
+    f.joints = kin::JointVector{-1.3, -0.9, -20.0, 0.0};  // the planned arm, away from the live one
+    view.setFrame(f);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    QVERIFY(waitFrame(view));
+    const double dpr = view.devicePixelRatioF();
+    const double zTop = view.drawnJointAxes()[1].z + 45.0;  // top face of link 2 (as above)
+    // Mid-point of link 2 of joints q, from the closed form.
+    const auto link2Mid = [&](const kin::JointVector& q) {
+      const auto e = handElbow(robot, q), t = handForward(robot, q);
+      return view.projectToWidget({0.5 * (e.x + t.x), 0.5 * (e.y + t.y), zTop});
+    };
+    const auto at = [&](const QImage& img, QPointF p) { return img.pixelColor((p * dpr).toPoint()); };
+    const kin::JointVector qa{0.9, 1.1, -30.0, 0.0}, qb{1.9, -1.0, -30.0, 0.0};
+    const QPointF a = link2Mid(qa), b = link2Mid(qb);
+    const QImage none = view.grabFramebuffer();
+
+    pickline::widgets::LiveRobotPose pose;
+    pose.valid = true;
+    pose.condition = "running";
+    pose.joints = {qa[0], qa[1], qa[2], qa[3]};
+    view.setLivePose(pose);
+    QVERIFY(waitFrame(view));
+    const QImage fresh = view.grabFramebuffer();
+    const QColor n = at(none, a), c = at(fresh, a);
+    // Orange over whatever is below: red up against blue by far more than without the arm.
+    QVERIFY2((c.red() - c.blue()) - (n.red() - n.blue()) > 40,
+             qPrintable(QStringLiteral("live link 2 at (%1, %2): %3, without it %4").arg(a.x()).arg(a.y())
+                            .arg(c.name(), n.name())));
+    QVERIFY(view.liveText().contains(QStringLiteral("running")));
+
+    pose.stale = true;
+    view.setLivePose(pose);
+    QVERIFY(waitFrame(view));
+    const QImage stale = view.grabFramebuffer();
+    const QColor s = at(stale, a);
+    QVERIFY2(std::abs(s.red() - s.blue()) < std::abs(n.red() - n.blue()) + 15 && s != n,
+             qPrintable(QStringLiteral("stale live link 2: %1, fresh %2, without %3").arg(s.name(), c.name(), n.name())));
+    QVERIFY(view.liveText().contains(QStringLiteral("no feedback")));
+    QVERIFY(std::abs(view.drawnLiveToolTip().x - handForward(robot, qa).x) < 1e-6);  // still the last pose
+
+    pose.stale = false;
+    pose.joints = {qb[0], qb[1], qb[2], qb[3]};
+    view.setLivePose(pose);
+    QVERIFY(waitFrame(view));
+    const QImage moved = view.grabFramebuffer();
+    const QColor oldSpot = at(moved, a), newSpot = at(moved, b), newNone = at(none, b);
+    QVERIFY2(std::abs(oldSpot.red() - n.red()) <= 6 && std::abs(oldSpot.green() - n.green()) <= 6 &&
+                 std::abs(oldSpot.blue() - n.blue()) <= 6,
+             qPrintable(QStringLiteral("old spot %1 vs %2 without a live arm").arg(oldSpot.name(), n.name())));
+    QVERIFY((newSpot.red() - newSpot.blue()) - (newNone.red() - newNone.blue()) > 40);
+    const auto tip = view.drawnLiveToolTip(), hand = handForward(robot, qb);
+    QVERIFY(std::abs(tip.x - hand.x) < 1e-6 && std::abs(tip.y - hand.y) < 1e-6 && std::abs(tip.z - hand.z) < 1e-6);
+
+    view.setLivePose({});  // the link closed: nothing drawn
+    QVERIFY(waitFrame(view));
+    const QColor gone = at(view.grabFramebuffer(), b);
+    QVERIFY(std::abs(gone.red() - newNone.red()) <= 6 && std::abs(gone.blue() - newNone.blue()) <= 6);
+    QVERIFY(view.liveText().isEmpty());
   }
 
   // Seen from the top, the pixels at the projected mid-points of link 1 and link 2 are the links'

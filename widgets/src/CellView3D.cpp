@@ -42,7 +42,8 @@ struct CellView3D::Private {
   view3d::VtkGlHost host;
   cell::Cell cell;
   CellFrame frame;
-  std::optional<kinematics::JointVector> live;
+  LiveRobotPose live;
+  QString liveLine;
   std::unique_ptr<view3d::CellScenery> scenery;
   std::unique_ptr<view3d::ArmAssembly> arm;
   std::unique_ptr<view3d::ArmAssembly> liveArm;
@@ -52,6 +53,7 @@ struct CellView3D::Private {
   vtkNew<vtkActor> tubeActor;
   vtkNew<vtkTextActor> caption;
   vtkNew<vtkTextActor> help;
+  vtkNew<vtkTextActor> liveLabel;
   std::shared_ptr<const path::DoorPath> drawnPath;
   double drawnPathOffset{0.0};
   int pathPoints{0};
@@ -141,9 +143,28 @@ struct CellView3D::Private {
     } else {
       arm->setDimmed(true);
     }
-    liveArm->setVisible(live.has_value());
-    if (live) liveArm->setJoints(*live);
     caption->SetInput(frame.caption.c_str());
+  }
+
+  // The live arm and its line (the text is re-rendered only when it changes: state, condition).
+  void updateLive() {
+    liveArm->setVisible(live.valid);
+    liveArm->setStale(live.stale);
+    if (live.valid) {
+      const auto& j = live.joints;
+      liveArm->setJoints(kinematics::JointVector{j[0], j[1], j[2], j[3]});
+    }
+    QString line;
+    if (live.valid && live.stale)
+      line = QObject::tr("live robot: no feedback (last pose, greyed)");
+    else if (live.valid)
+      line = QObject::tr("live robot: %1").arg(QString::fromStdString(live.condition));
+    if (line != liveLine) {
+      liveLine = line;
+      liveLabel->SetInput(line.toStdString().c_str());
+      liveLabel->GetTextProperty()->SetColor(live.stale ? 0.45 : 0.75, live.stale ? 0.45 : 0.33, live.stale ? 0.47 : 0.05);
+      liveLabel->SetVisibility(line.isEmpty() ? 0 : 1);
+    }
   }
 
   void applyPreset() {
@@ -187,7 +208,7 @@ CellView3D::CellView3D(QWidget* parent) : QOpenGLWidget(parent), d(std::make_uni
   d->liveArm = std::make_unique<view3d::ArmAssembly>(r, true);
   d->glyphs = std::make_unique<view3d::WorkpieceGlyphs>(r);
   d->buildTube();
-  for (auto* t : {d->caption.GetPointer(), d->help.GetPointer()}) {
+  for (auto* t : {d->caption.GetPointer(), d->help.GetPointer(), d->liveLabel.GetPointer()}) {
     t->GetTextProperty()->SetFontSize(14);
     t->GetTextProperty()->SetColor(0.12, 0.12, 0.15);
     r->AddViewProp(t);
@@ -197,8 +218,11 @@ CellView3D::CellView3D(QWidget* parent) : QOpenGLWidget(parent), d(std::make_uni
   d->help->GetTextProperty()->SetFontSize(12);
   d->help->GetTextProperty()->SetColor(0.35, 0.35, 0.4);
   d->help->GetTextProperty()->SetVerticalJustificationToTop();
+  d->liveLabel->GetTextProperty()->SetJustificationToRight();
+  d->liveLabel->GetTextProperty()->SetVerticalJustificationToTop();
+  d->liveLabel->GetTextProperty()->SetBold(true);
+  d->liveLabel->SetVisibility(0);
   setCell(cell::Cell{});
-  d->liveArm->setVisible(false);
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
 }
@@ -214,8 +238,8 @@ void CellView3D::setCell(const cell::Cell& c) {
   // The column stands on the scenery's floor (below the lowest belt or place point).
   d->arm->setRobot(c.robot, d->scenery->floorZ());
   d->liveArm->setRobot(c.robot, d->scenery->floorZ());
-  d->liveArm->setVisible(d->live.has_value());
   d->updateArm();
+  d->updateLive();
   d->updatePieces();
   if (!d->cameraSet) d->applyPreset();
   update();
@@ -233,14 +257,21 @@ void CellView3D::setFrame(const CellFrame& frame) {
 
 const CellFrame& CellView3D::frame() const { return d->frame; }
 
-void CellView3D::setLiveJoints(const std::optional<kinematics::JointVector>& q) {
-  d->live = q;
-  d->liveArm->setVisible(q.has_value());
-  if (q) d->liveArm->setJoints(*q);
+void CellView3D::setLivePose(const LiveRobotPose& pose) {
+  if (pose == d->live) return;
+  d->live = pose;
+  d->updateLive();
   update();
 }
 
-std::optional<kinematics::JointVector> CellView3D::liveJoints() const { return d->live; }
+const LiveRobotPose& CellView3D::livePose() const { return d->live; }
+
+std::optional<kinematics::JointVector> CellView3D::liveJoints() const {
+  if (!d->liveArm->isVisible()) return std::nullopt;
+  return d->liveArm->joints();
+}
+
+QString CellView3D::liveText() const { return d->liveLine; }
 
 void CellView3D::setCameraPreset(CameraPreset preset) {
   d->preset = preset;
@@ -295,6 +326,7 @@ void CellView3D::resizeGL(int w, int h) {
   d->host.resizeGL(w, h);
   const double dpr = devicePixelRatioF();
   d->help->SetPosition(10, static_cast<int>(h * dpr) - 10);
+  d->liveLabel->SetPosition(static_cast<int>(w * dpr) - 10, static_cast<int>(h * dpr) - 10);
 }
 
 void CellView3D::paintGL() {

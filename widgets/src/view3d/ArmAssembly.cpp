@@ -61,6 +61,7 @@ struct ArmAssembly::Private {
   bool ghost{false};
   bool visible{true};
   bool dimmed{false};
+  bool stale{false};
   kinematics::ScaraParameters robot;
   kinematics::JointVector q{kinematics::JointVector::Zero()};
   double zLink1{0.0}, zLink2{0.0}, zTop{0.0};
@@ -108,7 +109,10 @@ struct ArmAssembly::Private {
   void applyStyle() {
     for (auto& p : parts) {
       auto* prop = p.actor->GetProperty();
-      if (ghost) {
+      if (ghost && stale) {
+        prop->SetColor(0.55, 0.55, 0.57);  // the 2D view's stale grey
+        prop->SetOpacity(0.3);
+      } else if (ghost) {
         prop->SetColor(1.0, 0.55, 0.12);
         prop->SetOpacity(0.42);
       } else {
@@ -205,6 +209,14 @@ void ArmAssembly::setDimmed(bool dimmed) {
   d->dimmed = dimmed;
   d->applyStyle();
 }
+
+void ArmAssembly::setStale(bool stale) {
+  if (stale == d->stale) return;
+  d->stale = stale;
+  d->applyStyle();
+}
+
+bool ArmAssembly::isStale() const { return d->stale; }
 
 path::Point3 ArmAssembly::toolTip() const {
   double p[3] = {0.0, 0.0, 0.0};

@@ -35,6 +35,9 @@ class ArmAssembly {
   [[nodiscard]] bool isVisible() const;
   //! Drawn as resting (dimmed) when no pose is known.
   void setDimmed(bool dimmed);
+  //! Ghost arm only: drawn grey and fainter (the last pose of a lost link) instead of orange.
+  void setStale(bool stale);
+  [[nodiscard]] bool isStale() const;
 
   //! The tool tip as drawn: the tool actor's transform applied to its local origin [mm].
   [[nodiscard]] path::Point3 toolTip() const;

@@ -3,10 +3,10 @@
 //! quill, tool) and posed by its joints, conveyors I and II with the workpieces of the five kinds
 //! (instanced glyphs, one per kind), the place points, the pick area on the belt, the camera's
 //! field of view, the door move being executed as a tube, a floor grid and axes in mm; the live
-//! robot as a translucent second arm. Camera presets (top, front, iso); drag to orbit,
-//! Shift+drag or the middle button to pan, wheel or right drag to zoom, double-click for the iso
-//! preset. VTK renders into this QOpenGLWidget (shared/notes/qt6-vtk.md): it needs an OpenGL
-//! platform (xcb); the `offscreen` platform cannot host it.
+//! robot as a translucent second arm (greyed while its link is lost). Camera presets (top, front,
+//! iso); drag to orbit, Shift+drag or the middle button to pan, wheel or right drag to zoom,
+//! double-click for the iso preset. VTK renders into this QOpenGLWidget (shared/notes/qt6-vtk.md):
+//! it needs an OpenGL platform (xcb); the `offscreen` platform cannot host it.
 
 #include <QOpenGLWidget>
 #include <QPointF>
@@ -16,6 +16,7 @@
 
 #include "pickline/cell/cell.hpp"
 #include "pickline/widgets/CellFrame.h"
+#include "pickline/widgets/LiveRobotPose.h"
 
 namespace pickline::widgets {
 
@@ -38,9 +39,15 @@ class CellView3D : public QOpenGLWidget {
   //! One instant: the arm's joints, the workpieces, the door move being executed.
   void setFrame(const CellFrame& frame);
   [[nodiscard]] const CellFrame& frame() const;
-  //! The live robot's joints (from the controller's feedback); nullopt hides the live arm.
-  void setLiveJoints(const std::optional<kinematics::JointVector>& q);
+  //! The live robot (from the controller's feedback, as WorkspaceView::setLivePose): a translucent
+  //! orange arm posed by `pose.joints`, grey and fainter while `pose.stale`, hidden unless
+  //! `pose.valid`; a line top right names its state. An equal pose does not repaint.
+  void setLivePose(const LiveRobotPose& pose);
+  [[nodiscard]] const LiveRobotPose& livePose() const;
+  //! The live arm's joints as drawn; nullopt while it is hidden.
   [[nodiscard]] std::optional<kinematics::JointVector> liveJoints() const;
+  //! The line naming the live robot's state ("" while hidden).
+  [[nodiscard]] QString liveText() const;
 
   void setCameraPreset(CameraPreset preset);
   [[nodiscard]] CameraPreset cameraPreset() const;
