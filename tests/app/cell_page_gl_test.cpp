@@ -16,6 +16,7 @@
 #include "pickline/widgets/PlaybackClock.h"
 #include "pickline/widgets/ProfilePlotWidget.h"
 #include "pickline/widgets/WorkspaceView.h"
+#include "scara_closed_form.hpp"
 
 using pickline::gui::CellPage;
 using pickline::gui::MainWindow;
@@ -23,13 +24,7 @@ namespace kin = pickline::kinematics;
 
 namespace {
 
-pickline::path::Point3 handForward(const kin::ScaraParameters& r, const kin::JointVector& q) {
-  const double a1 = r.link_lengths[0], a2 = r.link_lengths[1];
-  const double xb = a1 * std::cos(q[0]) + a2 * std::cos(q[0] + q[1]);
-  const double yb = a1 * std::sin(q[0]) + a2 * std::sin(q[0] + q[1]);
-  const double c = std::cos(r.base.yaw), s = std::sin(r.base.yaw);
-  return {r.base.x + c * xb - s * yb, r.base.y + s * xb + c * yb, r.base.z + q[2]};
-}
+using pickline::testing::handForward;
 
 double dist(const pickline::path::Point3& a, const pickline::path::Point3& b) {
   return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));

@@ -13,6 +13,7 @@
 #include "pickline/sim/line_simulation.hpp"
 #include "pickline/sim/run_replay.hpp"
 #include "property_env.hpp"
+#include "scara_closed_form.hpp"
 
 namespace kin = pickline::kinematics;
 namespace ps = pickline::sim;
@@ -21,15 +22,8 @@ using pickline::gui::RunPlayback;
 
 namespace {
 
-// x_b = a1 cos q1 + a2 cos(q1 + q2), y_b = a1 sin q1 + a2 sin(q1 + q2), rotated by the base yaw;
-// z = base.z + q3.
-pickline::path::Point3 handForward(const kin::ScaraParameters& r, const kin::JointVector& q) {
-  const double a1 = r.link_lengths[0], a2 = r.link_lengths[1];
-  const double xb = a1 * std::cos(q[0]) + a2 * std::cos(q[0] + q[1]);
-  const double yb = a1 * std::sin(q[0]) + a2 * std::sin(q[0] + q[1]);
-  const double c = std::cos(r.base.yaw), s = std::sin(r.base.yaw);
-  return {r.base.x + c * xb - s * yb, r.base.y + s * xb + c * yb, r.base.z + q[2]};
-}
+// The closed form (tests/support/scara_closed_form.hpp): x_b = a1 cos q1 + a2 cos(q1 + q2), ...
+using pickline::testing::handForward;
 
 ps::SimulationConfig runConfig(std::size_t count, double rate, std::uint64_t seed) {
   ps::SimulationConfig c;

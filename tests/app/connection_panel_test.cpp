@@ -22,6 +22,7 @@
 #include "MainWindow.h"
 #include "pickline/widgets/ProfilePlotWidget.h"
 #include "pickline/widgets/WorkspaceView.h"
+#include "live_settings_for_sim.h"
 #include "robot_sim_harness.h"
 
 using pickline::gui::ConnectionPanel;
@@ -31,6 +32,7 @@ using pickline::gui::LiveSource;
 using pickline::gui::MainWindow;
 using pickline::testing::SimProcess;
 using pickline::testing::TcpClient;
+using pickline::testing::settingsFor;
 using Q = pickline::widgets::ProfilePlotWidget::Quantity;
 
 namespace {
@@ -41,19 +43,6 @@ std::unique_ptr<MainWindow> makeWindow() {
   auto w = std::make_unique<MainWindow>(o);
   w->resize(1500, 950);
   return w;
-}
-
-// Panel settings pointing at a running simulator.
-LiveSettings settingsFor(const SimProcess& sim) {
-  LiveSettings s;
-  s.robotHost = s.encoderHost = s.detectionsHost = QStringLiteral("127.0.0.1");
-  s.dashboardPort = static_cast<quint16>(sim.port("dashboard_port"));
-  s.motionPort = static_cast<quint16>(sim.port("motion_port"));
-  s.feedbackPort = static_cast<quint16>(sim.port("feedback_port"));
-  s.encoderPort = static_cast<quint16>(sim.port("encoder_port"));
-  s.detectionsPort = static_cast<quint16>(sim.port("detections_port"));
-  s.probePeriodMs = 100;
-  return s;
 }
 
 // "1.23 ms (p95 2.34 ms)" -> 1.23 (NaN when it is not a latency).

@@ -17,7 +17,9 @@
 #include "pickline/widgets/CellView3D.h"
 #include "pickline/widgets/DoorPathView3D.h"
 #include "pickline/widgets/WorkspaceView.h"
+#include "live_settings_for_sim.h"
 #include "robot_sim_harness.h"
+#include "scara_closed_form.hpp"
 
 using pickline::gui::ConnectionPanel;
 using pickline::gui::LiveSettings;
@@ -30,31 +32,11 @@ namespace kin = pickline::kinematics;
 
 namespace {
 
-// Closed form of the SCARA (docs/simulation.md), cell frame.
-pickline::path::Point3 handForward(const kin::ScaraParameters& r, const std::array<double, 4>& q) {
-  const double a1 = r.link_lengths[0], a2 = r.link_lengths[1];
-  const double xb = a1 * std::cos(q[0]) + a2 * std::cos(q[0] + q[1]);
-  const double yb = a1 * std::sin(q[0]) + a2 * std::sin(q[0] + q[1]);
-  const double c = std::cos(r.base.yaw), s = std::sin(r.base.yaw);
-  return {r.base.x + c * xb - s * yb, r.base.y + s * xb + c * yb, r.base.z + q[2]};
-}
+using pickline::testing::handForward;
+using pickline::testing::handElbow;
 
-pickline::path::Point3 handElbow(const kin::ScaraParameters& r, const std::array<double, 4>& q) {
-  const double a1 = r.link_lengths[0];
-  const double c = std::cos(r.base.yaw), s = std::sin(r.base.yaw);
-  const double xb = a1 * std::cos(q[0]), yb = a1 * std::sin(q[0]);
-  return {r.base.x + c * xb - s * yb, r.base.y + s * xb + c * yb, 0.0};
-}
-
-LiveSettings settingsFor(const SimProcess& sim) {
-  LiveSettings s;
-  s.robotHost = s.encoderHost = s.detectionsHost = QStringLiteral("127.0.0.1");
-  s.dashboardPort = static_cast<quint16>(sim.port("dashboard_port"));
-  s.motionPort = static_cast<quint16>(sim.port("motion_port"));
-  s.feedbackPort = static_cast<quint16>(sim.port("feedback_port"));
-  s.encoderPort = static_cast<quint16>(sim.port("encoder_port"));
-  s.detectionsPort = static_cast<quint16>(sim.port("detections_port"));
-  s.probePeriodMs = 100;
+LiveSettings fastHeartbeatSettings(const SimProcess& sim) {
+  LiveSettings s = pickline::testing::settingsFor(sim);
   s.heartbeatMs = 300;
   s.backoffInitialMs = 50;
   return s;
@@ -94,7 +76,7 @@ class LivePose3DGlTest : public QObject {
 
     auto* panel = w.findChild<ConnectionPanel*>();
     QVERIFY(panel);
-    panel->setSettings(settingsFor(sim));
+    panel->setSettings(fastHeartbeatSettings(sim));
     panel->toggle(LiveSource::Robot);
     QTRY_COMPARE_WITH_TIMEOUT(panel->stateText(LiveSource::Robot), QStringLiteral("connected"), 5000);
     QTRY_VERIFY_WITH_TIMEOUT(view->livePose().valid, 3000);

@@ -16,28 +16,15 @@
 #include "pickline/widgets/CellView3D.h"
 #include "pickline/widgets/DoorPathView3D.h"
 #include "property_env.hpp"
+#include "scara_closed_form.hpp"
 
 using pickline::widgets::CellView3D;
 namespace kin = pickline::kinematics;
 
 namespace {
 
-// Closed form of the SCARA (docs/simulation.md): x_b = a1 cos q1 + a2 cos(q1 + q2), y_b likewise
-// with sin, rotated by the base yaw and shifted by the base; z = base.z + q3.
-pickline::path::Point3 handForward(const kin::ScaraParameters& r, const kin::JointVector& q) {
-  const double a1 = r.link_lengths[0], a2 = r.link_lengths[1];
-  const double xb = a1 * std::cos(q[0]) + a2 * std::cos(q[0] + q[1]);
-  const double yb = a1 * std::sin(q[0]) + a2 * std::sin(q[0] + q[1]);
-  const double c = std::cos(r.base.yaw), s = std::sin(r.base.yaw);
-  return {r.base.x + c * xb - s * yb, r.base.y + s * xb + c * yb, r.base.z + q[2]};
-}
-
-pickline::path::Point3 handElbow(const kin::ScaraParameters& r, const kin::JointVector& q) {
-  const double a1 = r.link_lengths[0];
-  const double c = std::cos(r.base.yaw), s = std::sin(r.base.yaw);
-  const double xb = a1 * std::cos(q[0]), yb = a1 * std::sin(q[0]);
-  return {r.base.x + c * xb - s * yb, r.base.y + s * xb + c * yb, 0.0};
-}
+using pickline::testing::handForward;
+using pickline::testing::handElbow;
 
 // The arm's links are light grey (0.90, 0.91, 0.93 shaded): bright, nearly neutral.
 bool isLinkColour(QColor c) {
