@@ -221,10 +221,10 @@ TEST(ThroughputOptimizer, DoorModelsOfTheCellModel) {
   EXPECT_EQ(ps::door_model_from_string("blended"), ps::DoorModel::Blended);
   EXPECT_FALSE(ps::door_model_from_string("arched").has_value());
   // apply_design sets the cell's door (the arch heights stay the cell's).
-  ps::Design d;
-  d.limits = pc::Cell{}.motion;
-  d.door = ps::DoorModel::Blended;
-  const pc::Cell blended = ps::apply_design(pc::Cell{}, d);
+  ps::Design bd;
+  bd.limits = pc::Cell{}.motion;
+  bd.door = ps::DoorModel::Blended;
+  const pc::Cell blended = ps::apply_design(pc::Cell{}, bd);
   EXPECT_EQ(blended.heights.door, pickline::path::DoorKind::Blended);
   EXPECT_EQ(blended.heights.pick_arch.start_height, pc::Cell{}.heights.pick_arch.start_height);
   // apply_design sets the limits and the policy and keeps the rest.
