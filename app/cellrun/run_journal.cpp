@@ -234,7 +234,11 @@ void RunRecorder::finished(const RunOutcome& outcome) {
   e.time_ns = comms::rawMonotonicNs();
   e.value = static_cast<std::uint8_t>(outcome.exitCode);
   e.data = sim::run_summary_json(outcome.summary);
-  m_writer.append(e);
+  {
+    std::lock_guard lock(m_endMutex);
+    m_writer.append(e);
+    m_ended = true;
+  }
   m_writer.flush();
 }
 

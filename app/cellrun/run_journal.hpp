@@ -62,7 +62,14 @@ class RunRecorder : public RunHooks, public comms::LinkRecorder, public comms::C
  private:
   QHash<comms::LinkInterface*, int> m_byLink;  // the loop's thread only
   int indexOf(const QString& name);
-  void append(record::Record r) { m_writer.append(r); }
+  // Every record but End goes through here; none after End (a link of the GUI may still write
+  // when the run has finished: the End record is the file's last).
+  void append(record::Record r) {
+    std::lock_guard lock(m_endMutex);
+    if (!m_ended) m_writer.append(r);
+  }
+  std::mutex m_endMutex;
+  bool m_ended{false};  // guarded by m_endMutex
   std::string m_path;
   nlohmann::json m_header;
   record::RecordingWriter m_writer;

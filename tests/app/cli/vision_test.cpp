@@ -140,7 +140,7 @@ TEST(CliCalibrate, IntoACellFileKeepsTheRestAndEveryCommandReadsIt) {
   rest["camera"].erase("calibration");
   EXPECT_EQ(rest, cell);
   // The planner's commands read the calibrated cell (the camera member is part of the format).
-  r = run_cli("predict --cell " + q(cell_path));
+  r = run_cli("simulate --count 5 --cell " + q(cell_path));
   EXPECT_EQ(r.status, 0) << r.err;
   // detect takes the calibration from the cell: the board's corners are on the calibrated grid,
   // so a detection of the drawn board image is in mm (the board itself is no workpiece: none).
