@@ -264,9 +264,19 @@ void DashboardPage::build() {
   setCell(m_links, 0, 0, tr("Robot (feedback)"));
   setCell(m_links, 1, 0, tr("Encoder"));
   setCell(m_links, 2, 0, tr("Detections"));
-  m_links->setColumnWidth(0, 140);
-  m_links->setColumnWidth(1, 110);
-  m_links->setFixedHeight(m_links->horizontalHeader()->sizeHint().height() + 3 * m_links->verticalHeader()->defaultSectionSize() + 4);
+  // Three rows, no scroll bars: the columns are sized to their texts ("Robot (feedback)", "silent",
+  // "12.3 s") so that the table fits the box at 1280x720 (the page is wider than the box's share).
+  const QFontMetrics fm = m_links->fontMetrics();
+  const int c0 = fm.horizontalAdvance(tr("Robot (feedback)")) + 12;
+  const int c1 = std::max(fm.horizontalAdvance(tr("State")), fm.horizontalAdvance(tr("silent"))) + 16;
+  const int c2 = fm.horizontalAdvance(tr("Last message")) + 12;
+  m_links->setColumnWidth(0, c0);
+  m_links->setColumnWidth(1, c1);
+  m_links->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  m_links->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  m_links->setMinimumWidth(c0 + c1 + c2 + 2 * m_links->frameWidth());
+  m_links->setFixedHeight(m_links->horizontalHeader()->sizeHint().height() + 3 * m_links->verticalHeader()->defaultSectionSize() +
+                          2 * m_links->frameWidth());
   ll->addWidget(m_links);
   top->addWidget(linkBox, 3);
 
