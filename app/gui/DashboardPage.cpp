@@ -244,11 +244,12 @@ void DashboardPage::build() {
   auto* sl = new QGridLayout(stateBox);
   m_robotMode = new QLabel(stateBox);
   m_robotMode->setObjectName(QStringLiteral("robotMode"));
-  m_robotMode->setMinimumWidth(180);
+  m_robotMode->setMinimumWidth(150);
   m_robotMode->setAlignment(Qt::AlignCenter);
   m_lineState = new QLabel(stateBox);
   m_lineState->setObjectName(QStringLiteral("lineState"));
   m_source = new QLabel(stateBox);
+  m_source->setWordWrap(true);  // "the Connections dock's hosts and ports" must not widen the page
   sl->addWidget(new QLabel(tr("Robot"), stateBox), 0, 0);
   sl->addWidget(m_robotMode, 0, 1);
   sl->addWidget(new QLabel(tr("Line"), stateBox), 1, 0);
@@ -264,17 +265,15 @@ void DashboardPage::build() {
   setCell(m_links, 0, 0, tr("Robot (feedback)"));
   setCell(m_links, 1, 0, tr("Encoder"));
   setCell(m_links, 2, 0, tr("Detections"));
-  // Three rows, no scroll bars: the columns are sized to their texts ("Robot (feedback)", "silent",
-  // "12.3 s") so that the table fits the box at 1280x720 (the page is wider than the box's share).
+  // Three rows, no scroll bars (a horizontal bar hid the third row at 1280x720): the first two
+  // columns sized to their texts, the last one stretches.
   const QFontMetrics fm = m_links->fontMetrics();
   const int c0 = fm.horizontalAdvance(tr("Robot (feedback)")) + 12;
   const int c1 = std::max(fm.horizontalAdvance(tr("State")), fm.horizontalAdvance(tr("silent"))) + 16;
-  const int c2 = fm.horizontalAdvance(tr("Last message")) + 12;
   m_links->setColumnWidth(0, c0);
   m_links->setColumnWidth(1, c1);
   m_links->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   m_links->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  m_links->setMinimumWidth(c0 + c1 + c2 + 2 * m_links->frameWidth());
   m_links->setFixedHeight(m_links->horizontalHeader()->sizeHint().height() + 3 * m_links->verticalHeader()->defaultSectionSize() +
                           2 * m_links->frameWidth());
   ll->addWidget(m_links);
