@@ -192,8 +192,11 @@ TEST(TrackingPrediction, EarliestMeetAgainstBruteForce) {
     entry += plan.at_entry ? 1 : 0;
   }
   EXPECT_GT(planned, 0);
-  EXPECT_GT(entry, 0) << "no case met the workpiece at the area entry";
-  EXPECT_GT(late, 0) << "no case was too late";
+  // Coverage of both kinds of case needs the default count (the sanitizer run scales it to 5 %).
+  if (cases >= 30) {
+    EXPECT_GT(entry, 0) << "no case met the workpiece at the area entry";
+    EXPECT_GT(late, 0) << "no case was too late";
+  }
 }
 
 TEST(TrackingPrediction, WaitsForTheWorkpieceAtTheAreaEntry) {
