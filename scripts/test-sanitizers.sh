@@ -9,7 +9,8 @@
 # (pickline_cli, pickline_core_<area>_tests, pickline_cli_tests), not the Qt link layer.
 # Tests: ctest -L "core|cli". Property tests run 5 % of their default case counts
 # (PICKLINE_CASES_SCALE=0.05, never 0 cases; an explicit PICKLINE_CASES still wins); the CLI
-# option-fuzz tests try every bad value on every option as in the normal run. Leak checking is on.
+# option-fuzz tests try 4 of the 23 bad values on each option (a different 4 on each; all of them
+# in the Release run) and every maybe-valid value. Leak checking is on.
 # Prints the build and test times at the end. Extra arguments go to ctest (e.g. -R Cli).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -37,7 +38,11 @@ built=$(date +%s)
   # took 6 of the block's 11 minutes (135, 129, 113 s against 16 s in the Release run). Their code
   # paths (renderer, detector, tracker, calibration) run here in the shorter vision tests; the three
   # themselves run in the Release ctest of scripts/test.sh.
-  heavy='^(StreamEvaluation\.ShortStreamsOfEveryKind|CliSimulateVision\.VisionIsTheCameraOfTheLineSimulation|ObserveStream\.TheLineSimulationsStreamAsVisionReportsIt)$'
+  # Likewise three optimize tests that run a full design grid several times over (71, 71 and 50 s
+  # here, 9, 7 and 3 s in the Release run): the optimizer, its threads and its shards run here in
+  # the other CliOptimize tests and in ThroughputOptimizer.*.
+  heavy='^(StreamEvaluation\.ShortStreamsOfEveryKind|CliSimulateVision\.VisionIsTheCameraOfTheLineSimulation|ObserveStream\.TheLineSimulationsStreamAsVisionReportsIt'
+  heavy+='|CliOptimize\.ShardedGridMergedGivesTheSingleRunsGridAndResult|CliOptimize\.DeterministicForAnyThreadCount|CliOptimize\.LowerTargetsNeedLowerOrEqualWear)$'
   ctest --output-on-failure --timeout 900 -j "$jobs" -L "core|cli" -E "$heavy" "$@"
 )
 echo "sanitizer run ($asan_dir): build $((built - start)) s, tests $(($(date +%s) - built)) s"

@@ -384,7 +384,7 @@ void ClosedLoop::warn(const std::string& text) {
 }
 
 bool ClosedLoop::allLinksUp() const {
-  return m_robot->isConnected() && m_encoder->link()->isConnected() && m_detections->link()->isConnected();
+  return m_robot->isConnected() && m_encoder->link()->isUp() && m_detections->link()->isUp();
 }
 
 // ---- inputs ----------------------------------------------------------------------------------
@@ -589,8 +589,8 @@ void ClosedLoop::onAlarms(const std::vector<link::DobotAlarm>& alarms) {
 void ClosedLoop::onConnectionChange() {
   const bool up = allLinksUp();
   // issue 10 hook: one event per change of the links' states (history link_events).
-  const int mask = (m_robot->isConnected() ? 1 : 0) | (m_encoder->link()->isConnected() ? 2 : 0) |
-                   (m_detections->link()->isConnected() ? 4 : 0);
+  const int mask = (m_robot->isConnected() ? 1 : 0) | (m_encoder->link()->isUp() ? 2 : 0) |
+                   (m_detections->link()->isUp() ? 4 : 0);
   if (mask != m_linkMask) {
     m_linkMask = mask;
     event(fmt::format(R"({{"event":"links","robot":{},"encoder":{},"detections":{}}})", (mask & 1) != 0,
@@ -848,7 +848,7 @@ void ClosedLoop::sendStatus(double wall) {
     LinkHealth h;
     if (!l) return h;
     const comms::LinkStatistics s = l->statistics();
-    h.connected = l->isConnected();
+    h.connected = l->isUp();
     h.lastMessageAgeMs = s.lastMessageAgeMs(now);
     h.messages = s.chunksReceived;
     return h;
@@ -898,7 +898,7 @@ void ClosedLoop::tick() {
   if (m_linksDownSince >= 0.0 && wall - m_linksDownSince > m_config.linkTimeoutS) {
     std::string down;
     auto note = [&](comms::LinkInterface* l, const char* name) {
-      if (l && !l->isConnected()) down += std::string(down.empty() ? "" : ", ") + name;
+      if (l && !l->isUp()) down += std::string(down.empty() ? "" : ", ") + name;
     };
     note(m_robot->dashboardLink(), "robot dashboard");
     note(m_robot->motionLink(), "robot motion");

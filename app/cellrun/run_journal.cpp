@@ -316,6 +316,17 @@ qint64 RunReplayer::onRead(qint64 real) {
     ++m_pos;
     ++m_check.clockReads;
   } else {
+    if (m_check.clockMissing == 0) {
+      // The record types around the position, for the one who has to find out why.
+      std::string around;
+      const std::size_t from = m_pos >= 8 ? m_pos - 8 : 0;
+      for (std::size_t i = from; i < std::min(m_rec.records.size(), m_pos + 8); ++i) {
+        if (i == m_pos) around += '|';
+        around += static_cast<char>(m_rec.records[i].type);
+      }
+      m_check.firstMissing = "record " + std::to_string(m_pos) + " of " + std::to_string(m_rec.records.size()) +
+                             " (types around it: " + around + ")";
+    }
     ++m_check.clockMissing;
   }
   return m_last;

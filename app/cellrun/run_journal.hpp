@@ -91,6 +91,8 @@ struct ReplayCheck {
   quint64 writesDiffer{0};    //!< of them, different bytes
   quint64 requests{0};        //!< recorded operator requests replayed (a Dashboard run's Pause, Stop, ...)
   quint64 liveStops{0};       //!< Stop requests of the replaying Dashboard (the replay then ends early)
+  //! Where the first missing read happened: the record index and the types around it ("" if none).
+  std::string firstMissing;
 };
 
 class RunReplayer : public RunHooks, public comms::ClockHook {

@@ -91,6 +91,7 @@ const CommandRegistration kReplay{[](CLI::App& root) {
                  static_cast<unsigned long long>(c.clockMissing), static_cast<unsigned long long>(c.clockUnread),
                  static_cast<unsigned long long>(c.writesCompared), static_cast<unsigned long long>(c.writesDiffer),
                  orphaned ? "not recorded (orphaned)" : (summary == recordedSummary ? "identical to the recorded one" : "DIFFERS from the recorded one"));
+    if (!c.firstMissing.empty()) std::fprintf(stderr, "replay: first missing clock read at %s\n", c.firstMissing.c_str());
     std::fflush(stderr);
     if (orphaned) throw CommandFailure{"the recording is orphaned: the summary covers what it holds"};
     if (summary != recordedSummary || c.writesDiffer != 0)

@@ -89,8 +89,8 @@ void DobotSession::disconnectSession() {
 std::size_t DobotSession::pendingRequests() const { return m_dash.waiting.size() + m_dash.inFlight.size(); }
 
 void DobotSession::updateConnected() {
-  const bool up = m_dashboard && m_motion && m_feedback && m_dashboard->isConnected() &&
-                  m_motion->isConnected() && m_feedback->isConnected();
+  const bool up = m_dashboard && m_motion && m_feedback && m_dashboard->isUp() &&
+                  m_motion->isUp() && m_feedback->isUp();
   if (up == m_allConnected) return;
   m_allConnected = up;
   emit connectionChanged(up);
@@ -158,7 +158,7 @@ quint64 DobotSession::submit(const link::DobotCall& call, bool internal) {
   }
   const bool motion = link::command_port(call.command) == link::DobotPort::Motion;
   Port& port = motion ? m_move : m_dash;
-  if (!port.link || !port.link->isConnected()) {
+  if (!port.link || !port.link->isUp()) {
     failLater(id, call.command, 0, QStringLiteral("%1 link is not connected").arg(port.name));
     return id;
   }
@@ -315,7 +315,7 @@ void DobotSession::queryAlarms() {
   if (m_alarmQueryPending) return;
   link::DobotCall c;
   c.command = link::DobotCommand::GetErrorID;
-  if (!m_dashboard || !m_dashboard->isConnected()) {
+  if (!m_dashboard || !m_dashboard->isUp()) {
     m_alarms = {link::DobotAlarm{link::AlarmSource::Controller,
                                  0,
                                  0,

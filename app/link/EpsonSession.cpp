@@ -99,7 +99,7 @@ bool EpsonSession::setMotors(bool on, int robot) {
 }
 
 void EpsonSession::pump() {
-  if (m_inFlight || m_waiting.empty() || !m_link || !m_link->isConnected()) return;
+  if (m_inFlight || m_waiting.empty() || !m_link || !m_link->isUp()) return;
   Pending p = std::move(m_waiting.front());
   m_waiting.pop_front();
   p.sentNs = monotonicNs();

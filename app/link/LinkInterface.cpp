@@ -305,10 +305,7 @@ void LinkInterface::emitUp(bool up) {
   QObject* context = m_tapContext.load();
   SignalTap* tap = m_tap.load();
   if (!context || !tap) {
-    if (up)
-      emit connected();
-    else
-      emit disconnected();
+    replayUp(up);
     return;
   }
   QPointer<LinkInterface> self(this);
@@ -317,12 +314,17 @@ void LinkInterface::emitUp(bool up) {
       [self, tap, up] {
         if (!self) return;
         tap->tapSignal(self, up);
-        if (up)
-          emit self->connected();
-        else
-          emit self->disconnected();
+        self->replayUp(up);
       },
       Qt::QueuedConnection);
+}
+
+void LinkInterface::replayUp(bool up) {
+  m_up = up;
+  if (up)
+    emit connected();
+  else
+    emit disconnected();
 }
 
 }  // namespace pickline::comms

@@ -26,6 +26,11 @@ class LinkInterface : public QObject {
   //! Current state (any thread).
   [[nodiscard]] LinkState state() const { return m_state.load(); }
   [[nodiscard]] bool isConnected() const { return state() == LinkState::Connected; }
+  //! Connected as the receivers of connected() / disconnected() last heard it: it changes in the
+  //! call that emits them, on their thread. Sessions and the closed loop decide on this one, not
+  //! on state() (which the link's thread changes at any moment), so a recorded run replays the
+  //! same way (docs/recording.md).
+  [[nodiscard]] bool isUp() const { return m_up.load(); }
   //! A snapshot of the counters (any thread).
   [[nodiscard]] LinkStatistics statistics() const;
   //! Reconnect attempts since the last successful connection.
@@ -82,6 +87,8 @@ class LinkInterface : public QObject {
   void replaySetState(LinkState state);
   //! For the transports: an error that does not (yet) drop the link (counted and emitted).
   void reportError(const QString& message);
+  //! For replay: emits connected() / disconnected() now, as the recorded loop saw it.
+  void replayUp(bool up);
   //! True while the user wants the link up.
   [[nodiscard]] bool wanted() const { return m_wanted; }
 
@@ -98,6 +105,7 @@ class LinkInterface : public QObject {
   const link::ReconnectBackoff m_backoff;
   std::atomic<LinkState> m_state{LinkState::Disconnected};
   std::atomic<int> m_attempt{0};
+  std::atomic<bool> m_up{false};  // see isUp()
   bool m_wanted{false};
   quint64 m_sequence{0};
   QTimer* m_reconnectTimer;

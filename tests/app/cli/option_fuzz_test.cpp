@@ -6,6 +6,7 @@
 // (no null where a number is promised), and "-0" must behave exactly like "0".
 // A seeded random part (PICKLINE_SEED, PICKLINE_CASES) then draws wild but well-formed values for
 // every option at once: never a crash, never exit 0 with a null or non-finite number.
+// PICKLINE_CASES / PICKLINE_CASES_SCALE also set how many bad values each option gets (all by default).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -155,8 +156,17 @@ class OptionFuzz : public ::testing::TestWithParam<std::size_t> {};
 
 TEST_P(OptionFuzz, BadValuesAreUsageErrorsNamingTheOption) {
   const Command& c = commands()[GetParam()];
-  for (const Option& o : c.options) {
-    for (const std::string& bad : always_bad()) {
+  // Every bad value on every option by default. A scaled run (the sanitizer block of
+  // scripts/test.sh: PICKLINE_CASES_SCALE=0.05) tries at least 4 of them per option, a different
+  // 4 on each option, so each value still meets several options (the CLI under ASan starts in
+  // about 0.4 s: all of them took 251 s on predict alone).
+  const std::vector<std::string>& all_bad = always_bad();
+  const std::size_t per_option =
+      std::min(all_bad.size(), std::max<std::size_t>(4, pickline::testing::property_cases(all_bad.size())));
+  for (std::size_t j = 0; j < c.options.size(); ++j) {
+    const Option& o = c.options[j];
+    for (std::size_t i = 0; i < per_option; ++i) {
+      const std::string& bad = all_bad[(j * per_option + i) % all_bad.size()];
       if (o.kind == Kind::List && bad.find(',') != std::string::npos) continue;
       for (const std::string& v : placements(o.kind, bad)) {
         const std::string args = with_value(c, o.name, v);

@@ -44,10 +44,18 @@ class LoopbackPeer : public QObject {
       while (QTcpSocket* s = m_server.nextPendingConnection()) {
         ++m_accepted;
         m_clients.append(s);
+        // Pieces leave as they are written (sendSplit): with Nagle's algorithm a 1-byte piece
+        // waits for the ACK of the previous one, up to the peer's delayed-ACK time (40 ms) each.
+        s->setSocketOption(QAbstractSocket::LowDelayOption, 1);
         QObject::connect(s, &QTcpSocket::readyRead, this, [this, s] {
-          const QByteArray data = s->readAll();
-          m_received += data;
-          if (onData) onData(s, data);
+          // Qt does not emit readyRead again for bytes that arrive while this handler runs (an
+          // onData that answers with sendSplit turns the event loop, and the peer's next request
+          // may come in then): read until nothing is left, or that request would wait forever.
+          while (s->bytesAvailable() > 0) {
+            const QByteArray data = s->readAll();
+            m_received += data;
+            if (onData) onData(s, data);
+          }
         });
         QObject::connect(s, &QTcpSocket::disconnected, this, [this, s] {
           m_clients.removeAll(s);
