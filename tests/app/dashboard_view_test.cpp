@@ -60,6 +60,15 @@ std::set<long long> idsWhere(const std::vector<json>& log, const char* event, co
   return ids;
 }
 
+// How many times the simulator logged `event` with `outcome`: its pick misses are counted per
+// vacuum-on that held nothing, not per workpiece id (two misses may name the same nearest piece,
+// and a miss with no piece on the belt logs id -1), as the Dashboard counts one per pick cycle.
+std::size_t countWhere(const std::vector<json>& log, const char* event, const char* outcome) {
+  std::size_t n = 0;
+  for (const json& e : log) n += e.value("event", "") == event && e.value("outcome", "") == outcome ? 1 : 0;
+  return n;
+}
+
 QPushButton* button(DashboardPage& page, const char* name) { return page.findChild<QPushButton*>(QString::fromLatin1(name)); }
 QString tableText(DashboardPage& page, const char* table, int row, int column) {
   auto* t = page.findChild<QTableWidget*>(QString::fromLatin1(table));
@@ -103,7 +112,7 @@ class DashboardViewTest : public QObject {
     sim.stop();
     const auto log = sim.log();
     const std::size_t placed = idsWhere(log, "place", "placed").size();
-    const std::size_t gripMisses = idsWhere(log, "pick", "miss").size();
+    const std::size_t gripMisses = countWhere(log, "pick", "miss");
     const std::size_t left = idsWhere(log, "left").size();
     const auto& c = page->counters();
     QString causes;
