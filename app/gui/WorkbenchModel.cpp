@@ -4,6 +4,7 @@
 #include <QTimer>
 
 #include "CellMapping.h"
+#include "pickline/camera/cell_calibration.hpp"
 
 namespace pickline::gui {
 
@@ -61,8 +62,10 @@ bool WorkbenchModel::setCell(const cell::Cell& c) {
     setValidation(v);
     return false;
   }
+  const bool calibrationChanged = c.camera.calibration != m_cell.camera.calibration;
   m_cell = c;
   m_method = c.strategy.method;
+  if (calibrationChanged) emit cameraCalibrationChanged(false);
   auto params = parametersFromCell(c, defaultLevelMove(c));
   params.effector = defaultEffector(c);
   params.workpiece = defaultWorkpiece(c);
@@ -192,6 +195,17 @@ void WorkbenchModel::setWorkpiece(pick::Point2 p) {
   auto next = m_requested;
   next.workpiece = p;
   setParameters(next);
+}
+
+Validation WorkbenchModel::setCameraCalibration(const std::optional<camera::Calibration>& calibration) {
+  if (calibration)
+    if (Validation v = camera::check_cell_calibration(m_cell, *calibration); !v.ok()) return v;
+  if (calibration == m_cell.camera.calibration) return Validation::valid();
+  // The last valid cell takes it; a pending invalid edit in the panel does not touch it (the
+  // request's cell is built from m_cell on the next setParameters()).
+  m_cell.camera.calibration = calibration;
+  emit cameraCalibrationChanged(true);
+  return Validation::valid();
 }
 
 void WorkbenchModel::setMethod(pick::Method m) {

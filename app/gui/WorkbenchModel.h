@@ -55,6 +55,12 @@ class WorkbenchModel : public QObject {
   //! The last valid cell (what File Save writes).
   [[nodiscard]] const cell::Cell& cell() const { return m_cell; }
 
+  //! The cell's camera calibration (/camera/calibration) is document state: this sets it without
+  //! an undo step (the window pushes a CalibrationCommand) and without a replan (no plan uses it).
+  //! A calibration that camera::check_cell_calibration() refuses for this cell (its fields, its
+  //! image size against the cell's camera) is not set; the result says why. nullopt removes it.
+  Validation setCameraCalibration(const std::optional<camera::Calibration>& calibration);
+
   //! E and D are document state (ParameterSet::effector / workpiece): these set them without an
   //! undo step (the window pushes a ParameterCommand instead).
   void setEffector(pick::Point2 position);
@@ -95,6 +101,9 @@ class WorkbenchModel : public QObject {
   void planChanged();                   //!< plan() was replaced
   void planningChanged(bool planning);  //!< isPlanning() changed
   void validationChanged(const pickline::Validation& validation);
+  //! cell().camera.calibration changed: by setCameraCalibration() (`edited`, an edit of this
+  //! document or its undo) or by setCell() (a new document: File New, Open).
+  void cameraCalibrationChanged(bool edited);
   //! Internal: hands a request to the planning thread.
   void computeRequested(const pickline::gui::PlanRequest& request);
 
