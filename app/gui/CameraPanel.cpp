@@ -18,6 +18,7 @@
 #include <future>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "pickline/acquisition/frame_source.hpp"
 #include "pickline/camera/calibration_json.hpp"
@@ -41,7 +42,10 @@ struct CameraPanel::Private {
   QPushButton* startButton{nullptr};
   QPushButton* stopButton{nullptr};
   QLabel* status{nullptr};
+  QLabel* calState{nullptr};
+  QPushButton* applyButton{nullptr};
   std::optional<camera::Calibration> calibration;
+  std::optional<camera::Calibration> cellCalibration;  // the document cell's (/camera/calibration)
   double beltSpeed{100.0};
   std::thread worker;
   std::atomic<bool> stop{false};
@@ -51,6 +55,11 @@ struct CameraPanel::Private {
   QString state{QStringLiteral("disconnected")};
 
   void setStatus(const QString& text) { status->setText(text); }
+  [[nodiscard]] CalibrationState calibrationState() const {
+    if (!calibration) return CalibrationState::None;
+    return calibration == cellCalibration ? CalibrationState::Cell : CalibrationState::NotApplied;
+  }
+  void updateCalibrationState();
   void setState(const QString& s) {
     if (s == state) return;
     state = s;
@@ -131,6 +140,41 @@ void CameraPanel::Private::run(std::unique_ptr<acquisition::FrameSource> source,
   source->close();
 }
 
+namespace {
+QString describe(const camera::Calibration& c) {
+  return CameraPanel::tr("%1 x %2 px, %3 view(s), RMS %4 px")
+      .arg(c.image_width)
+      .arg(c.image_height)
+      .arg(c.views)
+      .arg(c.rms_px, 0, 'f', 3);
+}
+}  // namespace
+
+void CameraPanel::Private::updateCalibrationState() {
+  QString text;
+  QString color;
+  switch (calibrationState()) {
+    case CalibrationState::None:
+      text = cellCalibration ? CameraPanel::tr("Calibration: none shown (the cell has one: %1)").arg(describe(*cellCalibration))
+                             : CameraPanel::tr("Calibration: none (positions in pixels); the cell has none");
+      break;
+    case CalibrationState::Cell:
+      text = CameraPanel::tr("Calibration: the cell's (/camera/calibration; %1)").arg(describe(*calibration));
+      color = QStringLiteral("#1b6e20");
+      break;
+    case CalibrationState::NotApplied:
+      text = CameraPanel::tr("Calibration: NOT applied to the cell (%1)%2: Apply to cell puts it into the document")
+                 .arg(describe(*calibration),
+                      cellCalibration ? CameraPanel::tr("; the cell holds another one (%1)").arg(describe(*cellCalibration))
+                                      : CameraPanel::tr("; the cell has none"));
+      color = QStringLiteral("#9a5b00");
+      break;
+  }
+  calState->setText(text);
+  calState->setStyleSheet(color.isEmpty() ? QString() : QStringLiteral("QLabel { color: %1; }").arg(color));
+  applyButton->setEnabled(calibrationState() == CalibrationState::NotApplied);
+}
+
 void CameraPanel::Private::show(const std::shared_ptr<CameraFrameResult>& r) {
   view->setFrame(r->image);
   view->setDetections(r->detections, r->trackIds);
@@ -163,6 +207,20 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent), d(std::make_unique<
   auto* calibrateButton = new QPushButton(tr("Calibrate…"), this);
   for (auto* b : {d->startButton, d->stopButton, openButton, calButton, calibrateButton}) bar->addWidget(b);
   layout->addLayout(bar);
+  // The calibration row: which calibration is shown, and whether the document's cell holds it.
+  auto* calRow = new QHBoxLayout;
+  calRow->setContentsMargins(8, 0, 8, 4);
+  d->calState = new QLabel(this);
+  d->calState->setObjectName(QStringLiteral("cameraCalibrationState"));
+  d->calState->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  d->calState->setWordWrap(true);
+  calRow->addWidget(d->calState, 1);
+  d->applyButton = new QPushButton(tr("Apply to cell"), this);
+  d->applyButton->setObjectName(QStringLiteral("applyCalibrationToCell"));
+  d->applyButton->setToolTip(tr("Put the shown calibration into the document's cell (/camera/calibration): "
+                                "File > Save writes it, Edit > Undo takes it back"));
+  calRow->addWidget(d->applyButton);
+  layout->addLayout(calRow);
   d->view = new widgets::CameraView(this);
   d->view->setObjectName(QStringLiteral("cameraView"));
   layout->addWidget(d->view, 1);
@@ -171,6 +229,10 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent), d(std::make_unique<
   d->status->setContentsMargins(8, 2, 8, 4);
   layout->addWidget(d->status);
 
+  connect(d->applyButton, &QPushButton::clicked, this, [this] {
+    if (d->calibration && d->calibrationState() == CalibrationState::NotApplied) emit applyToCellRequested(*d->calibration);
+  });
+  d->updateCalibrationState();
   connect(d->startButton, &QPushButton::clicked, this, [this] {
     QString error;
     if (!startSource(d->sourceEdit->text(), &error)) d->setStatus(error);
@@ -190,7 +252,10 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent), d(std::make_unique<
   connect(calibrateButton, &QPushButton::clicked, this, [this] {
     widgets::CalibrationDialog dialog(this);
     connect(&dialog, &widgets::CalibrationDialog::calibrationAccepted, this,
-            [this](const camera::Calibration& c) { setCalibration(c); });
+            [this](const camera::Calibration& c) {
+              setCalibration(c);
+              d->setStatus(tr("calibration from the dialog: %1, not applied to the cell yet").arg(describe(c)));
+            });
     dialog.exec();
   });
 }
@@ -238,9 +303,30 @@ bool CameraPanel::loadCalibration(const QString& path, QString* error) {
 void CameraPanel::setCalibration(const std::optional<camera::Calibration>& calibration) {
   d->calibration = calibration;
   d->view->setCalibration(calibration);
+  d->updateCalibrationState();
 }
 
 const std::optional<camera::Calibration>& CameraPanel::calibration() const { return d->calibration; }
+
+void CameraPanel::setCellCalibration(const std::optional<camera::Calibration>& calibration, bool edited) {
+  const std::optional<camera::Calibration> old = std::exchange(d->cellCalibration, calibration);
+  if (calibration)
+    setCalibration(calibration);
+  else if (!edited && old && d->calibration == old)
+    setCalibration(std::nullopt);  // the previous document's calibration is not this one's
+  else
+    d->updateCalibrationState();
+}
+
+const std::optional<camera::Calibration>& CameraPanel::cellCalibration() const { return d->cellCalibration; }
+CameraPanel::CalibrationState CameraPanel::calibrationState() const { return d->calibrationState(); }
+QString CameraPanel::calibrationStateText() const { return d->calState->text(); }
+QPushButton* CameraPanel::applyButton() const { return d->applyButton; }
+
+void CameraPanel::showApplyError(const QString& message) {
+  d->calState->setText(message);
+  d->calState->setStyleSheet(QStringLiteral("QLabel { color: #b00020; }"));
+}
 
 void CameraPanel::setBeltSpeed(double mmPerS) {
   if (mmPerS > 0.0) d->beltSpeed = mmPerS;

@@ -3,7 +3,9 @@
 //! camera such as pickline-camera-sim, a video, an image folder, a USB camera) or an image file,
 //! with detection, tracking and the calibration. Acquisition and detection run on a worker thread
 //! (CameraWorker); the view only draws. Calibration: load a calibration file or run the
-//! calibration dialog.
+//! calibration dialog; "Apply to cell" asks the window to put the shown calibration into the
+//! document's cell (/camera/calibration). The panel tells the shown calibration apart from the
+//! cell's: "the cell's" or "not applied to the cell".
 
 #include "pickline/camera/calibration.hpp"
 #include "pickline/camera/detection.hpp"
@@ -50,8 +52,29 @@ class CameraPanel : public QWidget {
   bool openImage(const QString& path, QString* error = nullptr);
   //! Loads a calibration file (`pickline-cli calibrate --out`); false with `error` on failure.
   bool loadCalibration(const QString& path, QString* error = nullptr);
+  //! The calibration shown and used for detection (not the cell's until applied).
   void setCalibration(const std::optional<camera::Calibration>& calibration);
   [[nodiscard]] const std::optional<camera::Calibration>& calibration() const;
+
+  //! The document cell's calibration (/camera/calibration), from the window. A calibration is
+  //! shown when the cell gets one; when the cell loses it, an edit (`edited`: Undo of "Apply")
+  //! keeps the shown one, now marked as not applied, and a new document (File New, Open) stops
+  //! showing the old cell's calibration (one loaded or made here and never applied stays).
+  void setCellCalibration(const std::optional<camera::Calibration>& calibration, bool edited);
+  [[nodiscard]] const std::optional<camera::Calibration>& cellCalibration() const;
+  //! How the shown calibration relates to the cell's.
+  enum class CalibrationState {
+    None,        //!< no calibration shown (positions in px)
+    Cell,        //!< the shown calibration is the cell's
+    NotApplied,  //!< a calibration is shown that the cell does not hold
+  };
+  [[nodiscard]] CalibrationState calibrationState() const;
+  //! The line that says it ("Calibration: the cell's (1280 x 1024 px, RMS 0.050 px)").
+  [[nodiscard]] QString calibrationStateText() const;
+  //! The "Apply to cell" button (enabled in state NotApplied).
+  [[nodiscard]] QPushButton* applyButton() const;
+  //! Shows why the window refused to apply the calibration (until the state changes).
+  void showApplyError(const QString& message);
   //! Belt speed of the tracker's encoder model when no encoder link is connected [mm/s].
   void setBeltSpeed(double mmPerS);
 
@@ -69,6 +92,8 @@ class CameraPanel : public QWidget {
 
  signals:
   void frameShown();
+  //! The user asked to put the shown calibration into the document's cell ("Apply to cell").
+  void applyToCellRequested(const pickline::camera::Calibration& calibration);
   void linkStateChanged(const QString& state);
 
  private:

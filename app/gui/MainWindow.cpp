@@ -37,6 +37,7 @@
 #include <optional>
 #include <opencv2/core/version.hpp>
 
+#include "CalibrationCommand.h"
 #include "CameraPanel.h"
 #include "CellFiles.h"
 #include "CellPage.h"
@@ -52,6 +53,7 @@
 #include "DashboardPage.h"
 #include "ViewExport.h"
 #include "WorkbenchModel.h"
+#include "pickline/camera/cell_calibration.hpp"
 #include "pickline/widgets/CalibrationDialog.h"
 #include "pickline/widgets/CameraView.h"
 #include "pickline/widgets/CellView3D.h"
@@ -95,7 +97,6 @@ struct MainWindow::Private {
   QWidget* door3dPage{nullptr};               // the tab that holds it
   void ensureView3d();
   CameraPanel* camera{nullptr};
-  std::optional<camera::Calibration> cellCalibration;  // the document cell's, as last handed to `camera`
   widgets::PredictionTable* pickTable{nullptr};
   widgets::SegmentTable* segmentTable{nullptr};
   widgets::JointPlotWidget* jointPlot{nullptr};
@@ -485,18 +486,19 @@ void MainWindow::Private::connectModel() {
   });
   QObject::connect(model, &WorkbenchModel::planChanged, q, [this] {
     camera->setBeltSpeed(model->cell().conveyor.speed);
-    // A cell that carries a camera calibration (/camera/calibration, `pickline-cli calibrate
-    // --cell`) hands it to the Camera tab when it comes in; a calibration loaded there later stays.
-    if (const auto& cal = model->cell().camera.calibration; cal != cellCalibration) {
-      cellCalibration = cal;
-      if (cal) camera->setCalibration(cal);
-    }
     cellPage->setPlan(model->sharedPlan());  // gui3d: the pick cycle played in the 3D cell
     updatePlots();
     updateScene();
     updatePlanStatus();
   });
   QObject::connect(model, &WorkbenchModel::planningChanged, q, [this](bool) { updatePlanStatus(); });
+  // The cell's calibration (/camera/calibration: from the file, `pickline-cli calibrate --cell`,
+  // or "Apply to cell") goes to the Camera tab, which shows it as the cell's.
+  QObject::connect(model, &WorkbenchModel::cameraCalibrationChanged, q, [this](bool edited) {
+    camera->setCellCalibration(model->cell().camera.calibration, edited);
+  });
+  QObject::connect(camera, &CameraPanel::applyToCellRequested, q,
+                   [this](const camera::Calibration& c) { q->applyCalibrationToCell(c); });
   QObject::connect(model, &WorkbenchModel::validationChanged, q, [this](const Validation& v) {
     panel->setValidation(v);
     if (!v.ok())
@@ -682,6 +684,25 @@ MainWindow::~MainWindow() {
   QObject::disconnect(d->undo, nullptr, this, nullptr);
   QObject::disconnect(d->model, nullptr, this, nullptr);
   QObject::disconnect(d->study, nullptr, this, nullptr);
+}
+
+bool MainWindow::applyCalibrationToCell(const camera::Calibration& calibration, QString* error) {
+  const auto& current = d->model->cell().camera.calibration;
+  if (current == calibration) return true;
+  if (const Validation v = camera::check_cell_calibration(d->model->cell(), calibration); !v.ok()) {
+    const QString why = tr("Not applied to the cell: %1").arg(QString::fromStdString(v.message));
+    d->camera->showApplyError(why);
+    statusBar()->showMessage(why, 0);
+    if (error) *error = why;
+    return false;
+  }
+  d->undo->push(new CalibrationCommand(d->model, current, calibration,
+                                       tr("Apply camera calibration (%1 x %2 px, RMS %3 px)")
+                                           .arg(calibration.image_width)
+                                           .arg(calibration.image_height)
+                                           .arg(calibration.rms_px, 0, 'f', 3)));
+  statusBar()->showMessage(tr("Camera calibration applied to the cell: File > Save writes it (/camera/calibration)"), 6000);
+  return true;
 }
 
 bool MainWindow::openFile(const QString& fileName, bool quiet) { return d->files->open(fileName, quiet); }

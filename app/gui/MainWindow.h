@@ -3,6 +3,7 @@
 //! parameters and pick-result docks, menus, toolbar, status bar, files, export, undo/redo,
 //! settings. Planning is the WorkbenchModel's; the comparison study runs off the GUI thread.
 
+#include "pickline/camera/calibration.hpp"
 #include "pickline/pick/comparison_study.hpp"
 
 #include <QMainWindow>
@@ -57,6 +58,12 @@ class MainWindow : public QMainWindow {
   //! Saves the current cell; false if writing failed.
   bool saveFile(const QString& fileName, bool quiet = false);
   [[nodiscard]] QString currentFile() const;
+
+  //! Puts `calibration` into the document's cell (/camera/calibration) as one undo step (the
+  //! Camera tab's "Apply to cell"). Refused, with `error` and the reason shown in the Camera tab
+  //! and the status bar, when camera::check_cell_calibration() refuses it (its image size against
+  //! the cell's camera, its fields). True without a step when the cell holds it already.
+  bool applyCalibrationToCell(const camera::Calibration& calibration, QString* error = nullptr);
   [[nodiscard]] QString lastError() const;
 
   void showView(View view);
