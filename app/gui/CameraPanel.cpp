@@ -163,7 +163,7 @@ void CameraPanel::Private::updateCalibrationState() {
       color = QStringLiteral("#1b6e20");
       break;
     case CalibrationState::NotApplied:
-      text = CameraPanel::tr("Calibration: NOT applied to the cell (%1)%2: Apply to cell puts it into the document")
+      text = CameraPanel::tr("Calibration: NOT applied to the cell (%1)%2")
                  .arg(describe(*calibration),
                       cellCalibration ? CameraPanel::tr("; the cell holds another one (%1)").arg(describe(*cellCalibration))
                                       : CameraPanel::tr("; the cell has none"));

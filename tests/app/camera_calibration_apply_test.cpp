@@ -228,6 +228,10 @@ class CameraCalibrationApplyTest : public QObject {
     QVERIFY2(w->statusBar()->currentMessage().contains(QStringLiteral("/camera/calibration/image_width")),
              qPrintable(w->statusBar()->currentMessage()));
     QCOMPARE(panel->calibrationState(), State::NotApplied);
+    if (qEnvironmentVariableIsSet("PICKLINE_SCREENSHOT_DIR")) {
+      w->showView(MainWindow::View::Camera);
+      w->grab().save(QDir(qEnvironmentVariable("PICKLINE_SCREENSHOT_DIR")).filePath(QStringLiteral("camera-calibration-refused.png")));
+    }
     // The same through the window's API, with only the height wrong.
     QVERIFY(!w->applyCalibrationToCell(handBuilt(1280, 960), &error));
     QVERIFY2(error.contains(QStringLiteral("/camera/calibration/image_height")), qPrintable(error));
@@ -298,8 +302,16 @@ class CameraCalibrationApplyTest : public QObject {
       QVERIFY2(std::hypot(b->x - e.x, b->y - e.y) < 0.05,
                qPrintable(QStringLiteral("(%1, %2): %3, %4 vs %5, %6").arg(p.u).arg(p.v).arg(b->x).arg(b->y).arg(e.x).arg(e.y)));
     }
-    if (qEnvironmentVariableIsSet("PICKLINE_SCREENSHOT_DIR"))
-      w->grab().save(QDir(qEnvironmentVariable("PICKLINE_SCREENSHOT_DIR")).filePath(QStringLiteral("camera-calibration-applied.png")));
+    if (qEnvironmentVariableIsSet("PICKLINE_SCREENSHOT_DIR")) {
+      // The board with the applied calibration's grid; the board and the calibration file for
+      // `pickline --camera-image board.png --camera-calibration cal.json --screenshot DIR`.
+      const QDir out(qEnvironmentVariable("PICKLINE_SCREENSHOT_DIR"));
+      QVERIFY(panel->openImage(boardPath));
+      w->grab().save(out.filePath(QStringLiteral("camera-calibration-applied.png")));
+      QFile::remove(out.filePath(QStringLiteral("board.png")));
+      QVERIFY(QFile::copy(boardPath, out.filePath(QStringLiteral("board.png"))));
+      QVERIFY(pc::save_calibration_file(*panel->calibration(), out.filePath(QStringLiteral("cal.json")).toStdString()).ok());
+    }
   }
 };
 
