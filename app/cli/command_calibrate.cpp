@@ -14,6 +14,7 @@
 
 #include "command_registry.hpp"
 #include "pickline/camera/calibration_json.hpp"
+#include "pickline/camera/cell_calibration.hpp"
 #include "pickline/cell/cell_json.hpp"
 #include "pickline/common/atomic_file.hpp"
 #include "pickline/vision/calibrate.hpp"
@@ -49,8 +50,13 @@ camera::CheckerboardPattern parse_pattern(const std::string& text, double square
   return p;
 }
 
-// --cell FILE as JSON, checked to be a cell file before anything is calibrated.
-nlohmann::ordered_json read_target_cell(const std::string& path) {
+// --cell FILE: its JSON and the cell, checked to be a cell file before anything is calibrated.
+struct TargetCell {
+  nlohmann::ordered_json json;
+  cell::Cell cell;
+};
+
+TargetCell read_target_cell(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UsageError{fmt::format("--cell: cannot read cell file '{}'", path)};
   std::stringstream ss;
@@ -58,7 +64,7 @@ nlohmann::ordered_json read_target_cell(const std::string& path) {
   const std::string text = ss.str();
   const auto loaded = cell::parse_cell_json(text);
   if (!loaded.ok()) throw UsageError{fmt::format("--cell: {}: {}", path, loaded.error.message)};
-  return nlohmann::ordered_json::parse(text);  // valid JSON: the cell reader accepted it
+  return {nlohmann::ordered_json::parse(text), loaded.cell};  // valid JSON: the cell reader accepted it
 }
 
 // Puts the calibration at /camera/calibration of the cell file (replacing one that is there),
@@ -76,7 +82,7 @@ void write_into_cell(const std::string& path, nlohmann::ordered_json j, const ca
 }
 
 void run_calibrate(const CalibrateOptions& o) {
-  std::optional<nlohmann::ordered_json> target_cell;
+  std::optional<TargetCell> target_cell;
   if (!o.cell.empty()) target_cell = read_target_cell(o.cell);
   vision::CalibrationOptions options;
   options.pattern = parse_pattern(o.pattern, o.square);
@@ -99,10 +105,15 @@ void run_calibrate(const CalibrateOptions& o) {
     throw CommandFailure{text};
   }
   const auto& c = r.calibration;
+  // The cell takes only a calibration of its camera's image size (the GUI's "Apply to cell" runs
+  // the same check); refused before anything is written.
+  if (target_cell)
+    if (const auto v = camera::check_cell_calibration(target_cell->cell, c); !v.ok())
+      throw UsageError{fmt::format("--cell: {}: {}", o.cell, v.message)};
   if (!o.out.empty()) {
     if (auto v = camera::save_calibration_file(c, o.out); !v.ok()) throw UsageError{"--out: " + v.message};
   }
-  if (target_cell) write_into_cell(o.cell, std::move(*target_cell), c);
+  if (target_cell) write_into_cell(o.cell, std::move(target_cell->json), c);
   nlohmann::ordered_json j;
   j["status"] = "ok";
   j["views"] = c.views;

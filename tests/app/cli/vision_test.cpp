@@ -161,6 +161,20 @@ TEST(CliCalibrate, IntoACellFileKeepsTheRestAndEveryCommandReadsIt) {
   write_file(broken_path, broken.dump(2));
   expect_error("calibrate --image " + q(img) + " --pattern 9x6 --square 20 --cell " + q(broken_path), 2, "/motion/max_velocity");
   EXPECT_EQ(nlohmann::json::parse(read_file(broken_path)), broken);
+  // A board seen by a camera of another size than the cell's (1280 x 1024 px): refused naming the
+  // field and both sizes; neither the cell nor --out is written.
+  const auto big = temp_dir() / "board-1600.png";
+  cv::imwrite(big.string(), testing::board_image(9, 6, 20.0, H, {1600, 1200}));
+  const auto before = read_file(cell_path);
+  const auto big_out = temp_dir() / "cal-1600.json";
+  fs::remove(big_out);
+  expect_error("calibrate --image " + q(big) + " --pattern 9x6 --square 20 --out " + q(big_out) + " --cell " + q(cell_path), 2,
+               "/camera/calibration/image_width: calibration image width must be 1280 px, the cell camera's width "
+               "(calibration 1600 x 1200 px, cell camera 1280 x 1024 px), got 1600");
+  EXPECT_EQ(read_file(cell_path), before);
+  EXPECT_FALSE(fs::exists(big_out));
+  // Without --cell the same image calibrates (the size only matters to a cell).
+  EXPECT_EQ(run_cli("calibrate --image " + q(big) + " --pattern 9x6 --square 20").status, 0);
 }
 
 TEST(CliDetect, CameraSimulatorSnapshotsAgainstTheirTruth) {
