@@ -10,7 +10,7 @@
 # Tests: ctest -L "core|cli". Property tests run 5 % of their default case counts
 # (PICKLINE_CASES_SCALE=0.05, never 0 cases; an explicit PICKLINE_CASES still wins); the CLI
 # option-fuzz tests try 4 of the 23 bad values on each option (a different 4 on each; all of them
-# in the Release run) and every maybe-valid value. Leak checking is on.
+# in the Release run) and 2 of the 4 maybe-valid ones (-5, -1, -0, 0). Leak checking is on.
 # Prints the build and test times at the end. Extra arguments go to ctest (e.g. -R Cli).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

@@ -176,7 +176,12 @@ TEST_P(OptionFuzz, BadValuesAreUsageErrorsNamingTheOption) {
         expect_usage_error(r, o.name, args);
       }
     }
-    for (const std::string& maybe : maybe_bad()) {
+    // The values that may be valid run the real command: a scaled run takes 2 of the 4 on each
+    // option (a different 2 on the next one), the default run all of them.
+    const std::vector<std::string>& all_maybe = maybe_bad();
+    const std::size_t maybe_per_option = per_option < all_bad.size() ? 2 : all_maybe.size();
+    for (std::size_t m = 0; m < maybe_per_option; ++m) {
+      const std::string& maybe = all_maybe[(j + m) % all_maybe.size()];
       for (const std::string& v : placements(o.kind, maybe)) {
         const std::string args = with_value(c, o.name, v);
         const auto r = run_cli(args);
