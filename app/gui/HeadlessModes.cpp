@@ -5,6 +5,8 @@
 #include "PlaybackModes.h"
 #include "WorkbenchModel.h"
 #include "pickline/widgets/CameraView.h"
+#include "pickline/widgets/CellView3D.h"
+#include "pickline/widgets/DoorPathView3D.h"
 #include "pickline/widgets/ParametersPanel.h"
 #include "pickline/widgets/ProfilePlotWidget.h"
 
@@ -20,7 +22,6 @@
 #include <QGuiApplication>
 #include <QHash>
 #include <QPainter>
-#include <QOpenGLWidget>
 #include <QTabWidget>
 #include <QTimer>
 #include <QUndoStack>
@@ -31,6 +32,18 @@
 #include <ctime>
 
 namespace pickline::gui {
+
+QImage grabWindow(QWidget& window) {
+  QImage img = window.grab().toImage();
+  QPainter painter(&img);
+  const auto paintIn = [&](QWidget* view, const QImage& frame) {
+    if (!view->isVisible() || frame.isNull()) return;
+    painter.drawImage(QRect(view->mapTo(&window, QPoint(0, 0)), view->size()), frame);
+  };
+  for (auto* v : window.findChildren<widgets::CellView3D*>()) paintIn(v, v->grabFramebuffer());
+  for (auto* v : window.findChildren<widgets::DoorPathView3D*>()) paintIn(v, v->grabFramebuffer());
+  return img;
+}
 
 QString blankReason(const QImage& source, int minColors, double minFraction) {
   if (source.isNull() || source.width() < 8 || source.height() < 8) return QStringLiteral("the image is empty");
@@ -161,15 +174,18 @@ int runScreenshots(MainWindow& window, const QString& dir, QSize size) {
       settle(50);
     }
     QWidget* view = window.viewWidget(shot.view);
-    if (auto* gl = qobject_cast<QOpenGLWidget*>(view)) {
-      gl->update();
+    auto* cell3d = qobject_cast<widgets::CellView3D*>(view);
+    auto* door3d = qobject_cast<widgets::DoorPathView3D*>(view);
+    if (cell3d || door3d) {
+      view->update();
       settle(300);
     }
-    const QImage viewImage = qobject_cast<QOpenGLWidget*>(view) ? qobject_cast<QOpenGLWidget*>(view)->grabFramebuffer()
-                                                                : view->grab().toImage();
+    const QImage viewImage = cell3d   ? cell3d->grabFramebuffer()
+                             : door3d ? door3d->grabFramebuffer()
+                                      : view->grab().toImage();
     const QString reason = blankReason(viewImage);
     const QString file = QDir(dir).filePath(shot.name + QStringLiteral(".png"));
-    if (!window.grab().save(file)) {
+    if (!grabWindow(window).save(file)) {
       std::fprintf(stderr, "error: cannot write %s\n", qPrintable(file));
       ++failures;
       continue;

@@ -8,6 +8,8 @@
 
 #include <vector>
 
+class QWidget;
+
 namespace pickline::gui {
 
 class MainWindow;
@@ -15,6 +17,10 @@ class MainWindow;
 //! Why an image counts as blank: fewer than `minColors` distinct colours, or less than
 //! `minFraction` of its pixels differ from the most common colour. Empty when it is not blank.
 [[nodiscard]] QString blankReason(const QImage& image, int minColors = 8, double minFraction = 0.01);
+
+//! The window as shown, with the 3D views (CellView3D, DoorPathView3D) painted in from their
+//! grabFramebuffer(): they are native OpenGL windows, which QWidget::grab() leaves empty.
+[[nodiscard]] QImage grabWindow(QWidget& window);
 
 //! Saves DIR/<view>.png for every main view (and the door-path mode of the profiles). Returns 0,
 //! or 1 with a message on stderr when a view renders blank or a file cannot be written.

@@ -58,7 +58,7 @@ int shoot(MainWindow& window, const QString& dir, const QString& name, QWidget* 
     img = view->grab().toImage();
   }
   const QString file = QDir(dir).filePath(name + QStringLiteral(".png"));
-  if (!window.grab().save(file)) {
+  if (!grabWindow(window).save(file)) {
     std::fprintf(stderr, "error: cannot write %s\n", qPrintable(file));
     return 1;
   }

@@ -3,8 +3,8 @@
 // the drawn arm is where the closed-form kinematics puts the joints and where the door path (pick
 // cycle) or the core's timeline (run) says the tool is; a run from the simulation tab plays.
 #include <QElapsedTimer>
-#include <QOpenGLWidget>
 #include <QtTest>
+#include <algorithm>
 #include <cmath>
 
 #include "CellPage.h"
@@ -44,10 +44,13 @@ class CellPageGlTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(w.model()->waitForPlan());
     QVERIFY(w.hasView(MainWindow::View::Cell3D));
-    // No OpenGL widget exists before a 3D tab is shown (one would make Qt compose the whole
-    // window through OpenGL: docs/connecting.md, CPU figure).
-    QVERIFY(w.findChildren<QOpenGLWidget*>().isEmpty());
+    // No 3D view exists before a 3D tab is shown.
+    QVERIFY(w.findChild<pickline::widgets::CellView3D*>() == nullptr);
     w.showView(MainWindow::View::Cell3D);
+    // ... and none is a QOpenGLWidget (one would make Qt compose the whole window through OpenGL
+    // for every frame: docs/cell3d-and-simulation.md, frame time); the view is a native GL window.
+    const auto all = w.findChildren<QWidget*>();
+    QVERIFY(std::none_of(all.begin(), all.end(), [](QWidget* c) { return c->inherits("QOpenGLWidget"); }));
     QCOMPARE(w.currentView(), MainWindow::View::Cell3D);
     QVERIFY(w.findChild<pickline::widgets::CellView3D*>() != nullptr);
     QVERIFY(w.findChild<pickline::widgets::DoorPathView3D*>() == nullptr);

@@ -1,12 +1,11 @@
 // The 3D cell view. What is where:
-//   view3d/VtkGlHost        VTK inside this QOpenGLWidget (context, blit, mouse forwarding)
+//   view3d/VtkGlHost        VTK in a native GL window filling this widget (context, blit, input)
 //   view3d/CellScenery      belts, camera, pick area, place points, floor grid, axes
 //   view3d/ArmAssembly      the SCARA arm as a kinematic chain of actors (planned and live)
 //   view3d/WorkpieceGlyphs  the workpieces, one instanced glyph mapper per kind
 // This file holds the door-move tube, the captions, the camera presets and the frame updates.
 #include "pickline/widgets/CellView3D.h"
 
-#include <QElapsedTimer>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QWheelEvent>
@@ -59,7 +58,6 @@ struct CellView3D::Private {
   int pathPoints{0};
   CameraPreset preset{CameraPreset::Iso};
   bool cameraSet{false};
-  bool finishFrames{false};
   int frames{0};
   double lastMs{0.0};
 
@@ -195,7 +193,16 @@ struct CellView3D::Private {
   }
 };
 
-CellView3D::CellView3D(QWidget* parent) : QOpenGLWidget(parent), d(std::make_unique<Private>(this)) {
+CellView3D::CellView3D(QWidget* parent) : QWidget(parent), d(std::make_unique<Private>(this)) {
+  d->host.setResizeHandler([this](int w, int h) {
+    d->help->SetPosition(10, h - 10);
+    d->liveLabel->SetPosition(w - 10, h - 10);
+  });
+  d->host.setFrameHandler([this](double ms) {
+    d->lastMs = ms;
+    ++d->frames;
+    emit frameRendered();
+  });
   auto* r = d->renderer();
   r->SetBackground(0.97, 0.97, 0.96);
   r->SetBackground2(0.84, 0.88, 0.93);
@@ -242,7 +249,7 @@ void CellView3D::setCell(const cell::Cell& c) {
   d->updateLive();
   d->updatePieces();
   if (!d->cameraSet) d->applyPreset();
-  update();
+  d->host.update();
 }
 
 const cell::Cell& CellView3D::cell() const { return d->cell; }
@@ -252,7 +259,7 @@ void CellView3D::setFrame(const CellFrame& frame) {
   d->updateArm();
   d->updatePieces();
   d->updateTube();
-  update();
+  d->host.update();
 }
 
 const CellFrame& CellView3D::frame() const { return d->frame; }
@@ -261,7 +268,7 @@ void CellView3D::setLivePose(const LiveRobotPose& pose) {
   if (pose == d->live) return;
   d->live = pose;
   d->updateLive();
-  update();
+  d->host.update();
 }
 
 const LiveRobotPose& CellView3D::livePose() const { return d->live; }
@@ -276,19 +283,19 @@ QString CellView3D::liveText() const { return d->liveLine; }
 void CellView3D::setCameraPreset(CameraPreset preset) {
   d->preset = preset;
   d->applyPreset();
-  update();
+  d->host.update();
 }
 
 CellView3D::CameraPreset CellView3D::cameraPreset() const { return d->preset; }
 
 void CellView3D::setGridVisible(bool visible) {
   d->scenery->setGridVisible(visible);
-  update();
+  d->host.update();
 }
 
 void CellView3D::setAxesVisible(bool visible) {
   d->scenery->setAxesVisible(visible);
-  update();
+  d->host.update();
 }
 
 path::Point3 CellView3D::drawnToolTip() const { return d->arm->toolTip(); }
@@ -318,25 +325,9 @@ QPointF CellView3D::projectToWidget(const path::Point3& p) const {
 
 int CellView3D::frameCount() const { return d->frames; }
 double CellView3D::lastFrameMs() const { return d->lastMs; }
-void CellView3D::setFrameTiming(bool finish) { d->finishFrames = finish; }
-
-void CellView3D::initializeGL() { d->host.initializeGL(); }
-
-void CellView3D::resizeGL(int w, int h) {
-  d->host.resizeGL(w, h);
-  const double dpr = devicePixelRatioF();
-  d->help->SetPosition(10, static_cast<int>(h * dpr) - 10);
-  d->liveLabel->SetPosition(static_cast<int>(w * dpr) - 10, static_cast<int>(h * dpr) - 10);
-}
-
-void CellView3D::paintGL() {
-  QElapsedTimer timer;
-  timer.start();
-  if (!d->host.paintGL(d->finishFrames)) return;
-  d->lastMs = static_cast<double>(timer.nsecsElapsed()) / 1e6;
-  ++d->frames;
-  emit frameRendered();
-}
+void CellView3D::setFrameTiming(bool finish) { d->host.setFinishFrames(finish); }
+QImage CellView3D::grabFramebuffer() { return d->host.grabFramebuffer(); }
+void CellView3D::paintEvent(QPaintEvent*) { d->host.update(); }
 
 void CellView3D::mousePressEvent(QMouseEvent* e) { d->host.mousePress(e); }
 void CellView3D::mouseReleaseEvent(QMouseEvent* e) { d->host.mouseRelease(e); }
@@ -356,7 +347,7 @@ void CellView3D::keyPressEvent(QKeyEvent* e) {
       setCameraPreset(CameraPreset::Iso);
       break;
     default:
-      QOpenGLWidget::keyPressEvent(e);
+      QWidget::keyPressEvent(e);
   }
 }
 

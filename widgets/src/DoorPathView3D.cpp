@@ -1,27 +1,16 @@
 #include "pickline/widgets/DoorPathView3D.h"
 
 #include <QGuiApplication>
-#include <QMouseEvent>
-#include <QOpenGLContext>
-#include <QOpenGLExtraFunctions>
 #include <QSurfaceFormat>
-#include <QWheelEvent>
 
 #include <vtkActor.h>
-#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
-#include <vtkCommand.h>
 #include <vtkCubeSource.h>
 #include <vtkCylinderSource.h>
 #include <vtkDiskSource.h>
-#include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkGenericRenderWindowInteractor.h>
-#include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkLineSource.h>
 #include <vtkNew.h>
-#include <vtkOpenGLFramebufferObject.h>
-#include <vtkOpenGLState.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -40,6 +29,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+
+#include "view3d/VtkGlHost.h"
 
 namespace pickline::widgets {
 
@@ -75,32 +66,14 @@ vtkSmartPointer<vtkActor> sphere(double x, double y, double z, double radius, do
 
 struct DoorPathView3D::Private {
   DoorPathView3D* q{nullptr};
-  vtkNew<vtkGenericOpenGLRenderWindow> window;
-  vtkNew<vtkRenderer> renderer;
-  vtkNew<vtkGenericRenderWindowInteractor> interactor;
-  vtkNew<vtkInteractorStyleTrackballCamera> style;
+  view3d::VtkGlHost host;
+  vtkRenderer* renderer{nullptr};
   vtkNew<vtkTextActor> caption;
-  QSurface* surface{nullptr};
-  QMetaObject::Connection contextGone;
-  std::vector<unsigned long> observers;
-  bool initialized{false};
   bool cameraSet{false};
   int frames{0};
   int pathPoints{0};
 
-  void onWindowEvent(unsigned long id, void* callData) {
-    switch (id) {
-      case vtkCommand::WindowMakeCurrentEvent:
-        // The stored surface, not QOpenGLWidget::makeCurrent(): that rebinds Qt's FBO behind VTK.
-        if (q->context() && surface) q->context()->makeCurrent(surface);
-        break;
-      case vtkCommand::WindowIsCurrentEvent:
-        *static_cast<bool*>(callData) = q->context() && QOpenGLContext::currentContext() == q->context();
-        break;
-      default:
-        break;
-    }
-  }
+  explicit Private(DoorPathView3D* view) : q(view), host(view), renderer(host.renderer()) {}
 
   void build(const WorkspaceScene& scene, const path::DoorPath& path, bool isPick) {
     renderer->RemoveAllViewProps();
@@ -252,51 +225,25 @@ struct DoorPathView3D::Private {
     renderer->ResetCameraClippingRange();
   }
 
-  void forwardMouse(QMouseEvent* e, unsigned long event) {
-    const double dpr = q->devicePixelRatioF();
-    interactor->SetEventInformationFlipY(static_cast<int>(e->position().x() * dpr), static_cast<int>(e->position().y() * dpr),
-                                         (e->modifiers() & Qt::ControlModifier) ? 1 : 0,
-                                         (e->modifiers() & Qt::ShiftModifier) ? 1 : 0);
-    interactor->InvokeEvent(event, e);
-    q->update();
-  }
 };
 
-DoorPathView3D::DoorPathView3D(QWidget* parent) : QOpenGLWidget(parent), d(std::make_unique<Private>()) {
-  d->q = this;
-  d->window->AddRenderer(d->renderer);
-  d->window->SetInteractor(d->interactor);
-  d->interactor->SetRenderWindow(d->window);
-  d->interactor->SetInteractorStyle(d->style);
-  d->interactor->EnableRenderOff();  // we render in paintGL only
+DoorPathView3D::DoorPathView3D(QWidget* parent) : QWidget(parent), d(std::make_unique<Private>(this)) {
+  d->host.setFrameHandler([this](double) {
+    ++d->frames;
+    emit frameRendered();
+  });
   d->renderer->SetBackground(0.97, 0.97, 0.96);
   d->renderer->SetBackground2(0.86, 0.89, 0.93);
   d->renderer->GradientBackgroundOn();
+  d->renderer->UseDepthPeelingOff();
   d->caption->GetTextProperty()->SetFontSize(14);
   d->caption->GetTextProperty()->SetColor(0.15, 0.15, 0.15);
   d->caption->SetPosition(10, 10);
-  for (unsigned long ev : {vtkCommand::WindowMakeCurrentEvent, vtkCommand::WindowIsCurrentEvent}) {
-    vtkNew<vtkCallbackCommand> cb;
-    cb->SetClientData(d.get());
-    cb->SetCallback([](vtkObject*, unsigned long id, void* client, void* call) {
-      static_cast<Private*>(client)->onWindowEvent(id, call);
-    });
-    d->observers.push_back(d->window->AddObserver(ev, cb));
-  }
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
 }
 
-DoorPathView3D::~DoorPathView3D() {
-  // Disconnect first: the context may go away after the VTK members (notes, pitfall 3).
-  QObject::disconnect(d->contextGone);
-  if (d->initialized && context()) {
-    makeCurrent();
-    d->window->Finalize();
-    doneCurrent();
-  }
-  for (auto id : d->observers) d->window->RemoveObserver(id);
-}
+DoorPathView3D::~DoorPathView3D() { d->host.shutdown(); }
 
 void DoorPathView3D::setDefaultSurfaceFormat() {
   QSurfaceFormat fmt = QSurfaceFormat::defaultFormat();
@@ -318,7 +265,7 @@ bool DoorPathView3D::platformSupported() {
 
 void DoorPathView3D::setScene(const WorkspaceScene& scene, const path::DoorPath& path, bool isPickCycle) {
   d->build(scene, path, isPickCycle);
-  update();
+  d->host.update();
 }
 
 int DoorPathView3D::pathPointCount() const { return d->pathPoints; }
@@ -333,88 +280,16 @@ int DoorPathView3D::frameCount() const { return d->frames; }
 
 void DoorPathView3D::resetCamera() {
   d->setCamera();
-  update();
+  d->host.update();
 }
 
-void DoorPathView3D::initializeGL() {
-  d->surface = context()->surface();  // kept: context()->surface() is null after doneCurrent()
-  d->contextGone = connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
-    if (!d->initialized) return;
-    makeCurrent();
-    d->window->Finalize();
-    d->window->SetReadyForRendering(false);
-    d->initialized = false;
-  });
-  d->window->SetOwnContext(0);
-  d->window->SetForceMaximumHardwareLineWidth(1);
-  d->window->SetReadyForRendering(true);
-  d->window->SetFrameBlitModeToNoBlit();
-  d->window->OpenGLInitContext();
-  d->initialized = true;
-}
+QImage DoorPathView3D::grabFramebuffer() { return d->host.grabFramebuffer(); }
+void DoorPathView3D::paintEvent(QPaintEvent*) { d->host.update(); }
 
-void DoorPathView3D::resizeGL(int w, int h) {
-  const double dpr = devicePixelRatioF();
-  const int pw = static_cast<int>(w * dpr), ph = static_cast<int>(h * dpr);
-  d->interactor->UpdateSize(pw, ph);
-  d->window->SetSize(pw, ph);
-}
-
-void DoorPathView3D::paintGL() {
-  if (!d->initialized) return;
-  auto* state = d->window->GetState();
-  state->Reset();
-  state->Push();
-  state->vtkglDepthFunc(GL_LEQUAL);
-  d->window->Render();
-  state->Pop();
-
-  // Blit VTK's display framebuffer into the widget's FBO, then force alpha to 1 (VTK leaves 0).
-  QOpenGLExtraFunctions* f = context()->extraFunctions();
-  f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
-  const GLenum buffers[1] = {GL_COLOR_ATTACHMENT0};
-  f->glDrawBuffers(1, buffers);
-  const double dpr = devicePixelRatioF();
-  const int w = static_cast<int>(width() * dpr), h = static_cast<int>(height() * dpr);
-  int* size = d->window->GetRenderFramebuffer()->GetLastSize();
-  d->window->BlitDisplayFramebuffer(0, 0, 0, size[0], size[1], 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_LINEAR);
-  f->glBindFramebuffer(GL_FRAMEBUFFER, defaultFramebufferObject());
-  f->glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
-  f->glClearColor(0.f, 0.f, 0.f, 1.f);
-  f->glClear(GL_COLOR_BUFFER_BIT);
-  f->glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  ++d->frames;
-  emit frameRendered();
-}
-
-void DoorPathView3D::mousePressEvent(QMouseEvent* e) {
-  switch (e->button()) {
-    case Qt::LeftButton: d->forwardMouse(e, vtkCommand::LeftButtonPressEvent); break;
-    case Qt::MiddleButton: d->forwardMouse(e, vtkCommand::MiddleButtonPressEvent); break;
-    case Qt::RightButton: d->forwardMouse(e, vtkCommand::RightButtonPressEvent); break;
-    default: break;
-  }
-}
-
-void DoorPathView3D::mouseReleaseEvent(QMouseEvent* e) {
-  switch (e->button()) {
-    case Qt::LeftButton: d->forwardMouse(e, vtkCommand::LeftButtonReleaseEvent); break;
-    case Qt::MiddleButton: d->forwardMouse(e, vtkCommand::MiddleButtonReleaseEvent); break;
-    case Qt::RightButton: d->forwardMouse(e, vtkCommand::RightButtonReleaseEvent); break;
-    default: break;
-  }
-}
-
-void DoorPathView3D::mouseMoveEvent(QMouseEvent* e) { d->forwardMouse(e, vtkCommand::MouseMoveEvent); }
-
+void DoorPathView3D::mousePressEvent(QMouseEvent* e) { d->host.mousePress(e); }
+void DoorPathView3D::mouseReleaseEvent(QMouseEvent* e) { d->host.mouseRelease(e); }
+void DoorPathView3D::mouseMoveEvent(QMouseEvent* e) { d->host.mouseMove(e); }
 void DoorPathView3D::mouseDoubleClickEvent(QMouseEvent*) { resetCamera(); }
-
-void DoorPathView3D::wheelEvent(QWheelEvent* e) {
-  const double dpr = devicePixelRatioF();
-  d->interactor->SetEventInformationFlipY(static_cast<int>(e->position().x() * dpr), static_cast<int>(e->position().y() * dpr));
-  d->interactor->InvokeEvent(e->angleDelta().y() > 0 ? vtkCommand::MouseWheelForwardEvent : vtkCommand::MouseWheelBackwardEvent,
-                             e);
-  update();
-}
+void DoorPathView3D::wheelEvent(QWheelEvent* e) { d->host.wheel(e); }
 
 }  // namespace pickline::widgets

@@ -1,10 +1,15 @@
 #include "view3d/VtkGlHost.h"
 
+#include <QCoreApplication>
+#include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLExtraFunctions>
-#include <QOpenGLWidget>
+#include <QOpenGLWindow>
+#include <QPointer>
+#include <QVBoxLayout>
 #include <QWheelEvent>
+#include <QWidget>
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -17,6 +22,7 @@
 #include <vtkOpenGLState.h>
 #include <vtkRenderer.h>
 
+#include <functional>
 #include <vector>
 
 namespace pickline::widgets::view3d {
@@ -48,27 +54,68 @@ class BlendingRenderer : public vtkOpenGLRenderer {
 };
 vtkStandardNewMacro(BlendingRenderer)
 
+
+// The native GL window inside the view: GL hooks to the host, input events re-sent to the view.
+class GlWindow : public QOpenGLWindow {
+ public:
+  explicit GlWindow(QWidget* view) : QOpenGLWindow(NoPartialUpdate), m_view(view) {}
+  std::function<void()> initialized, resized, painted;
+
+ protected:
+  void initializeGL() override { initialized(); }
+  void resizeGL(int, int) override { resized(); }
+  void paintGL() override { painted(); }
+  bool event(QEvent* e) override {
+    switch (e->type()) {
+      case QEvent::MouseMove:
+        // A widget without mouse tracking sees moves only while a button is down; so does the view.
+        if (static_cast<QMouseEvent*>(e)->buttons() == Qt::NoButton && !m_view->hasMouseTracking()) return true;
+        [[fallthrough]];
+      case QEvent::MouseButtonPress:
+      case QEvent::MouseButtonRelease:
+      case QEvent::MouseButtonDblClick:
+      case QEvent::Wheel:
+      case QEvent::KeyPress:
+      case QEvent::KeyRelease:
+        // The window fills the view at (0, 0): window and widget coordinates are the same.
+        QCoreApplication::sendEvent(m_view, e);
+        return true;
+      default:
+        return QOpenGLWindow::event(e);
+    }
+  }
+
+ private:
+  QWidget* m_view;
+};
+
 }  // namespace
 
 struct VtkGlHost::Private {
-  QOpenGLWidget* q{nullptr};
+  QWidget* view{nullptr};
+  QPointer<QWidget> container;
+  GlWindow* gl{nullptr};  // owned by the container
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   vtkNew<BlendingRenderer> renderer;
   vtkNew<vtkGenericRenderWindowInteractor> interactor;
   vtkNew<vtkInteractorStyleTrackballCamera> style;
-  QSurface* surface{nullptr};
   QMetaObject::Connection contextGone;
   std::vector<unsigned long> observers;
+  std::function<void(int, int)> resized;
+  std::function<void(double)> framed;
   bool initialized{false};
+  bool finish{false};
+  int width{0}, height{0};  // of VTK's render window [device px]
+
+  QOpenGLContext* context() const { return gl ? gl->context() : nullptr; }
 
   void onWindowEvent(unsigned long id, void* callData) {
     switch (id) {
       case vtkCommand::WindowMakeCurrentEvent:
-        // The stored surface, not QOpenGLWidget::makeCurrent(): that rebinds Qt's FBO behind VTK.
-        if (q->context() && surface) q->context()->makeCurrent(surface);
+        if (context()) context()->makeCurrent(gl);
         break;
       case vtkCommand::WindowIsCurrentEvent:
-        *static_cast<bool*>(callData) = q->context() && QOpenGLContext::currentContext() == q->context();
+        *static_cast<bool*>(callData) = context() && QOpenGLContext::currentContext() == context();
         break;
       default:
         break;
@@ -76,25 +123,103 @@ struct VtkGlHost::Private {
   }
 
   void forward(QMouseEvent* e, unsigned long event) {
-    const double dpr = q->devicePixelRatioF();
+    const double dpr = view->devicePixelRatioF();
     interactor->SetEventInformationFlipY(static_cast<int>(e->position().x() * dpr),
                                          static_cast<int>(e->position().y() * dpr),
                                          (e->modifiers() & Qt::ControlModifier) ? 1 : 0,
                                          (e->modifiers() & Qt::ShiftModifier) ? 1 : 0);
     interactor->InvokeEvent(event, e);
-    q->update();
+    if (gl) gl->update();
+  }
+
+  void initializeGL() {
+    contextGone = QObject::connect(gl->context(), &QOpenGLContext::aboutToBeDestroyed, gl, [this] {
+      if (!initialized) return;
+      gl->context()->makeCurrent(gl);
+      window->Finalize();
+      window->SetReadyForRendering(false);
+      initialized = false;
+    });
+    window->SetOwnContext(0);
+    // No multisampled render buffer (VTK 9.1 defaults to 8 samples: 8x the fill work, which Mesa's
+    // software rasterizer under Xvfb pays in full).
+    window->SetMultiSamples(0);
+    window->SetForceMaximumHardwareLineWidth(1);
+    window->SetReadyForRendering(true);
+    window->SetFrameBlitModeToNoBlit();
+    window->OpenGLInitContext();
+    initialized = true;
+  }
+
+  void resize(int w, int h) {
+    if (w == width && h == height) return;
+    width = w;
+    height = h;
+    interactor->UpdateSize(w, h);
+    window->SetSize(w, h);
+    if (resized) resized(w, h);
+  }
+
+  void resizeToWindow() {
+    const double dpr = gl->devicePixelRatio();
+    resize(static_cast<int>(gl->width() * dpr), static_cast<int>(gl->height() * dpr));
+  }
+
+  // VTK renders into its render framebuffer (the context is current).
+  void render() {
+    resizeToWindow();
+    auto* state = window->GetState();
+    state->Reset();
+    state->Push();
+    state->vtkglDepthFunc(GL_LEQUAL);
+    window->Render();
+    state->Pop();
+  }
+
+  void paintGL() {
+    if (!initialized) return;
+    QElapsedTimer timer;
+    timer.start();
+    render();
+    // One copy of VTK's render framebuffer into the window's back buffer (same size, nearest: no
+    // filtering; the background is opaque, so alpha is 1 everywhere). Qt swaps after paintGL.
+    QOpenGLExtraFunctions* f = gl->context()->extraFunctions();
+    auto* source = window->GetRenderFramebuffer();
+    const int* size = source->GetLastSize();
+    f->glBindFramebuffer(GL_READ_FRAMEBUFFER, source->GetFBOIndex());
+    f->glReadBuffer(GL_COLOR_ATTACHMENT0);
+    const GLuint target = gl->defaultFramebufferObject();
+    f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
+    const GLenum buffers[1] = {target == 0 ? static_cast<GLenum>(GL_BACK_LEFT) : static_cast<GLenum>(GL_COLOR_ATTACHMENT0)};
+    f->glDrawBuffers(1, buffers);
+    f->glDisable(GL_SCISSOR_TEST);
+    f->glBlitFramebuffer(0, 0, size[0], size[1], 0, 0, size[0], size[1], GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    f->glBindFramebuffer(GL_FRAMEBUFFER, target);
+    if (finish) f->glFinish();
+    if (framed) framed(static_cast<double>(timer.nsecsElapsed()) / 1e6);
   }
 };
 
-VtkGlHost::VtkGlHost(QOpenGLWidget* widget) : d(std::make_unique<Private>()) {
-  d->q = widget;
+
+VtkGlHost::VtkGlHost(QWidget* view) : d(std::make_unique<Private>()) {
+  d->view = view;
+  d->gl = new GlWindow(view);
+  d->gl->initialized = [p = d.get()] { p->initializeGL(); };
+  d->gl->resized = [p = d.get()] { p->resizeToWindow(); };
+  d->gl->painted = [p = d.get()] { p->paintGL(); };
+  d->container = QWidget::createWindowContainer(d->gl, view);
+  d->container->setFocusPolicy(Qt::NoFocus);  // keys reach the view (the GL window re-sends its own)
+  d->container->setMinimumSize(1, 1);
+  auto* layout = new QVBoxLayout(view);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(d->container);
   d->window->AddRenderer(d->renderer);
   d->window->SetInteractor(d->interactor);
   d->interactor->SetRenderWindow(d->window);
   d->interactor->SetInteractorStyle(d->style);
   d->interactor->EnableRenderOff();  // rendering happens in paintGL only
-  // paintGL copies VTK's render framebuffer into the widget's itself (see there): no copy to a
-  // display framebuffer in Frame(), and an opaque background, so that alpha is 1 everywhere.
+  // paintGL copies VTK's render framebuffer into the window itself: no copy to a display
+  // framebuffer in Frame(), and an opaque background, so that alpha is 1 everywhere.
   d->window->SetSwapBuffers(0);
   d->renderer->SetBackgroundAlpha(1.0);
   for (unsigned long ev : {vtkCommand::WindowMakeCurrentEvent, vtkCommand::WindowIsCurrentEvent}) {
@@ -107,77 +232,56 @@ VtkGlHost::VtkGlHost(QOpenGLWidget* widget) : d(std::make_unique<Private>()) {
   }
 }
 
-VtkGlHost::~VtkGlHost() { shutdown(); }
+VtkGlHost::~VtkGlHost() {
+  shutdown();
+  delete d->container;  // and the GL window with its context (its callbacks reach d)
+}
 
 vtkRenderer* VtkGlHost::renderer() const { return d->renderer; }
 vtkGenericOpenGLRenderWindow* VtkGlHost::window() const { return d->window; }
 vtkGenericRenderWindowInteractor* VtkGlHost::interactor() const { return d->interactor; }
 
+void VtkGlHost::setResizeHandler(std::function<void(int, int)> handler) { d->resized = std::move(handler); }
+void VtkGlHost::setFrameHandler(std::function<void(double)> handler) { d->framed = std::move(handler); }
+void VtkGlHost::setFinishFrames(bool finish) { d->finish = finish; }
+
 void VtkGlHost::shutdown() {
   // Disconnect first: the context may go away after the VTK members (notes, pitfall 3).
   QObject::disconnect(d->contextGone);
-  if (d->initialized && d->q->context()) {
-    d->q->makeCurrent();
+  if (d->initialized && d->context()) {
+    d->context()->makeCurrent(d->gl);
     d->window->Finalize();
-    d->q->doneCurrent();
+    d->context()->doneCurrent();
     d->initialized = false;
   }
   for (auto id : d->observers) d->window->RemoveObserver(id);
   d->observers.clear();
 }
 
-void VtkGlHost::initializeGL() {
-  d->surface = d->q->context()->surface();  // kept: context()->surface() is null after doneCurrent()
-  d->contextGone = QObject::connect(d->q->context(), &QOpenGLContext::aboutToBeDestroyed, d->q, [this] {
-    if (!d->initialized) return;
-    d->q->makeCurrent();
-    d->window->Finalize();
-    d->window->SetReadyForRendering(false);
-    d->initialized = false;
-  });
-  d->window->SetOwnContext(0);
-  // No multisampled render buffer (VTK 9.1 defaults to 8 samples: 8x the fill work, which Mesa's
-  // software rasterizer under Xvfb pays in full).
-  d->window->SetMultiSamples(0);
-  d->window->SetForceMaximumHardwareLineWidth(1);
-  d->window->SetReadyForRendering(true);
-  d->window->SetFrameBlitModeToNoBlit();
-  d->window->OpenGLInitContext();
-  d->initialized = true;
+void VtkGlHost::update() {
+  if (d->gl) d->gl->update();
 }
 
-void VtkGlHost::resizeGL(int w, int h) {
-  const double dpr = d->q->devicePixelRatioF();
-  const int pw = static_cast<int>(w * dpr), ph = static_cast<int>(h * dpr);
-  d->interactor->UpdateSize(pw, ph);
-  d->window->SetSize(pw, ph);
-}
+bool VtkGlHost::isInitialized() const { return d->initialized; }
 
-bool VtkGlHost::paintGL(bool finish) {
-  if (!d->initialized) return false;
-  auto* state = d->window->GetState();
-  state->Reset();
-  state->Push();
-  state->vtkglDepthFunc(GL_LEQUAL);
-  d->window->Render();
-  state->Pop();
-
-  // One copy of VTK's render framebuffer into the widget's FBO (same size, nearest: no filtering).
-  // Before, Frame() copied colour and depth into VTK's display framebuffer, that was blitted with
-  // a linear filter and a masked clear set alpha to 1: three full-window passes instead of one.
-  QOpenGLExtraFunctions* f = d->q->context()->extraFunctions();
+QImage VtkGlHost::grabFramebuffer() {
+  if (!d->initialized || !d->context() || !d->context()->makeCurrent(d->gl)) return {};
+  QElapsedTimer timer;
+  timer.start();
+  d->render();
+  QOpenGLExtraFunctions* f = d->context()->extraFunctions();
   auto* source = d->window->GetRenderFramebuffer();
   const int* size = source->GetLastSize();
+  QImage img(size[0], size[1], QImage::Format_RGBA8888);
   f->glBindFramebuffer(GL_READ_FRAMEBUFFER, source->GetFBOIndex());
   f->glReadBuffer(GL_COLOR_ATTACHMENT0);
-  f->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d->q->defaultFramebufferObject());
-  const GLenum buffers[1] = {GL_COLOR_ATTACHMENT0};
-  f->glDrawBuffers(1, buffers);
-  f->glDisable(GL_SCISSOR_TEST);
-  f->glBlitFramebuffer(0, 0, size[0], size[1], 0, 0, size[0], size[1], GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  f->glBindFramebuffer(GL_FRAMEBUFFER, d->q->defaultFramebufferObject());
-  if (finish) f->glFinish();
-  return true;
+  f->glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  f->glReadPixels(0, 0, size[0], size[1], GL_RGBA, GL_UNSIGNED_BYTE, img.bits());
+  f->glBindFramebuffer(GL_FRAMEBUFFER, d->gl->defaultFramebufferObject());
+  if (d->framed) d->framed(static_cast<double>(timer.nsecsElapsed()) / 1e6);
+  img = img.mirrored(false, true).convertToFormat(QImage::Format_RGB32);
+  img.setDevicePixelRatio(d->gl->devicePixelRatio());
+  return img;
 }
 
 void VtkGlHost::mousePress(QMouseEvent* e) {
@@ -215,12 +319,12 @@ void VtkGlHost::mouseRelease(QMouseEvent* e) {
 void VtkGlHost::mouseMove(QMouseEvent* e) { d->forward(e, vtkCommand::MouseMoveEvent); }
 
 void VtkGlHost::wheel(QWheelEvent* e) {
-  const double dpr = d->q->devicePixelRatioF();
+  const double dpr = d->view->devicePixelRatioF();
   d->interactor->SetEventInformationFlipY(static_cast<int>(e->position().x() * dpr),
                                           static_cast<int>(e->position().y() * dpr));
   d->interactor->InvokeEvent(
       e->angleDelta().y() > 0 ? vtkCommand::MouseWheelForwardEvent : vtkCommand::MouseWheelBackwardEvent, e);
-  d->q->update();
+  d->gl->update();
 }
 
 }  // namespace pickline::widgets::view3d

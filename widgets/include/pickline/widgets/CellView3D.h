@@ -5,10 +5,13 @@
 //! field of view, the door move being executed as a tube, a floor grid and axes in mm; the live
 //! robot as a translucent second arm (greyed while its link is lost). Camera presets (top, front,
 //! iso); drag to orbit, Shift+drag or the middle button to pan, wheel or right drag to zoom,
-//! double-click for the iso preset. VTK renders into this QOpenGLWidget (shared/notes/qt6-vtk.md):
-//! it needs an OpenGL platform (xcb); the `offscreen` platform cannot host it.
+//! double-click for the iso preset. VTK renders into a native OpenGL window (QOpenGLWindow) that
+//! fills this widget (QWidget::createWindowContainer; docs/cell3d-and-simulation.md, frame time):
+//! it needs an OpenGL platform (xcb); the `offscreen` platform cannot host it. QWidget::grab() of
+//! this widget or its window does not contain the 3D picture: use grabFramebuffer().
 
-#include <QOpenGLWidget>
+#include <QImage>
+#include <QWidget>
 #include <QPointF>
 #include <array>
 #include <memory>
@@ -20,7 +23,7 @@
 
 namespace pickline::widgets {
 
-class CellView3D : public QOpenGLWidget {
+class CellView3D : public QWidget {
   Q_OBJECT
  public:
   enum class CameraPreset { Top, Front, Iso };
@@ -74,14 +77,14 @@ class CellView3D : public QOpenGLWidget {
   [[nodiscard]] int frameCount() const;
   [[nodiscard]] double lastFrameMs() const;
   void setFrameTiming(bool finish);
+  //! Renders a frame and returns it (device px, opaque); null before the view was first shown.
+  [[nodiscard]] QImage grabFramebuffer();
 
  signals:
   void frameRendered();
 
  protected:
-  void initializeGL() override;
-  void resizeGL(int w, int h) override;
-  void paintGL() override;
+  void paintEvent(QPaintEvent* event) override;  // QWidget::update() schedules a 3D frame
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;

@@ -1,20 +1,22 @@
 #pragma once
-//! \file Optional 3D view of the cell and the door path of one pick cycle, rendered by VTK inside a
-//! QOpenGLWidget (Debian's VTK Qt module is built for Qt 5, so VTK renders through a
-//! vtkGenericOpenGLRenderWindow into this widget's context; see shared notes qt6-vtk.md).
-//! Needs a real OpenGL platform (xcb); the `offscreen` Qt platform cannot host it.
+//! \file Optional 3D view of the cell and the door path of one pick cycle, rendered by VTK into a
+//! native OpenGL window filling this widget (the host of CellView3D, view3d/VtkGlHost: Debian's
+//! VTK Qt module is built for Qt 5, so VTK renders through a vtkGenericOpenGLRenderWindow; see
+//! shared notes qt6-vtk.md). Needs a real OpenGL platform (xcb); the `offscreen` Qt platform
+//! cannot host it. QWidget::grab() does not contain the 3D picture: use grabFramebuffer().
 
 #include "pickline/path/door_path.hpp"
 #include "pickline/widgets/WorkspaceScene.h"
 
-#include <QOpenGLWidget>
+#include <QImage>
+#include <QWidget>
 
 #include <array>
 #include <memory>
 
 namespace pickline::widgets {
 
-class DoorPathView3D : public QOpenGLWidget {
+class DoorPathView3D : public QWidget {
   Q_OBJECT
  public:
   explicit DoorPathView3D(QWidget* parent = nullptr);
@@ -35,14 +37,14 @@ class DoorPathView3D : public QOpenGLWidget {
   [[nodiscard]] int frameCount() const;
   //! Back to the default viewpoint.
   void resetCamera();
+  //! Renders a frame and returns it (device px, opaque); null before the view was first shown.
+  [[nodiscard]] QImage grabFramebuffer();
 
  signals:
   void frameRendered();
 
  protected:
-  void initializeGL() override;
-  void resizeGL(int w, int h) override;
-  void paintGL() override;
+  void paintEvent(QPaintEvent* event) override;  // QWidget::update() schedules a 3D frame
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
