@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "CellPage.h"
+#include "HeadlessModes.h"
 #include "MainWindow.h"
 #include "SimulationPage.h"
 #include "WorkbenchModel.h"
@@ -98,6 +99,17 @@ class CellPageGlTest : public QObject {
     QVERIFY2(t1 <= std::min(clock->end(), 0.25 * outerS + 1e-9) && t1 >= std::min(clock->end(), 0.25 * innerS) - 1e-9,
              qPrintable(QStringLiteral("t = %1 after %2..%3 s").arg(t1).arg(innerS).arg(outerS)));
     QVERIFY(view->lastFrameMs() > 0.0);
+
+    // A window screenshot (--screenshot) has the 3D picture where the view is: QWidget::grab()
+    // cannot see the native GL window, grabWindow() paints the view's framebuffer in.
+    const QImage shot = pickline::gui::grabWindow(w);
+    const QImage frame = view->grabFramebuffer();
+    QCOMPARE(shot.size(), w.size() * w.devicePixelRatio());
+    QVERIFY(pickline::gui::blankReason(frame).isEmpty());
+    if (w.devicePixelRatio() == 1.0) {
+      const QRect r(view->mapTo(&w, QPoint(0, 0)), view->size());
+      QCOMPARE(shot.copy(r).convertToFormat(QImage::Format_RGB32), frame.convertToFormat(QImage::Format_RGB32));
+    }
   }
 
   void simulatedRunPlaysInTheCell() {

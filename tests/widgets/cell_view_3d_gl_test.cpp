@@ -5,6 +5,8 @@
 // drawn where its joints put it and greys when its pose goes stale.
 #include <QApplication>
 #include <QSet>
+#include <QWheelEvent>
+#include <QWindow>
 #include <QtTest>
 #include <cmath>
 #include <numbers>
@@ -266,6 +268,64 @@ class CellView3DTest : public QObject {
     c = view.cameraPose();
     QVERIFY(c[0] > c[3] && c[1] < c[4] && c[2] > c[5]);
     QCOMPARE(view.cameraPreset(), CellView3D::CameraPreset::Iso);
+  }
+
+  // The picture is a native GL window inside the view: input that reaches that window (as a real
+  // mouse does) orbits, zooms and sets presets. Orbit turns the camera about its focal point
+  // (distance kept), the wheel dollies towards it (focal point kept, distance shorter).
+  void inputThroughTheNativeWindow() {
+    CellView3D view;
+    view.resize(800, 600);
+    view.setCell(pickline::cell::default_cell());
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    QVERIFY(waitFrame(view));
+    QWindow* gl = nullptr;
+    for (QWindow* w : QGuiApplication::allWindows())
+      if (w->inherits("QOpenGLWindow") && w->isVisible()) gl = w;
+    QVERIFY(gl);
+    QCOMPARE(gl->size(), view.size());
+    const auto dist = [](const std::array<double, 6>& c) { return std::hypot(c[0] - c[3], c[1] - c[4], c[2] - c[5]); };
+    const auto c0 = view.cameraPose();
+
+    int before = view.frameCount();
+    QTest::mousePress(gl, Qt::LeftButton, Qt::NoModifier, QPoint(400, 300));
+    QTest::mouseMove(gl, QPoint(480, 320));
+    QTest::mouseMove(gl, QPoint(560, 340));
+    QTest::mouseRelease(gl, Qt::LeftButton, Qt::NoModifier, QPoint(560, 340));
+    QTRY_VERIFY(view.frameCount() > before);
+    const auto c1 = view.cameraPose();
+    QVERIFY(std::hypot(c1[0] - c0[0], c1[1] - c0[1], c1[2] - c0[2]) > 10.0);  // it moved
+    for (int i = 3; i < 6; ++i) QVERIFY(std::abs(c1[i] - c0[i]) < 1e-6);      // about the focal point
+    QVERIFY(std::abs(dist(c1) - dist(c0)) < 1e-6 * dist(c0));
+
+    // Moves without a button do not render (as a widget without mouse tracking).
+    QTest::qWait(100);
+    before = view.frameCount();
+    QTest::mouseMove(gl, QPoint(300, 200));
+    QTest::mouseMove(gl, QPoint(320, 220));
+    QTest::qWait(200);
+    QCOMPARE(view.frameCount(), before);
+    QCOMPARE(view.cameraPose(), c1);
+
+    QWheelEvent wheel(QPointF(400, 300), gl->mapToGlobal(QPointF(400, 300)), QPoint(), QPoint(0, 120), Qt::NoButton,
+                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QCoreApplication::sendEvent(gl, &wheel);
+    const auto c2 = view.cameraPose();
+    for (int i = 3; i < 6; ++i) QVERIFY(std::abs(c2[i] - c1[i]) < 1e-6);
+    QVERIFY(dist(c2) < 0.99 * dist(c1));
+
+    QTest::keyClick(gl, Qt::Key_T);
+    QCOMPARE(view.cameraPreset(), CellView3D::CameraPreset::Top);
+    QTest::mouseDClick(gl, Qt::LeftButton, Qt::NoModifier, QPoint(400, 300));
+    QCOMPARE(view.cameraPreset(), CellView3D::CameraPreset::Iso);
+    // The grab is the view's size and not one colour.
+    const QImage img = view.grabFramebuffer();
+    QCOMPARE(img.size(), view.size() * view.devicePixelRatio());
+    QSet<QRgb> colours;
+    for (int y = 0; y < img.height(); y += 7)
+      for (int x = 0; x < img.width(); x += 7) colours.insert(img.pixel(x, y));
+    QVERIFY(colours.size() > 50);
   }
 };
 
