@@ -137,6 +137,13 @@ int saveSimulationScreenshots(MainWindow& window, const QString& dir) {
   return failures;
 }
 
+// Sleeps in the event loop until the view has rendered a frame after `before`. Not a loop of
+// processEvents(): that returns at once when no event is pending and spun the GUI thread while
+// the frame was waiting for its turn, which the CPU time per frame then counted.
+void waitForFrame(widgets::CellView3D& view, int before) {
+  while (view.frameCount() == before) QApplication::processEvents(QEventLoop::AllEvents | QEventLoop::WaitForMoreEvents);
+}
+
 FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   FrameBenchStats st;
   auto* sim = window.simulationPage();
@@ -173,7 +180,7 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
     const int before = view->frameCount();
     view->setFrame(frame);
     view->update();
-    while (view->frameCount() == before) QApplication::processEvents(QEventLoop::AllEvents, 5);
+    waitForFrame(*view, before);
     total.push_back(static_cast<double>(timer.nsecsElapsed()) / 1e6);
     cpu.push_back(processCpuMs() - cpu0);
     build.push_back(b);
@@ -209,7 +216,7 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
       const int before = view->frameCount();
       view->setFrame(frame);
       view->update();
-      while (view->frameCount() == before) QApplication::processEvents(QEventLoop::AllEvents, 5);
+      waitForFrame(*view, before);
       c.push_back(processCpuMs() - c0);
     }
     std::printf("  %-28s CPU p50 %.2f ms\n", what, pct(c, 0.5));
