@@ -1,8 +1,8 @@
 # pickline_widgets: Qt 6 widgets that take and emit core structs. They draw; they never plan.
 # Heavy headers (Qt Charts, VTK) stay in the .cpp files behind pimpl.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts Svg OpenGL)
-# VTK renders the optional 3D door-path view through vtkGenericOpenGLRenderWindow into a Qt 6
-# QOpenGLWidget (Debian's VTK::GUISupportQt is Qt 5: never link it). Components listed on purpose.
+# VTK renders the 3D views through vtkGenericOpenGLRenderWindow into a native Qt 6 QOpenGLWindow
+# (view3d/VtkGlHost; Debian's VTK::GUISupportQt is Qt 5: never link it). Components listed on purpose.
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonTransforms FiltersCore
   FiltersGeneral FiltersSources RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle RenderingUI
   RenderingAnnotation)

@@ -1,4 +1,4 @@
-// CellView3D (VTK in a Qt 6 QOpenGLWidget, a real window on xcb / Xvfb): the arm posed by its
+// CellView3D (VTK in a native Qt 6 GL window inside the widget, on xcb / Xvfb): the arm posed by its
 // joints is where the SCARA's closed-form forward kinematics puts it (hand-written here, and
 // kinematics::forward()), the drawn links are where the pixels say they are, workpieces of every
 // kind are drawn, the door move is a tube, camera presets look where they say; the live arm is

@@ -1,4 +1,4 @@
-// DoorPathView3D (VTK in a Qt 6 QOpenGLWidget): renders the cell and the door path into the
+// DoorPathView3D (VTK in a native Qt 6 GL window inside the widget): renders the cell and the door path into the
 // widget's framebuffer, rotates with the mouse. Needs an X server (xcb, Xvfb): a *_gl_test.
 #include "pickline/cell/cell.hpp"
 #include "pickline/kinematics/scara.hpp"
