@@ -271,8 +271,9 @@ class CellView3DTest : public QObject {
   }
 
   // The picture is a native GL window inside the view: input that reaches that window (as a real
-  // mouse does) orbits, zooms and sets presets. Orbit turns the camera about its focal point
-  // (distance kept), the wheel dollies towards it (focal point kept, distance shorter).
+  // mouse does) orbits, zooms, pans and sets presets. Orbit turns the camera about its focal point
+  // (distance kept), the wheel dollies towards it (focal point kept, distance shorter), a middle
+  // drag shifts camera and focal point together.
   void inputThroughTheNativeWindow() {
     CellView3D view;
     view.resize(800, 600);
@@ -314,6 +315,15 @@ class CellView3DTest : public QObject {
     const auto c2 = view.cameraPose();
     for (int i = 3; i < 6; ++i) QVERIFY(std::abs(c2[i] - c1[i]) < 1e-6);
     QVERIFY(dist(c2) < 0.99 * dist(c1));
+
+    // A middle drag pans: camera and focal point move by the same vector (view direction kept).
+    QTest::mousePress(gl, Qt::MiddleButton, Qt::NoModifier, QPoint(400, 300));
+    QTest::mouseMove(gl, QPoint(450, 330));
+    QTest::mouseMove(gl, QPoint(500, 360));
+    QTest::mouseRelease(gl, Qt::MiddleButton, Qt::NoModifier, QPoint(500, 360));
+    const auto c3 = view.cameraPose();
+    QVERIFY(std::hypot(c3[3] - c2[3], c3[4] - c2[4], c3[5] - c2[5]) > 1.0);
+    for (int i = 0; i < 3; ++i) QVERIFY(std::abs((c3[i] - c3[i + 3]) - (c2[i] - c2[i + 3])) < 1e-6 * dist(c2));
 
     QTest::keyClick(gl, Qt::Key_T);
     QCOMPARE(view.cameraPreset(), CellView3D::CameraPreset::Top);
