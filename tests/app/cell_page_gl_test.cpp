@@ -3,11 +3,12 @@
 // the drawn arm is where the closed-form kinematics puts the joints and where the door path (pick
 // cycle) or the core's timeline (run) says the tool is; a run from the simulation tab plays.
 #include <QElapsedTimer>
-#include <QOpenGLWidget>
 #include <QtTest>
+#include <algorithm>
 #include <cmath>
 
 #include "CellPage.h"
+#include "HeadlessModes.h"
 #include "MainWindow.h"
 #include "SimulationPage.h"
 #include "WorkbenchModel.h"
@@ -44,10 +45,13 @@ class CellPageGlTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(w.model()->waitForPlan());
     QVERIFY(w.hasView(MainWindow::View::Cell3D));
-    // No OpenGL widget exists before a 3D tab is shown (one would make Qt compose the whole
-    // window through OpenGL: docs/connecting.md, CPU figure).
-    QVERIFY(w.findChildren<QOpenGLWidget*>().isEmpty());
+    // No 3D view exists before a 3D tab is shown.
+    QVERIFY(w.findChild<pickline::widgets::CellView3D*>() == nullptr);
     w.showView(MainWindow::View::Cell3D);
+    // ... and none is a QOpenGLWidget (one would make Qt compose the whole window through OpenGL
+    // for every frame: docs/cell3d-and-simulation.md, frame time); the view is a native GL window.
+    const auto all = w.findChildren<QWidget*>();
+    QVERIFY(std::none_of(all.begin(), all.end(), [](QWidget* c) { return c->inherits("QOpenGLWidget"); }));
     QCOMPARE(w.currentView(), MainWindow::View::Cell3D);
     QVERIFY(w.findChild<pickline::widgets::CellView3D*>() != nullptr);
     QVERIFY(w.findChild<pickline::widgets::DoorPathView3D*>() == nullptr);
@@ -95,6 +99,17 @@ class CellPageGlTest : public QObject {
     QVERIFY2(t1 <= std::min(clock->end(), 0.25 * outerS + 1e-9) && t1 >= std::min(clock->end(), 0.25 * innerS) - 1e-9,
              qPrintable(QStringLiteral("t = %1 after %2..%3 s").arg(t1).arg(innerS).arg(outerS)));
     QVERIFY(view->lastFrameMs() > 0.0);
+
+    // A window screenshot (--screenshot) has the 3D picture where the view is: QWidget::grab()
+    // cannot see the native GL window, grabWindow() paints the view's framebuffer in.
+    const QImage shot = pickline::gui::grabWindow(w);
+    const QImage frame = view->grabFramebuffer();
+    QCOMPARE(shot.size(), w.size() * w.devicePixelRatio());
+    QVERIFY(pickline::gui::blankReason(frame).isEmpty());
+    if (w.devicePixelRatio() == 1.0) {
+      const QRect r(view->mapTo(&w, QPoint(0, 0)), view->size());
+      QCOMPARE(shot.copy(r).convertToFormat(QImage::Format_RGB32), frame.convertToFormat(QImage::Format_RGB32));
+    }
   }
 
   void simulatedRunPlaysInTheCell() {
