@@ -20,6 +20,7 @@
 
 #include "CameraPanel.h"
 #include "MainWindow.h"
+#include "main_window_support.h"
 #include "WorkbenchModel.h"
 #include "pickline/camera/calibration_json.hpp"
 #include "pickline/cell/cell_json.hpp"
@@ -53,13 +54,7 @@ pc::Calibration handBuilt(int width, int height) {
   return c;
 }
 
-std::unique_ptr<MainWindow> makeWindow() {
-  MainWindow::Options o;
-  o.useSettings = false;
-  auto w = std::make_unique<MainWindow>(o);
-  w->resize(1400, 900);
-  return w;
-}
+std::unique_ptr<MainWindow> makeWindow() { return pickline::testing::makeMainWindow(); }
 
 QAction* actionNamed(MainWindow& w, const QString& text) {
   for (auto* a : w.findChildren<QAction*>())

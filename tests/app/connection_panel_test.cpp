@@ -21,6 +21,7 @@
 #include "LiveConnections.h"
 #include "LiveOverlay.h"
 #include "MainWindow.h"
+#include "main_window_support.h"
 #include "pickline/widgets/ProfilePlotWidget.h"
 #include "pickline/widgets/WorkspaceView.h"
 #include "live_settings_for_sim.h"
@@ -38,13 +39,7 @@ using Q = pickline::widgets::ProfilePlotWidget::Quantity;
 
 namespace {
 
-std::unique_ptr<MainWindow> makeWindow() {
-  MainWindow::Options o;
-  o.useSettings = false;
-  auto w = std::make_unique<MainWindow>(o);
-  w->resize(1500, 950);
-  return w;
-}
+std::unique_ptr<MainWindow> makeWindow() { return pickline::testing::makeMainWindow(QSize(1500, 950)); }
 
 // "1.23 ms (p95 2.34 ms)" -> 1.23 (NaN when it is not a latency).
 double shownLatency(const QString& text) {

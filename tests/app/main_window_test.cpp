@@ -3,6 +3,7 @@
 #include "HeadlessModes.h"
 #include "ParameterCommand.h"
 #include "MainWindow.h"
+#include "main_window_support.h"
 #include "WorkbenchModel.h"
 #include "cell_pick_scan.hpp"
 #include "pickline/cell/cell_json.hpp"
@@ -29,13 +30,7 @@ using Q = pickline::widgets::ProfilePlotWidget::Quantity;
 
 namespace {
 
-std::unique_ptr<MainWindow> makeWindow() {
-  MainWindow::Options o;
-  o.useSettings = false;
-  auto w = std::make_unique<MainWindow>(o);
-  w->resize(1400, 900);
-  return w;
-}
+std::unique_ptr<MainWindow> makeWindow() { return pickline::testing::makeMainWindow(); }
 
 // The plotted velocity equals the core's profile for `input` at every 50th sample time.
 void verifyVelocitySeries(MainWindow& w, const pickline::motion::ScurveInput& input) {
