@@ -305,7 +305,7 @@ void LinkInterface::emitUp(bool up) {
   QObject* context = m_tapContext.load();
   SignalTap* tap = m_tap.load();
   if (!context || !tap) {
-    replayUp(up);
+    signalUp(up);
     return;
   }
   QPointer<LinkInterface> self(this);
@@ -314,12 +314,12 @@ void LinkInterface::emitUp(bool up) {
       [self, tap, up] {
         if (!self) return;
         tap->tapSignal(self, up);
-        self->replayUp(up);
+        self->signalUp(up);
       },
       Qt::QueuedConnection);
 }
 
-void LinkInterface::replayUp(bool up) {
+void LinkInterface::signalUp(bool up) {
   m_up = up;
   if (up)
     emit connected();

@@ -87,8 +87,9 @@ class LinkInterface : public QObject {
   void replaySetState(LinkState state);
   //! For the transports: an error that does not (yet) drop the link (counted and emitted).
   void reportError(const QString& message);
-  //! For replay: emits connected() / disconnected() now, as the recorded loop saw it.
-  void replayUp(bool up);
+  //! Sets isUp() and emits connected() / disconnected() now, on the calling thread: the live
+  //! links from emitUp() (in the tapped call when recording), a replay where the recording has it.
+  void signalUp(bool up);
   //! True while the user wants the link up.
   [[nodiscard]] bool wanted() const { return m_wanted; }
 

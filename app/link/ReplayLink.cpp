@@ -20,7 +20,7 @@ void ReplayLink::replayChunk(const QByteArray& data, qint64 receivedNs, qint64 r
 
 void ReplayLink::replayState(LinkState state) { replaySetState(state); }
 
-void ReplayLink::replaySignal(bool up) { replayUp(up); }
+void ReplayLink::replaySignal(bool up) { signalUp(up); }
 
 bool ReplayLink::transportWrite(const QByteArray& data, QString*) {
   m_written.append(data);
