@@ -168,6 +168,7 @@ class ClosedLoop {
   void resolve(LiveCycle& c, bool picked, sim::RunMissCause cause, const std::string& message);
   void loseRobot(const std::string& why);
   void recoverAfterRefusal(int cycleIndex, const Item& refused, int errorId, const QString& message);
+  void settleRefusal();
   void dropScheduler(const std::vector<sim::SchedulerDrop>& drops,
                      std::optional<sim::RunMissCause> override = std::nullopt, const std::string& message = {});
   void startHoming();
@@ -229,6 +230,21 @@ class ClosedLoop {
   std::vector<LiveCycle> m_cycles;
   std::size_t m_firstOpen{0};  // cycles before it are resolved
   int m_consecutiveRefusals{0};
+  // A refused command is judged with the controller's state that follows it: the refusal waits
+  // for the next feedback packet (8 ms). If that packet shows an alarm (RobotMode 9), the refusal
+  // was the alarm's (a Wait or Jump in flight when the alarm came) and the alarm handling takes
+  // over; otherwise the line recovers from the refusal (recoverAfterRefusal). Without the wait, a
+  // refusal that overtakes the feedback's mode 9 made the loop send recovery moves into the alarm
+  // and end the run as "refused" before the alarm's texts arrived.
+  struct HeldRefusal {
+    Item item;
+    int errorId{0};
+    QString message;
+    quint64 afterSequence{0};  // the feedback packet count when the refusal came
+    double wall{0.0};          // when it came [s, wall]
+  };
+  std::optional<HeldRefusal> m_heldRefusal;
+  quint64 m_feedbackSequence{0};
 
   std::vector<sim::ToolSample> m_samples;
   struct Bits {
@@ -422,6 +438,7 @@ void ClosedLoop::onFeedback(const comms::DobotFeedbackSample& s) {
   }
   m_clock.add(static_cast<double>(s.receivedNs) * 1e-9, c);
   m_mode = s.state.mode;
+  m_feedbackSequence = s.sequence;
   m_horizon = std::max(m_horizon, c);
   m_samples.push_back(toCell(s.state.tool, c));
   m_bits.push_back({c, s.state.digital_inputs, s.state.digital_outputs});
@@ -452,6 +469,7 @@ void ClosedLoop::onFeedback(const comms::DobotFeedbackSample& s) {
     m_vacuumCycle = -1;
   }
   m_prevVacuum = vac;
+  if (m_heldRefusal && s.sequence > m_heldRefusal->afterSequence) settleRefusal();
 }
 
 void ClosedLoop::onEncoder(const comms::EncoderSample& s) {
@@ -559,10 +577,28 @@ void ClosedLoop::onFailed(quint64 id, link::DobotCommand command, int errorId, c
       if (m_state == State::Running) loseRobot("robot request failed: " + message.toStdString());
       return;
     }
-    const Item refused = m_chain[i];
-    recoverAfterRefusal(refused.cycle, refused, errorId, message);
+    // Later commands of the same stretch refused after it: dropped with it when it settles.
+    if (m_heldRefusal) return;
+    m_heldRefusal = HeldRefusal{m_chain[i], errorId, message, m_feedbackSequence, wallNow()};
     return;
   }
+}
+
+void ClosedLoop::settleRefusal() {
+  const HeldRefusal h = std::move(*m_heldRefusal);
+  m_heldRefusal.reset();
+  if (m_alarmStop || m_mode == static_cast<std::int64_t>(link::RobotMode::Error)) {
+    // The alarm's refusal: recorded; the alarm stops (or holds) the line and accounts the cycles.
+    std::optional<std::uint64_t> wp;
+    if (h.item.cycle >= 0) wp = m_records[m_cycles[static_cast<std::size_t>(h.item.cycle)].record].id;
+    const std::string text = h.message.toStdString() + " (the robot is in alarm)";
+    m_context.refusals.push_back({ctrlNow(), wp, callText(h.item.call), h.errorId, text});
+    warn(fmt::format("controller refused {} (error id {}): {}", callText(h.item.call), h.errorId, text));
+    event(fmt::format(R"({{"event":"refused","command":{},"error_id":{},"workpiece":{},"alarm":true}})",
+                      quoted(callText(h.item.call)), h.errorId, wp ? std::to_string(*wp) : "null"));
+    return;
+  }
+  recoverAfterRefusal(h.item.cycle, h.item, h.errorId, h.message);
 }
 
 void ClosedLoop::onModeChanged(qint64 mode) {
@@ -693,6 +729,7 @@ void ClosedLoop::loseRobot(const std::string& why) {
   // (the simulator), a real line carries them past meanwhile.
   dropScheduler(m_scheduler.drop_all(sim::MissCause::LeftWhileBusy, ctrlNow()), sim::RunMissCause::LinkLost, why);
   m_chain.clear();
+  m_heldRefusal.reset();
   m_vacuumOrder.clear();
   m_vacuumCycle = -1;
   m_prevVacuum = false;
@@ -803,6 +840,7 @@ void ClosedLoop::abortCycles(sim::RunMissCause cause, const std::string& why) {
         resolve(c, false, cause, why);
     }
   m_chain.clear();
+  m_heldRefusal.reset();
   m_vacuumOrder.clear();
   m_vacuumCycle = -1;
   m_prevVacuum = false;
@@ -957,7 +995,13 @@ void ClosedLoop::tick() {
     case State::Running:
       break;
   }
-  decide();
+  if (m_heldRefusal) {
+    // Nothing new is planned while a refusal waits for the feedback; no packet for 0.5 s (the
+    // feedback link is stalling): judge it with the last state seen.
+    if (wall - m_heldRefusal->wall > 0.5) settleRefusal();
+  } else {
+    decide();
+  }
   dispatch();
   measureStarts(m_horizon);
   resolveCycles(m_horizon);
@@ -1130,7 +1174,7 @@ void ClosedLoop::decide() {
 }
 
 void ClosedLoop::dispatch() {
-  if (m_state != State::Running || m_alarmStop) return;
+  if (m_state != State::Running || m_alarmStop || m_heldRefusal) return;
   const double now = ctrlNow();
   if (m_timing == RunTiming::Queue) {
     // Pipelined per port: commands of one socket keep their order on the wire, so the motion

@@ -283,6 +283,56 @@ TEST(ClosedLoop, AlarmStopsTheLineAndShowsItsText) {
   EXPECT_TRUE(logged);
 }
 
+// The race behind a CI failure: the alarm's refusal of a motion command reaches the client before
+// the feedback shows RobotMode 9. Here the feedback stalls for 5 simulated seconds (0.25 s wall,
+// under the 0.5 s feedback heartbeat) and the alarm is raised inside the stall, so every command
+// sent meanwhile is refused while the client still sees the old mode. The run must still end as
+// "alarm" with the alarm's id and text (not "refused": recovery moves sent into the alarm), and
+// the refusals of the stall are marked as the alarm's.
+TEST(ClosedLoop, AnAlarmWhoseRefusalsOvertakeTheFeedbackStopsTheLineAsAnAlarm) {
+  Simulator sim;
+  sim.run({"--time-scale", scaleText(kScale), "--count", "200", "--seed", "7", "--stream-start", "enable"});
+  const std::string events = tempPath("events") + ".jsonl";
+  auto args = clientArgs(sim.ports);
+  args.insert(args.end(), {"--time-scale", scaleText(kScale), "--count", "200", "--timeout", "60", "--events", events});
+  Child client;
+  client.start(PICKLINE_CLI, args, false);
+  ASSERT_TRUE(waitUntil(
+      [&] {
+        for (const json& e : readJsonLines(events))
+          if (e.value("outcome", "") == "picked") return true;
+        return false;
+      },
+      60.0));
+  ASSERT_EQ(request(sim.ports.dashboard, "SimFault(stall,5)").rfind("0,", 0), 0u);
+  ASSERT_EQ(request(sim.ports.dashboard, "SimFault(alarm,-2)").rfind("0,", 0), 0u);
+  EXPECT_EQ(client.wait(30.0), 1) << client.err();
+  const json summary = json::parse(client.out());
+  EXPECT_EQ(summary.at("end"), "alarm") << client.err();
+  ASSERT_GE(summary.at("alarms").size(), 1u);
+  EXPECT_EQ(summary.at("alarms")[0].at("id"), -2);
+  // The simulator refused at least one command during the alarm (else this case did not happen).
+  std::size_t refusedBySim = 0;
+  bool alarmSeen = false;
+  for (const json& e : sim.log()) {
+    if (e.value("event", "") == "alarm" && !e.value("cleared", false)) alarmSeen = true;
+    if (alarmSeen && e.value("event", "") == "command" && e.value("error_id", 0) != 0) ++refusedBySim;
+  }
+  ASSERT_TRUE(alarmSeen);
+  ASSERT_GE(refusedBySim, 1u) << "no command reached the simulator during the stall: the race was not provoked";
+  // Every refusal the client recorded after the alarm says so.
+  std::size_t marked = 0;
+  for (const json& e : readJsonLines(events))
+    if (e.value("event", "") == "refused") {
+      EXPECT_TRUE(e.value("alarm", false)) << e.dump();
+      ++marked;
+    }
+  EXPECT_GE(marked, 1u);
+  std::size_t causes = 0;
+  for (const auto& [name, n] : summary.at("miss_causes").items()) causes += n.get<std::size_t>();
+  EXPECT_EQ(summary.at("picked").get<std::size_t>() + causes, summary.at("generated").get<std::size_t>());
+}
+
 TEST(ClosedLoop, ExitCodes) {
   // 2: usage errors name the option.
   {
