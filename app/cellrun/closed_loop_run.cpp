@@ -92,7 +92,7 @@ struct Item {
   double start{0.0};     // planned start [s, C] (shifted when a slip is measured)
   double duration{0.0};  // [s]
   int cycle{-1};         // index into cycles, or -1
-  std::optional<path::DoorPath> door;  // Jumps: the planned door path
+  std::optional<path::DoorPath> door;  // Jumps: the sequential door path (a blended move's twin: same rise and descent)
   path::Point3 target;                 // Jumps: target [cell]
   quint64 request{0};
   bool sent{false};
@@ -157,8 +157,8 @@ class ClosedLoop {
   void decide();
   void appendCycle(const sim::PickCycle& c);
   void appendRest(Role role, double duration, int cycle);
-  void appendJump(Role role, const path::DoorPath& door, const path::Point3& target, double phi, int arch,
-                  int cycle);
+  void appendJump(Role role, const path::DoorPath& door, const std::optional<path::BlendedDoorPath>& blended,
+                  const path::Point3& target, double phi, int arch, int cycle);
   void appendVacuum(bool on, int cycle);
   void dispatch();
   void measureStarts(double horizon);
@@ -176,7 +176,11 @@ class ClosedLoop {
   [[nodiscard]] std::string callText(const link::DobotCall& call) const;
   void finish(const std::string& end, int exitCode, const std::string& error);
   [[nodiscard]] bool allLinksUp() const;
-  [[nodiscard]] path::DoorPath homePath(const path::Point3& from, std::size_t place) const;
+  struct HomeMove {
+    path::DoorPath door;                          // the sequential door path
+    std::optional<path::BlendedDoorPath> blended;  // blended cell: the executed move
+  };
+  [[nodiscard]] HomeMove homePath(const path::Point3& from, std::size_t place) const;
   void event(const std::string& json);
   void warn(const std::string& text);
   // The GUI's Dashboard (docs/dashboard.md): operator requests, the alarm hold, the status.
@@ -664,7 +668,7 @@ std::string ClosedLoop::callText(const link::DobotCall& call) const {
   return link::encode_request(link::encode_call(call));
 }
 
-path::DoorPath ClosedLoop::homePath(const path::Point3& from, std::size_t place) const {
+ClosedLoop::HomeMove ClosedLoop::homePath(const path::Point3& from, std::size_t place) const {
   const auto& to = m_cell.output.place_points[place];
   // The place arch: zLimit = surface + L_up (docs/closed-loop.md, section 3).
   const double top = m_cell.conveyor.surface_z + m_cell.heights.up_height;
@@ -677,8 +681,24 @@ path::DoorPath ClosedLoop::homePath(const path::Point3& from, std::size_t place)
   d.blend_radius = m_cell.heights.arc_radius;
   d.shrink_blend_to_fit = true;
   d.limits = cell::door_path_limits(m_cell);
-  auto r = path::plan_door_path(d);
-  return r.path;
+  HomeMove move;
+  move.door = path::plan_door_path(d).path;
+  if (m_cell.heights.door == path::DoorKind::Blended) {
+    // The controller's place arch (index --place-arch: StartHeight = /heights/place_arch/start_height,
+    // zLimit = the same top, EndHeight = .../end_height), clamped to this move's rise and descent
+    // as the controller clamps them (docs/robot-sim.md, section 5).
+    path::BlendedDoorInput b;
+    b.start = from;
+    b.target_x = to.x;
+    b.target_y = to.y;
+    b.up_height = d.up_height;
+    b.down_height = d.down_height;
+    b.arch.start_height = std::clamp(m_cell.heights.place_arch.start_height, 0.0, b.up_height);
+    b.arch.end_height = std::clamp(m_cell.heights.place_arch.end_height, 0.0, b.down_height);
+    b.limits = d.limits;
+    if (auto plan = path::plan_blended_door_path(b); plan.ok()) move.blended = std::move(plan.path);
+  }
+  return move;
 }
 
 void ClosedLoop::dropScheduler(const std::vector<sim::SchedulerDrop>& drops,
@@ -1045,12 +1065,12 @@ void ClosedLoop::startHoming() {
   m_scheduler.reset_robot(0);
   const sim::SchedulerRobot& home = m_scheduler.robot();
   const sim::ToolSample& now = m_samples.back();
-  const path::DoorPath door = homePath({now.x, now.y, now.z}, 0);
+  const HomeMove move = homePath({now.x, now.y, now.z}, 0);
   m_chain.clear();
   m_vacuumOrder.clear();
   m_vacuumCycle = -1;
   m_chainEnd = ctrlNow() + sendLead();
-  appendJump(Role::Home, door, home.point, home.rotation, m_config.placeArch, -1);
+  appendJump(Role::Home, move.door, move.blended, home.point, home.rotation, m_config.placeArch, -1);
   m_state = State::Running;
   m_stateSince = wallNow();
   event(fmt::format(R"({{"event":"started","epoch":{},"timing":"{}"}})", m_robotEpoch,
@@ -1076,15 +1096,17 @@ void ClosedLoop::appendRest(Role role, double duration, int cycle) {
   m_chain.push_back(std::move(it));
 }
 
-void ClosedLoop::appendJump(Role role, const path::DoorPath& door, const path::Point3& target, double phi, int arch,
-                            int cycle) {
+void ClosedLoop::appendJump(Role role, const path::DoorPath& door, const std::optional<path::BlendedDoorPath>& blended,
+                            const path::Point3& target, double phi, int arch, int cycle) {
   Item it;
   it.role = role;
   it.call.command = link::DobotCommand::Jump;
   it.call.target = toBase(target, phi);
   it.call.options.arch = arch;
   it.start = m_chainEnd;
-  it.duration = door.times.t_total;
+  // A blended cell's Jump executes the blended path (the controller's arch at `arch` holds the
+  // cell's arch heights): its duration; the sequential twin measures the start (same rise).
+  it.duration = blended ? blended->times.t_total : door.times.t_total;
   it.cycle = cycle;
   it.door = door;
   it.target = target;
@@ -1124,12 +1146,12 @@ void ClosedLoop::appendCycle(const sim::PickCycle& c) {
   // the place move follows the vacuum command at once (docs/closed-loop.md, section 4).
   const bool dwells = m_timing == RunTiming::Queue;
   appendRest(Role::Hold, c.hold, index);
-  appendJump(Role::PickJump, c.pick_path, c.pick_point, c.pick_rotation, m_config.pickArch, index);
+  appendJump(Role::PickJump, c.pick_path, c.pick_blended, c.pick_point, c.pick_rotation, m_config.pickArch, index);
   const double pickStart = m_chain.back().start;
   const double pickEnd = m_chain.back().end();
   appendVacuum(true, index);
   if (dwells) appendRest(Role::Grip, m_cell.strategy.grip_time, index);
-  appendJump(Role::PlaceJump, c.place_path, c.place_point, c.place_rotation, m_config.placeArch, index);
+  appendJump(Role::PlaceJump, c.place_path, c.place_blended, c.place_point, c.place_rotation, m_config.placeArch, index);
   const double placeEnd = m_chain.back().end();
   appendVacuum(false, index);
   if (dwells) appendRest(Role::Release, m_cell.strategy.release_time, index);
@@ -1367,7 +1389,8 @@ void ClosedLoop::recoverAfterRefusal(int cycleIndex, const Item& refused, int er
     appendVacuum(false, -1);
     m_scheduler.reset_robot(home, next);
     const sim::SchedulerRobot& back = m_scheduler.robot();
-    appendJump(Role::Recovery, homePath(at_point, home), back.point, back.rotation, m_config.placeArch, -1);
+    const HomeMove move = homePath(at_point, home);
+    appendJump(Role::Recovery, move.door, move.blended, back.point, back.rotation, m_config.placeArch, -1);
   }
   dispatch();
 }

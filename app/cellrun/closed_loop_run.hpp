@@ -44,8 +44,13 @@ struct RunConfig {
   RunTiming timing{RunTiming::Queue};  //!< --timing queue|send
   int vacuumDo{1};              //!< --vacuum-do
   int heldDi{1};                //!< --held-di
-  int pickArch{0};              //!< --pick-arch: Arch index of the pick Jumps (zLimit = surface + L_down)
-  int placeArch{0};             //!< --place-arch: Arch index of the place Jumps (zLimit = surface + L_up)
+  //! --pick-arch: Arch index of the pick Jumps. The controller's entry must hold the cell's pick
+  //! arch: zLimit = surface + L_down, StartHeight/EndHeight = /heights/pick_arch (blended door) or
+  //! >= the heights (sequential). pickline-robot-sim sets index 1 so from its cell.
+  int pickArch{1};
+  //! --place-arch: Arch index of the place Jumps: zLimit = surface + L_up, /heights/place_arch
+  //! (pickline-robot-sim: index 2).
+  int placeArch{2};
   double countsPerMm{100.0};    //!< --counts-per-mm of the encoder
   std::string eventsPath;       //!< --events FILE: one JSON line per event (flushed)
   std::shared_ptr<RunHooks> hooks;  //!< issue 10: --history, --record, replay (run_hooks.hpp); may be null

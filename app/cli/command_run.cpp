@@ -36,8 +36,8 @@ struct RunOptions {
   std::string timing{"queue"};
   int vacuum_do{1};
   int held_di{1};
-  int pick_arch{0};
-  int place_arch{0};
+  int pick_arch{1};
+  int place_arch{2};
   double counts_per_mm{100.0};
   std::string events;
 };
@@ -145,8 +145,8 @@ const CommandRegistration kRun{[](CLI::App& root) {
   cmd->add_option("--timing", o->timing, "queue (timed rests in the controller's queue) or send");
   cmd->add_option("--vacuum-do", o->vacuum_do, "digital output of the vacuum (1)");
   cmd->add_option("--held-di", o->held_di, "digital input 'workpiece held' (1)");
-  cmd->add_option("--pick-arch", o->pick_arch, "Arch index of the pick Jumps (0)");
-  cmd->add_option("--place-arch", o->place_arch, "Arch index of the place Jumps (0)");
+  cmd->add_option("--pick-arch", o->pick_arch, "Arch index of the pick Jumps: the controller's entry holds the cell's pick arch (1)");
+  cmd->add_option("--place-arch", o->place_arch, "Arch index of the place Jumps: the controller's entry holds the cell's place arch (2)");
   cmd->add_option("--counts-per-mm", o->counts_per_mm, "encoder counts per mm of belt travel (100)");
   cmd->add_option("--events", o->events, "write one JSON line per event (workpieces, links, alarms) to FILE");
   addRecordOptions(cmd, *ro);

@@ -179,6 +179,16 @@ int main(int argc, char** argv) {
     controller.vacuumDi = vacuumDi;
     const double approach = cell.conveyor.surface_z + std::max(cell.heights.up_height, cell.heights.down_height);
     for (auto& a : controller.arch) a = ArchParameters{1000.0, approach, 1000.0};
+    // Commissioned for the cell (docs/robot-sim.md, section 5): index 1 = the pick move's arch
+    // (top = surface + L_down), index 2 = the place move's (top = surface + L_up); with the cell's
+    // arch heights for a blended door, else heights that clamp to the sequential door path.
+    const bool blended = cell.heights.door == path::DoorKind::Blended;
+    controller.arch[1] = ArchParameters{blended ? cell.heights.pick_arch.start_height : 1000.0,
+                                        cell.conveyor.surface_z + cell.heights.down_height,
+                                        blended ? cell.heights.pick_arch.end_height : 1000.0};
+    controller.arch[2] = ArchParameters{blended ? cell.heights.place_arch.start_height : 1000.0,
+                                        cell.conveyor.surface_z + cell.heights.up_height,
+                                        blended ? cell.heights.place_arch.end_height : 1000.0};
     for (const std::string& spec : archSpecs) {
       const auto eq = spec.find('=');
       if (eq == std::string::npos) throw UsageError{"--arch: expected INDEX=START,ZLIMIT,END, got '" + spec + "'"};

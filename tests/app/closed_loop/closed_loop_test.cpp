@@ -2,6 +2,7 @@
 // TCP (ephemeral ports from the simulator's start line), the simulator faster than real time.
 // Expectations come from the simulator's own ground-truth log, from the offline
 // `pickline-cli simulate` of the same stream, and from the shipped protocol tables.
+#include <fstream>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -129,6 +130,79 @@ TEST(ClosedLoop, TwoHundredPicksAllAccountedForLikeTheSimulatorLogAndTheOfflineS
   // The client's own estimate (feedback + encoder) is of the same size.
   EXPECT_LE(summary.at("pick_position_error_mm").at("p95").get<double>(), 1.5);
   EXPECT_GT(summary.at("picks_per_min").get<double>(), 9.0);
+}
+
+// A blended-door cell (/heights/door "blended", issue 12 section 1) over the controller link: the
+// simulator's arch table is commissioned from the cell (index 1 = pick arch, 2 = place arch) and
+// executes the blended Jump; the client expects the blended durations. Ground truth: the
+// simulator's log (every pick held within 1 mm, every place placed) and the offline simulation of
+// the same cell. Control: the same cell with the controller's sequential arch 0 (the client still
+// plans blended moves) gives grip misses and slips: the durations the client expects matter.
+TEST(ClosedLoop, BlendedDoorCellRunsOverTheLinkWithTheControllersArchTable) {
+  json cell = json::parse(readText(std::string(PICKLINE_SOURCE_DIR) + "/resources/default_cell.json"));
+  cell["heights"]["door"] = "blended";
+  const std::string cellPath = tempPath("blended_cell") + ".json";
+  {
+    std::ofstream out(cellPath);
+    out << cell.dump(1);
+  }
+  {
+    Simulator sim;
+    sim.run({"--cell", cellPath, "--time-scale", scaleText(kFastScale), "--count", "80", "--seed", "2", "--stream-start", "enable"});
+    const std::string events = tempPath("events") + ".jsonl";
+    auto args = clientArgs(sim.ports);
+    args.insert(args.end(), {"--cell", cellPath, "--time-scale", scaleText(kFastScale), "--count", "80", "--timeout", "120",
+                             "--events", events});
+    Child client;
+    client.start(PICKLINE_CLI, args, false);
+    ASSERT_EQ(client.wait(130.0), 0) << client.err();
+    const json summary = json::parse(client.out());
+    ASSERT_TRUE(waitUntil([&] { return allFatesLogged(sim, 80); }, 20.0));
+    const auto log = sim.log();
+    EXPECT_EQ(summary.at("end"), "completed");
+    const std::size_t picked = summary.at("picked");
+    EXPECT_EQ(summary.at("chain_slips"), 0) << "the controller's moves started off the client's plan";
+    const auto records = clientRecords(events);
+    const auto clientPicked = clientIds(records, 0, [](const json& r) { return r.at("outcome") == "picked"; });
+    EXPECT_EQ(clientPicked, idsWhere(log, "place", "placed"));
+    EXPECT_TRUE(idsWhere(log, "pick", "miss").empty());
+    std::vector<double> distances;
+    std::set<int> pickArches, placeArches;
+    for (const json& e : log) {
+      if (e.value("event", "") == "pick" && e.value("outcome", "") == "held") distances.push_back(e.at("distance"));
+      if (e.value("event", "") == "queued" && e.value("command", "") == "Jump") {
+        // A Jump to a place point is a place (or homing) move, any other a pick move.
+        bool toPlace = false;
+        for (const json& p : cell.at("output").at("place_points"))
+          toPlace = toPlace || (std::abs(p.at("x").get<double>() - e.at("target").at("x").get<double>()) < 1e-6 &&
+                                std::abs(p.at("y").get<double>() - e.at("target").at("y").get<double>()) < 1e-6);
+        (toPlace ? placeArches : pickArches).insert(e.at("arch").get<int>());
+      }
+    }
+    ASSERT_EQ(distances.size(), picked);
+    EXPECT_LE(nearestRankP95(distances), 1.0);
+    EXPECT_EQ(pickArches, (std::set<int>{1}));
+    EXPECT_EQ(placeArches, (std::set<int>{2}));
+    Child offline;
+    offline.start(PICKLINE_CLI, {"simulate", "--cell", cellPath, "--count", "80", "--seed", "2"}, false);
+    ASSERT_EQ(offline.wait(30.0), 0) << offline.err();
+    const std::size_t offlinePicked = json::parse(offline.out()).at("picked");
+    EXPECT_LE(std::abs(static_cast<double>(picked) - static_cast<double>(offlinePicked)), 0.01 * 80.0)
+        << "live " << picked << " offline " << offlinePicked;
+  }
+  {
+    Simulator sim;
+    sim.run({"--cell", cellPath, "--time-scale", scaleText(kFastScale), "--count", "15", "--seed", "2", "--stream-start", "enable"});
+    auto args = clientArgs(sim.ports);
+    args.insert(args.end(), {"--cell", cellPath, "--time-scale", scaleText(kFastScale), "--count", "15", "--timeout", "60",
+                             "--pick-arch", "0", "--place-arch", "0"});
+    Child client;
+    client.start(PICKLINE_CLI, args, false);
+    ASSERT_EQ(client.wait(70.0), 0) << client.err();
+    const json summary = json::parse(client.out());
+    EXPECT_GT(summary.at("chain_slips").get<int>(), 0);
+    EXPECT_GT(summary.at("miss_causes").at("grip_missed").get<int>(), 0);
+  }
 }
 
 TEST(ClosedLoop, SimulatorKilledMidRunIsReportedReconnectedAndNothingIsLostFromTheAccounting) {
