@@ -30,6 +30,11 @@ PACKAGES=(
   # running `sweep --shard K/N` / `optimize --shard K/N` on local cores (README, docs/sharding.md)
   parallel
 )
+# Opt-in, never needed by the build, the tests or the CI: a one-node Slurm on this machine to run
+# scripts/shards.sbatch (scripts/slurm-local/start.sh sets this and calls this script).
+if [[ ${PICKLINE_WITH_SLURM:-0} == 1 ]]; then
+  PACKAGES+=(slurm-wlm slurm-client munge)
+fi
 
 # One dpkg-query for the whole list; a package it does not know is simply absent from its answer.
 declare -A installed=()
