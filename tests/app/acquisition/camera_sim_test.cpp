@@ -99,9 +99,19 @@ TEST(GigEAcquisition, MonoFramesAreCompleteOnTimeAndShowTheTruth) {
   }
   EXPECT_EQ(stats.lost, gaps_in_ids + (stats.incomplete > gaps_in_ids ? stats.incomplete - gaps_in_ids : 0));
   EXPECT_LE(stats.lost, 5u) << "lost frames on loopback";
-  // The camera's clock: never faster than 30 fps (33.3 ms; a late wake-up on a busy host only
-  // makes a gap longer).
-  for (double g : gaps) EXPECT_GT(g, 28.0);
+  // The camera's clock: never faster than 30 fps (33.3 ms). The fake camera wakes on a fixed grid
+  // of periods (at most one frame per slot) and stamps a frame when it fills it, so a late wake-up
+  // on a busy host makes one gap longer and the next one shorter by as much (24 ms seen in a
+  // loaded run), never two frames in one slot: frame i is stamped at least i periods after the
+  // slot of frame 0 (frame 0 itself at most one period late), and the mean period is >= 33.3 ms.
+  const double period = 1000.0 / 30.0;
+  double sinceFirst = 0.0;
+  for (std::size_t i = 0; i < gaps.size(); ++i) {
+    sinceFirst += gaps[i];
+    EXPECT_GE(sinceFirst, static_cast<double>(i + 1) * period - period) << "frame " << i + 1;
+    EXPECT_GT(gaps[i], 0.0);
+  }
+  EXPECT_GE(sinceFirst / static_cast<double>(gaps.size()), 0.98 * period);
   std::sort(gaps.begin(), gaps.end());
   EXPECT_LT(gaps[gaps.size() / 2], 150.0);
   src->close();

@@ -314,13 +314,14 @@ TEST(ClosedLoop, RefusedMoveIsReportedWithTheProtocolErrorIdAndTheLineGoesOn) {
   EXPECT_EQ(summary.at("end"), "completed");
 }
 
-TEST(ClosedLoop, AlarmStopsTheLineAndShowsItsText) {
-  Simulator sim;
-  sim.run({"--time-scale", scaleText(kScale), "--count", "100", "--seed", "5", "--stream-start", "enable"});
-  const std::string events = tempPath("events") + ".jsonl";
+// A simulator with `count` pieces (seed) at kScale and a client run on it with --events; returns
+// once the client has picked its first piece (the line is running).
+void startRunUntilFirstPick(Simulator& sim, Child& client, const std::string& events, int count, int seed) {
+  sim.run({"--time-scale", scaleText(kScale), "--count", std::to_string(count), "--seed", std::to_string(seed),
+           "--stream-start", "enable"});
   auto args = clientArgs(sim.ports);
-  args.insert(args.end(), {"--time-scale", scaleText(kScale), "--count", "100", "--timeout", "60", "--events", events});
-  Child client;
+  args.insert(args.end(),
+              {"--time-scale", scaleText(kScale), "--count", std::to_string(count), "--timeout", "60", "--events", events});
   client.start(PICKLINE_CLI, args, false);
   ASSERT_TRUE(waitUntil(
       [&] {
@@ -329,6 +330,13 @@ TEST(ClosedLoop, AlarmStopsTheLineAndShowsItsText) {
         return false;
       },
       60.0));
+}
+
+TEST(ClosedLoop, AlarmStopsTheLineAndShowsItsText) {
+  Simulator sim;
+  Child client;
+  const std::string events = tempPath("events") + ".jsonl";
+  ASSERT_NO_FATAL_FAILURE(startRunUntilFirstPick(sim, client, events, 100, 5));
   // Raise a collision alarm through a second dashboard connection (the simulator's test command).
   const std::string reply = request(sim.ports.dashboard, "SimFault(alarm,-2)");
   ASSERT_EQ(reply.rfind("0,", 0), 0u) << reply;
@@ -365,19 +373,9 @@ TEST(ClosedLoop, AlarmStopsTheLineAndShowsItsText) {
 // the refusals of the stall are marked as the alarm's.
 TEST(ClosedLoop, AnAlarmWhoseRefusalsOvertakeTheFeedbackStopsTheLineAsAnAlarm) {
   Simulator sim;
-  sim.run({"--time-scale", scaleText(kScale), "--count", "200", "--seed", "7", "--stream-start", "enable"});
-  const std::string events = tempPath("events") + ".jsonl";
-  auto args = clientArgs(sim.ports);
-  args.insert(args.end(), {"--time-scale", scaleText(kScale), "--count", "200", "--timeout", "60", "--events", events});
   Child client;
-  client.start(PICKLINE_CLI, args, false);
-  ASSERT_TRUE(waitUntil(
-      [&] {
-        for (const json& e : readJsonLines(events))
-          if (e.value("outcome", "") == "picked") return true;
-        return false;
-      },
-      60.0));
+  const std::string events = tempPath("events") + ".jsonl";
+  ASSERT_NO_FATAL_FAILURE(startRunUntilFirstPick(sim, client, events, 200, 7));
   ASSERT_EQ(request(sim.ports.dashboard, "SimFault(stall,5)").rfind("0,", 0), 0u);
   ASSERT_EQ(request(sim.ports.dashboard, "SimFault(alarm,-2)").rfind("0,", 0), 0u);
   EXPECT_EQ(client.wait(30.0), 1) << client.err();
