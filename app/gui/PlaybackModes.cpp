@@ -39,6 +39,13 @@ double processCpuMs() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
 }
 
+// CPU time of the calling thread (the GUI thread: VTK, Mesa's vertex work and binning) [ms].
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
+}
+
 double pct(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -168,13 +175,14 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   view->setFrameTiming(true);
   settle(300);
   const auto* source = page->playbackSource();
-  std::vector<double> total, build, render, pieces, cpu;
+  std::vector<double> total, build, render, pieces, cpu, guiCpu;
   const double t0 = 40.0;
   for (int i = 0; i < frames; ++i) {
     const double t = t0 + i / 60.0;
     QElapsedTimer timer;
     timer.start();
     const double cpu0 = processCpuMs();
+    const double gui0 = threadCpuMs();
     const auto frame = source->frameAt(t);
     const double b = static_cast<double>(timer.nsecsElapsed()) / 1e6;
     const int before = view->frameCount();
@@ -183,6 +191,7 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
     waitForFrame(*view, before);
     total.push_back(static_cast<double>(timer.nsecsElapsed()) / 1e6);
     cpu.push_back(processCpuMs() - cpu0);
+    guiCpu.push_back(threadCpuMs() - gui0);
     build.push_back(b);
     render.push_back(view->lastFrameMs());
     const auto c = view->drawnWorkpieces();
@@ -201,6 +210,8 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   st.max = pct(total, 1.0);
   st.cpuP50 = pct(cpu, 0.5);
   st.cpuP95 = pct(cpu, 0.95);
+  st.guiCpuP50 = pct(guiCpu, 0.5);
+  st.guiCpuP95 = pct(guiCpu, 0.95);
   st.buildP50 = pct(build, 0.5);
   st.buildP95 = pct(build, 0.95);
   st.renderP50 = pct(render, 0.5);
@@ -242,6 +253,8 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   std::printf("frame [ms]: p50 %.2f  p95 %.2f  p99 %.2f  max %.2f   (budget 16 ms)\n", st.p50, st.p95, st.p99, st.max);
   std::printf("  CPU time of the process per frame (all threads, incl. Mesa's rasterizer): p50 %.2f  p95 %.2f\n",
               st.cpuP50, st.cpuP95);
+  std::printf("    of it the GUI thread (VTK, GL calls, Mesa's vertex work): p50 %.2f  p95 %.2f\n", st.guiCpuP50,
+              st.guiCpuP95);
   std::printf("  build frame from the replay: p50 %.3f  p95 %.3f;  render + blit + glFinish: p50 %.2f  p95 %.2f\n",
               st.buildP50, st.buildP95, st.renderP50, st.renderP95);
   return st;

@@ -21,6 +21,7 @@ struct FrameBenchStats {
   double piecesMin{0.0}, piecesMean{0.0};  //!< workpieces drawn per frame
   double p50{0.0}, p95{0.0}, p99{0.0}, max{0.0};  //!< wall time per frame
   double cpuP50{0.0}, cpuP95{0.0};                 //!< CPU time of the process per frame (all threads)
+  double guiCpuP50{0.0}, guiCpuP95{0.0};           //!< CPU time of the GUI thread per frame (VTK, GL calls)
   double buildP50{0.0}, buildP95{0.0};    //!< RunPlayback::frameAt
   double renderP50{0.0}, renderP95{0.0};  //!< paintGL (VTK render + blit + glFinish)
 };
