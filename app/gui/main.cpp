@@ -14,8 +14,15 @@
 #include <QFileInfo>
 
 #include <cstdio>
+#include <malloc.h>
 
 int main(int argc, char** argv) {
+  // Keep freed heap memory instead of giving it back to the kernel at once (glibc trims the top of
+  // the heap when more than 128 KB are free). Each frame of the 3D view allocates and frees a few
+  // MB (Mesa's software rasterizer, VTK); with the default every frame grew the heap again and
+  // paid a page fault per 4 KB page: ~6 ms of the GUI thread's ~16 ms per frame of --bench-3d
+  // (docs/cell3d-and-simulation.md, frame time). The memory stays reusable by the process.
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
   // The OpenGL surface format is set once, before the QApplication exists (3D view).
   pickline::widgets::DoorPathView3D::setDefaultSurfaceFormat();
   QApplication app(argc, argv);
