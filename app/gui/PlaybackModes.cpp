@@ -177,6 +177,7 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   const auto* source = page->playbackSource();
   std::vector<double> total, build, render, pieces, cpu, guiCpu;
   const double t0 = 40.0;
+  const int sceneryBefore = view->sceneryRenderCount();
   for (int i = 0; i < frames; ++i) {
     const double t = t0 + i / 60.0;
     QElapsedTimer timer;
@@ -200,6 +201,7 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
     pieces.push_back(n);
   }
   st.frames = frames;
+  const int sceneryDrawn = view->sceneryRenderCount() - sceneryBefore;
   st.piecesMin = *std::min_element(pieces.begin(), pieces.end());
   double sum = 0;
   for (double n : pieces) sum += n;
@@ -255,6 +257,7 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
               st.cpuP50, st.cpuP95);
   std::printf("    of it the GUI thread (VTK, GL calls, Mesa's vertex work): p50 %.2f  p95 %.2f\n", st.guiCpuP50,
               st.guiCpuP95);
+  std::printf("  fixed scenery drawn in %d of the %d frames (reused in the others)\n", sceneryDrawn, st.frames);
   std::printf("  build frame from the replay: p50 %.3f  p95 %.3f;  render + blit + glFinish: p50 %.2f  p95 %.2f\n",
               st.buildP50, st.buildP95, st.renderP50, st.renderP95);
   return st;

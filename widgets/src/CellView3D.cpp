@@ -64,6 +64,10 @@ struct CellView3D::Private {
   explicit Private(CellView3D* view) : q(view), host(view) {}
 
   vtkRenderer* renderer() const { return host.renderer(); }
+  // What changes from frame to frame (arms, workpieces, move tube, caption, live line) and the
+  // translucent parts drawn over it; renderer() holds the fixed scenery, whose picture the host
+  // reuses while it and the camera are unchanged.
+  vtkRenderer* dynamic() const { return host.dynamicRenderer(); }
 
   void buildTube() {
     tube->SetInputData(tubeLine);
@@ -76,7 +80,7 @@ struct CellView3D::Private {
     tubeActor->SetMapper(mapper);
     tubeActor->GetProperty()->SetOpacity(0.85);
     tubeActor->SetVisibility(0);
-    renderer()->AddActor(tubeActor);
+    dynamic()->AddActor(tubeActor);
   }
 
   // The door move as a tube coloured by piece: up orange, level blue, down green.
@@ -204,21 +208,23 @@ CellView3D::CellView3D(QWidget* parent) : QWidget(parent), d(std::make_unique<Pr
     emit frameRendered();
   });
   auto* r = d->renderer();
+  auto* dyn = d->dynamic();
+  d->host.setStaticCaching(true);
   r->SetBackground(0.97, 0.97, 0.96);
   r->SetBackground2(0.84, 0.88, 0.93);
   r->GradientBackgroundOn();
   // Translucent parts (camera field of view, pick area, live arm) without depth peeling: peeling
   // costs extra full-window passes, which Mesa's software rasterizer (Xvfb) pays per frame.
   r->UseDepthPeelingOff();
-  d->scenery = std::make_unique<view3d::CellScenery>(r);
-  d->arm = std::make_unique<view3d::ArmAssembly>(r, false);
-  d->liveArm = std::make_unique<view3d::ArmAssembly>(r, true);
-  d->glyphs = std::make_unique<view3d::WorkpieceGlyphs>(r);
+  d->scenery = std::make_unique<view3d::CellScenery>(r, dyn);
+  d->arm = std::make_unique<view3d::ArmAssembly>(dyn, false);
+  d->liveArm = std::make_unique<view3d::ArmAssembly>(dyn, true);
+  d->glyphs = std::make_unique<view3d::WorkpieceGlyphs>(dyn);
   d->buildTube();
   for (auto* t : {d->caption.GetPointer(), d->help.GetPointer(), d->liveLabel.GetPointer()}) {
     t->GetTextProperty()->SetFontSize(14);
     t->GetTextProperty()->SetColor(0.12, 0.12, 0.15);
-    r->AddViewProp(t);
+    (t == d->help.GetPointer() ? r : dyn)->AddViewProp(t);
   }
   d->caption->SetPosition(10, 10);
   d->help->SetInput("drag: orbit   Shift+drag / middle: pan   wheel / right drag: zoom   T / F / I: top, front, iso");
@@ -324,6 +330,7 @@ QPointF CellView3D::projectToWidget(const path::Point3& p) const {
 }
 
 int CellView3D::frameCount() const { return d->frames; }
+int CellView3D::sceneryRenderCount() const { return d->host.staticRenders(); }
 double CellView3D::lastFrameMs() const { return d->lastMs; }
 void CellView3D::setFrameTiming(bool finish) { d->host.setFinishFrames(finish); }
 QImage CellView3D::grabFramebuffer() { return d->host.grabFramebuffer(); }

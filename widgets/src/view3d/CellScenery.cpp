@@ -120,7 +120,8 @@ vtkSmartPointer<vtkPolyData> pickAreaMesh(const pick::PickArea& a, double yMin, 
 
 struct CellScenery::Private {
   vtkRenderer* renderer{nullptr};
-  std::vector<vtkSmartPointer<vtkProp>> props;
+  vtkRenderer* overlay{nullptr};
+  std::vector<vtkSmartPointer<vtkProp>> props, overlayProps;
   std::vector<vtkSmartPointer<vtkActor>> gridActors;
   vtkNew<vtkCubeAxesActor> axes;
   vtkNew<vtkAxesActor> triad;
@@ -133,14 +134,23 @@ struct CellScenery::Private {
     renderer->AddViewProp(p);
     props.push_back(std::move(p));
   }
+  void addOverlay(vtkSmartPointer<vtkProp> p) {
+    overlay->AddViewProp(p);
+    overlayProps.push_back(std::move(p));
+  }
   void clear() {
     for (auto& p : props) renderer->RemoveViewProp(p);
+    for (auto& p : overlayProps) overlay->RemoveViewProp(p);
     props.clear();
+    overlayProps.clear();
     gridActors.clear();
   }
 };
 
-CellScenery::CellScenery(vtkRenderer* renderer) : d(std::make_unique<Private>()) { d->renderer = renderer; }
+CellScenery::CellScenery(vtkRenderer* renderer, vtkRenderer* overlay) : d(std::make_unique<Private>()) {
+  d->renderer = renderer;
+  d->overlay = overlay;
+}
 
 CellScenery::~CellScenery() { d->clear(); }
 
@@ -170,13 +180,13 @@ void CellScenery::setCell(const cell::Cell& c, double armTopZ) {
     for (double y : {span.y_min - 20.0, span.y_max + 5.0})
       d->add(actorOf(box(x - 8, x + 8, y, y + 15, d->floor, zBelt - 60), 0.5, 0.52, 0.55));
   // Camera field of view: a translucent box above the belt.
-  d->add(actorOf(box(c.camera.fov_x_min, c.camera.fov_x_max, span.y_min, span.y_max, zBelt, zBelt + 150.0), 0.12,
-                 0.47, 0.71, 0.13));
+  d->addOverlay(actorOf(box(c.camera.fov_x_min, c.camera.fov_x_max, span.y_min, span.y_max, zBelt, zBelt + 150.0),
+                        0.12, 0.47, 0.71, 0.13));
   d->add(actorOf(box(0.5 * (c.camera.fov_x_min + c.camera.fov_x_max) - 30, 0.5 * (c.camera.fov_x_min + c.camera.fov_x_max) + 30,
                      conv.center_y - 30, conv.center_y + 30, zBelt + 150.0, zBelt + 190.0),
                  0.15, 0.18, 0.22));  // the camera body
   // Pick area on the belt and the pick window's limits.
-  d->add(actorOf(pickAreaMesh(area, span.y_min, span.y_max, zBelt + 0.6), 0.45, 0.75, 0.35, 0.55));
+  d->addOverlay(actorOf(pickAreaMesh(area, span.y_min, span.y_max, zBelt + 0.6), 0.45, 0.75, 0.35, 0.55));
   {
     Lines l;
     for (double x : {area.x_min, area.x_max}) l.add(x, span.y_min - 30, zBelt + 1.0, x, span.y_max + 30, zBelt + 1.0);

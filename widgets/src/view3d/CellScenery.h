@@ -14,7 +14,9 @@ namespace pickline::widgets::view3d {
 
 class CellScenery {
  public:
-  explicit CellScenery(vtkRenderer* renderer);
+  //! Opaque parts go into `renderer`; the translucent ones (camera field of view, pick area) into
+  //! `overlay`, drawn after the moving parts so that they blend over them (VtkGlHost's layers).
+  CellScenery(vtkRenderer* renderer, vtkRenderer* overlay);
   ~CellScenery();
   CellScenery(const CellScenery&) = delete;
   CellScenery& operator=(const CellScenery&) = delete;

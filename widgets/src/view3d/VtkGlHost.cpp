@@ -11,6 +11,7 @@
 #include <QWheelEvent>
 #include <QWidget>
 #include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGenericRenderWindowInteractor.h>
@@ -20,7 +21,11 @@
 #include <vtkObjectFactory.h>
 #include <vtkOpenGLRenderer.h>
 #include <vtkOpenGLState.h>
+#include <vtkPropCollection.h>
 #include <vtkRenderer.h>
+#include <vtkType.h>
+
+#include <algorithm>
 
 #include <functional>
 #include <vector>
@@ -46,6 +51,31 @@ class BlendingRenderer : public vtkOpenGLRenderer {
     state->vtkglBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     this->LastRenderingUsedDepthPeeling = 0;
     this->UpdateTranslucentPolygonalGeometry();  // vtkActor turns depth writes off for these
+  }
+
+  // The layer drawn over this one shares the camera: its props count for the clipping range
+  // (interactor styles reset it on the renderer under the mouse, this one).
+  vtkRenderer* companion{nullptr};
+  using vtkOpenGLRenderer::ResetCameraClippingRange;
+  void ResetCameraClippingRange() override {
+    double b[6];
+    this->ComputeVisiblePropBounds(b);
+    if (companion) {
+      double c[6];
+      companion->ComputeVisiblePropBounds(c);
+      if (c[0] <= c[1]) {
+        if (!(b[0] <= b[1])) std::copy(c, c + 6, b);
+        for (int i = 0; i < 3; ++i) {
+          b[2 * i] = std::min(b[2 * i], c[2 * i]);
+          b[2 * i + 1] = std::max(b[2 * i + 1], c[2 * i + 1]);
+        }
+      }
+    }
+    if (!(b[0] <= b[1])) {  // nothing visible
+      vtkRenderer::ResetCameraClippingRange();
+      return;
+    }
+    vtkRenderer::ResetCameraClippingRange(b);
   }
 
  protected:
@@ -97,6 +127,14 @@ struct VtkGlHost::Private {
   GlWindow* gl{nullptr};  // owned by the container
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   vtkNew<BlendingRenderer> renderer;
+  vtkNew<BlendingRenderer> dynamic;
+  vtkNew<vtkOpenGLFramebufferObject> cache;  // renderer's picture: colour and depth
+  bool caching{false};
+  bool cacheValid{false};
+  vtkMTimeType cacheStamp{0};
+  vtkMTimeType rendererStamp{0};  // the renderer's MTime after render() toggled its Draw flag
+  int cacheSize[2]{0, 0};
+  int staticRenders{0};
   vtkNew<vtkGenericRenderWindowInteractor> interactor;
   vtkNew<vtkInteractorStyleTrackballCamera> style;
   QMetaObject::Connection contextGone;
@@ -136,6 +174,7 @@ struct VtkGlHost::Private {
     contextGone = QObject::connect(gl->context(), &QOpenGLContext::aboutToBeDestroyed, gl, [this] {
       if (!initialized) return;
       gl->context()->makeCurrent(gl);
+      releaseCache();
       window->Finalize();
       window->SetReadyForRendering(false);
       initialized = false;
@@ -165,6 +204,33 @@ struct VtkGlHost::Private {
     resize(static_cast<int>(gl->width() * dpr), static_cast<int>(gl->height() * dpr));
   }
 
+  // Latest change of anything the static layer's picture depends on (its props, a prop's mapper
+  // and input, the camera; the renderer's own settings are compared in render()).
+  vtkMTimeType staticStamp() const {
+    vtkMTimeType t = std::max(renderer->GetViewProps()->GetMTime(), renderer->GetActiveCamera()->GetMTime());
+    vtkCollectionSimpleIterator it;
+    auto* props = renderer->GetViewProps();
+    props->InitTraversal(it);
+    while (vtkProp* p = props->GetNextProp(it)) t = std::max(t, p->GetRedrawMTime());
+    return t;
+  }
+
+  // Copies colour and depth between VTK's render framebuffer and the cache (same size, nearest).
+  void copyCache(bool toCache) {
+    auto* state = window->GetState();
+    auto* fbo = window->GetRenderFramebuffer();
+    state->PushFramebufferBindings();
+    (toCache ? fbo : cache.GetPointer())->Bind(GL_READ_FRAMEBUFFER);
+    (toCache ? cache.GetPointer() : fbo)->Bind(GL_DRAW_FRAMEBUFFER);
+    {
+      vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+      state->vtkglDisable(GL_SCISSOR_TEST);
+      state->vtkglBlitFramebuffer(0, 0, cacheSize[0], cacheSize[1], 0, 0, cacheSize[0], cacheSize[1],
+                                  GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    }
+    state->PopFramebufferBindings();
+  }
+
   // VTK renders into its render framebuffer (the context is current).
   void render() {
     resizeToWindow();
@@ -172,8 +238,55 @@ struct VtkGlHost::Private {
     state->Reset();
     state->Push();
     state->vtkglDepthFunc(GL_LEQUAL);
-    window->Render();
+    if (!caching) {
+      renderer->DrawOn();
+      dynamic->DrawOn();
+      window->Render();
+      ++staticRenders;
+    } else {
+      const vtkMTimeType stamp = staticStamp();
+      const int* size = window->GetRenderFramebuffer() ? window->GetRenderFramebuffer()->GetLastSize() : nullptr;
+      const bool sameSize = size && cacheValid && size[0] == width && size[1] == height &&
+                            cacheSize[0] == width && cacheSize[1] == height;
+      // Background and other settings of the renderer (its MTime; Draw is toggled below, which
+      // counts as a change: compared with the value after the last toggle).
+      const bool settingsChanged = renderer->GetMTime() != rendererStamp;
+      if (!cacheValid || !sameSize || settingsChanged || stamp != cacheStamp) {
+        // Draw the static layer alone, keep its picture, then draw the dynamic layer over it.
+        renderer->DrawOn();
+        dynamic->DrawOff();
+        window->Render();
+        ++staticRenders;
+        const int* drawn = window->GetRenderFramebuffer()->GetLastSize();
+        if (!cache->GetFBOIndex()) {
+          cache->SetContext(window);
+          state->PushFramebufferBindings();
+          cache->PopulateFramebuffer(drawn[0], drawn[1], true, 1, VTK_UNSIGNED_CHAR, true, 32, 0,
+                                     window->GetStencilCapable() != 0);
+          state->PopFramebufferBindings();
+        } else if (cacheSize[0] != drawn[0] || cacheSize[1] != drawn[1]) {
+          cache->Resize(drawn[0], drawn[1]);
+        }
+        cacheSize[0] = drawn[0];
+        cacheSize[1] = drawn[1];
+        copyCache(true);
+        cacheValid = true;
+        cacheStamp = staticStamp();  // after drawing: props may settle while they render
+      } else {
+        copyCache(false);
+      }
+      renderer->DrawOff();
+      dynamic->DrawOn();
+      window->Render();
+      renderer->DrawOn();
+      rendererStamp = renderer->GetMTime();
+    }
     state->Pop();
+  }
+
+  void releaseCache() {
+    if (cache->GetFBOIndex()) cache->ReleaseGraphicsResources(window);
+    cacheValid = false;
   }
 
   void paintGL() {
@@ -213,7 +326,16 @@ VtkGlHost::VtkGlHost(QWidget* view) : d(std::make_unique<Private>()) {
   auto* layout = new QVBoxLayout(view);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(d->container);
+  d->window->SetNumberOfLayers(2);
   d->window->AddRenderer(d->renderer);
+  d->window->AddRenderer(d->dynamic);
+  d->dynamic->SetLayer(1);
+  d->dynamic->SetActiveCamera(d->renderer->GetActiveCamera());
+  d->dynamic->PreserveColorBufferOn();
+  d->dynamic->PreserveDepthBufferOn();
+  d->dynamic->InteractiveOff();  // the mouse moves the shared camera through layer 0
+  d->dynamic->UseDepthPeelingOff();
+  d->renderer->companion = d->dynamic;
   d->window->SetInteractor(d->interactor);
   d->interactor->SetRenderWindow(d->window);
   d->interactor->SetInteractorStyle(d->style);
@@ -238,6 +360,14 @@ VtkGlHost::~VtkGlHost() {
 }
 
 vtkRenderer* VtkGlHost::renderer() const { return d->renderer; }
+vtkRenderer* VtkGlHost::dynamicRenderer() const { return d->dynamic; }
+
+void VtkGlHost::setStaticCaching(bool on) {
+  d->caching = on;
+  d->cacheValid = false;
+}
+
+int VtkGlHost::staticRenders() const { return d->staticRenders; }
 vtkGenericOpenGLRenderWindow* VtkGlHost::window() const { return d->window; }
 vtkGenericRenderWindowInteractor* VtkGlHost::interactor() const { return d->interactor; }
 
@@ -250,6 +380,7 @@ void VtkGlHost::shutdown() {
   QObject::disconnect(d->contextGone);
   if (d->initialized && d->context()) {
     d->context()->makeCurrent(d->gl);
+    d->releaseCache();
     d->window->Finalize();
     d->context()->doneCurrent();
     d->initialized = false;

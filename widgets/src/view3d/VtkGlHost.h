@@ -37,7 +37,12 @@ class VtkGlHost {
   VtkGlHost(const VtkGlHost&) = delete;
   VtkGlHost& operator=(const VtkGlHost&) = delete;
 
+  //! The renderer of the scene (layer 0). With static caching on, only what stays the same from
+  //! frame to frame belongs in it (its picture is reused while it and the camera are unchanged).
   [[nodiscard]] vtkRenderer* renderer() const;
+  //! The renderer drawn over it every frame (layer 1, same camera and lights, keeps the colour and
+  //! depth of layer 0): moving parts and translucent parts that must blend over them.
+  [[nodiscard]] vtkRenderer* dynamicRenderer() const;
   [[nodiscard]] vtkGenericOpenGLRenderWindow* window() const;
   [[nodiscard]] vtkGenericRenderWindowInteractor* interactor() const;
 
@@ -45,6 +50,13 @@ class VtkGlHost {
   void setResizeHandler(std::function<void(int w, int h)> handler);
   //! Called after each frame rendered (on screen or for a grab), with its time [ms].
   void setFrameHandler(std::function<void(double ms)> handler);
+  //! With caching, the picture of renderer() (colour and depth) is kept after it was drawn and
+  //! copied back for the next frames instead of drawing it again, as long as its props (their redraw
+  //! time), its settings, the camera and the size are unchanged; dynamicRenderer() draws every
+  //! frame. Off by default (then both renderers draw every frame).
+  void setStaticCaching(bool on);
+  //! Frames in which renderer() was drawn (not restored from its cached picture).
+  [[nodiscard]] int staticRenders() const;
   //! With `finish`, every frame waits for the GPU (glFinish) before its time is taken.
   void setFinishFrames(bool finish);
 

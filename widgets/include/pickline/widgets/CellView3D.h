@@ -75,6 +75,9 @@ class CellView3D : public QWidget {
   //! Frames rendered so far, and the time of the last one [ms] (render + blit; with
   //! setFrameTiming(true) also glFinish, so that it is the whole frame's GPU time).
   [[nodiscard]] int frameCount() const;
+  //! Frames in which the fixed scenery (belts, grid, axes, background) was drawn; in the other
+  //! frames its picture was reused (it is drawn again when it, the camera or the size changed).
+  [[nodiscard]] int sceneryRenderCount() const;
   [[nodiscard]] double lastFrameMs() const;
   void setFrameTiming(bool finish);
   //! Renders a frame and returns it (device px, opaque); null before the view was first shown.
