@@ -89,6 +89,9 @@ WorkpieceGlyphs::WorkpieceGlyphs(vtkRenderer* renderer) : d(std::make_unique<Pri
     kind.mapper->ScalarVisibilityOn();
     kind.actor->SetMapper(kind.mapper);
     kind.actor->GetProperty()->SetSpecular(0.2);
+    // Closed, opaque prisms with outward faces: the faces turned away are hidden anyway, and culling
+    // them before rasterization saves Mesa's software rasterizer about half of the pieces' triangles.
+    kind.actor->GetProperty()->BackfaceCullingOn();
     renderer->AddActor(kind.actor);
   }
 }
