@@ -5,6 +5,7 @@
 #include <QElapsedTimer>
 #include <QGuiApplication>
 #include <QImage>
+#include <QMouseEvent>
 #include <algorithm>
 #include <string_view>
 #include <cstdio>
@@ -243,6 +244,33 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   part("no workpieces");
   view->setAxesVisible(true);
   view->setGridVisible(true);
+  // Orbiting while it plays: a left-button drag of 3 px per frame turns the camera, so the fixed
+  // scenery is drawn in every frame (not reused).
+  {
+    std::vector<double> c;
+    const QPointF centre(view->width() / 2.0, view->height() / 2.0);
+    const auto send = [&](QEvent::Type type, QPointF p, Qt::MouseButton button, Qt::MouseButtons buttons) {
+      QMouseEvent e(type, p, view->mapToGlobal(p), button, buttons, Qt::NoModifier);
+      QCoreApplication::sendEvent(view, &e);
+    };
+    send(QEvent::MouseButtonPress, centre, Qt::LeftButton, Qt::LeftButton);
+    const int scenery0 = view->sceneryRenderCount();
+    const int n = std::max(10, frames / 4);
+    for (int i = 0; i < n; ++i) {
+      const auto frame = source->frameAt(t0 + i / 60.0);
+      const double c0 = processCpuMs();
+      const int before = view->frameCount();
+      view->setFrame(frame);
+      send(QEvent::MouseMove, centre + QPointF(3.0 * (i + 1), 0.0), Qt::NoButton, Qt::LeftButton);
+      view->update();
+      waitForFrame(*view, before);
+      c.push_back(processCpuMs() - c0);
+    }
+    send(QEvent::MouseButtonRelease, centre + QPointF(3.0 * n, 0.0), Qt::LeftButton, Qt::NoButton);
+    std::printf("  %-28s CPU p50 %.2f ms (scenery drawn in %d of %d frames)\n", "orbiting (drag) while playing",
+                pct(c, 0.5), view->sceneryRenderCount() - scenery0, n);
+    view->setCameraPreset(widgets::CellView3D::CameraPreset::Iso);
+  }
   // PICKLINE_BENCH_3D_SHOT=FILE: the view as benchmarked (the first frame, all parts shown) as PNG.
   if (const QString shot = qEnvironmentVariable("PICKLINE_BENCH_3D_SHOT"); !shot.isEmpty()) {
     view->setFrame(source->frameAt(t0));

@@ -78,7 +78,7 @@ WorkpieceGlyphs::WorkpieceGlyphs(vtkRenderer* renderer) : d(std::make_unique<Pri
     kind.data->GetPointData()->AddArray(kind.rotation);
     kind.data->GetPointData()->AddArray(kind.colours);
     kind.mapper->SetInputData(kind.data);
-    kind.mapper->SetSourceData(prism(workpieceOutline(wk, 40), workpieceThickness(wk)));
+    kind.mapper->SetSourceData(prism(workpieceOutline(wk, 24), workpieceThickness(wk)));
     kind.mapper->ScalingOff();
     kind.mapper->OrientOn();
     kind.mapper->SetOrientationModeToRotation();  // (x, y, z) rotation angles in degrees
