@@ -252,6 +252,63 @@ class CellView3DTest : public QObject {
     QCOMPARE(view.pathPointCount(), 0);
   }
 
+  // The fixed scenery is drawn once and its picture (colour and depth) reused while only the frame
+  // changes. A frame shown after another one must be pixel for pixel the picture of a view that
+  // draws everything afresh (forced here by toggling the grid, which redraws the scenery), with
+  // nothing left of the other frame; a camera change or a scenery change draws the scenery again.
+  void reusedSceneryEqualsAFreshDraw() {
+    CellView3D view;
+    view.resize(800, 600);
+    const auto cell = pickline::cell::default_cell();
+    view.setCell(cell);
+    const auto frameWith = [&](double x0, double q1) {
+      pickline::widgets::CellFrame f;
+      f.joints = kin::JointVector{q1, 1.0, -20.0, 0.3};
+      for (std::size_t i = 0; i < 40; ++i) {
+        pickline::widgets::FrameWorkpiece w;
+        w.id = i;
+        w.kind = static_cast<pickline::sim::WorkpieceKind>(i % pickline::sim::kWorkpieceKindCount);
+        w.position = {x0 + 25.0 * static_cast<double>(i), cell.conveyor.center_y, cell.conveyor.surface_z};
+        w.status = pickline::sim::WorkpieceStatus::Queued;
+        f.workpieces.push_back(w);
+      }
+      f.caption = "frame";
+      return f;
+    };
+    const auto a = frameWith(-700.0, 0.1), b = frameWith(-650.0, 0.9);
+    view.setFrame(a);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    QVERIFY(waitFrame(view));
+    const int drawn0 = view.sceneryRenderCount();
+    QVERIFY(drawn0 >= 1);
+    const QImage imgA = view.grabFramebuffer();
+    view.setFrame(b);
+    QVERIFY(waitFrame(view));
+    const QImage imgB = view.grabFramebuffer();
+    view.setFrame(a);
+    QVERIFY(waitFrame(view));
+    const QImage imgA2 = view.grabFramebuffer();
+    QCOMPARE(view.sceneryRenderCount(), drawn0);  // three frames, five renders: scenery reused
+    QVERIFY(imgB != imgA);                        // the frames differ (arm, pieces)
+    QVERIFY2(imgA2 == imgA, "frame a after frame b differs from frame a");
+    // Everything drawn afresh: the same picture.
+    view.setGridVisible(false);
+    view.setGridVisible(true);
+    const QImage fresh = view.grabFramebuffer();
+    QCOMPARE(view.sceneryRenderCount(), drawn0 + 1);
+    QVERIFY2(fresh == imgA, "the reused scenery differs from a fresh draw");
+    // A scenery change and a camera change draw it again, and the picture changes.
+    view.setGridVisible(false);
+    const QImage noGrid = view.grabFramebuffer();
+    QCOMPARE(view.sceneryRenderCount(), drawn0 + 2);
+    QVERIFY(noGrid != imgA);
+    view.setCameraPreset(CellView3D::CameraPreset::Top);
+    const QImage top = view.grabFramebuffer();
+    QCOMPARE(view.sceneryRenderCount(), drawn0 + 3);
+    QVERIFY(top != noGrid);
+  }
+
   void cameraPresets() {
     CellView3D view;
     view.setCell(pickline::cell::default_cell());
