@@ -9,8 +9,9 @@
 // ~26 ms per frame of Mesa's software rasterizer under Xvfb for a 1500 x 950 window. A native GL
 // window swaps only its own area and the rest of the window stays raster-only.
 //
-// The host owns a vtkGenericOpenGLRenderWindow without a context of its own, one renderer and an
-// interactor. VTK renders into its render framebuffer; each frame is blitted (nearest, same size)
+// The host owns a vtkGenericOpenGLRenderWindow without a context of its own, two renderers (layer
+// 0 and layer 1 over it, one camera; with static caching the picture of layer 0 is reused between
+// frames) and an interactor. VTK renders into its render framebuffer; each frame is blitted (nearest, same size)
 // into the GL window's back buffer, which Qt swaps. Input events of the GL window (mouse, wheel,
 // keys, double-click) are re-sent to the view widget, so its event handlers (and QTest events
 // sent to it) work as for a plain widget. The pitfalls of shared/notes/qt6-vtk.md are handled:
