@@ -5,6 +5,7 @@
 #include <QElapsedTimer>
 #include <QGuiApplication>
 #include <QImage>
+#include <QMouseEvent>
 #include <algorithm>
 #include <string_view>
 #include <cstdio>
@@ -36,6 +37,13 @@ void settle(int ms) {
 double processCpuMs() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
+}
+
+// CPU time of the calling thread (the GUI thread: VTK, Mesa's vertex work and binning) [ms].
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
 }
 
@@ -168,13 +176,15 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   view->setFrameTiming(true);
   settle(300);
   const auto* source = page->playbackSource();
-  std::vector<double> total, build, render, pieces, cpu;
+  std::vector<double> total, build, render, pieces, cpu, guiCpu;
   const double t0 = 40.0;
+  const int sceneryBefore = view->sceneryRenderCount();
   for (int i = 0; i < frames; ++i) {
     const double t = t0 + i / 60.0;
     QElapsedTimer timer;
     timer.start();
     const double cpu0 = processCpuMs();
+    const double gui0 = threadCpuMs();
     const auto frame = source->frameAt(t);
     const double b = static_cast<double>(timer.nsecsElapsed()) / 1e6;
     const int before = view->frameCount();
@@ -183,6 +193,7 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
     waitForFrame(*view, before);
     total.push_back(static_cast<double>(timer.nsecsElapsed()) / 1e6);
     cpu.push_back(processCpuMs() - cpu0);
+    guiCpu.push_back(threadCpuMs() - gui0);
     build.push_back(b);
     render.push_back(view->lastFrameMs());
     const auto c = view->drawnWorkpieces();
@@ -191,6 +202,7 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
     pieces.push_back(n);
   }
   st.frames = frames;
+  const int sceneryDrawn = view->sceneryRenderCount() - sceneryBefore;
   st.piecesMin = *std::min_element(pieces.begin(), pieces.end());
   double sum = 0;
   for (double n : pieces) sum += n;
@@ -201,6 +213,8 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   st.max = pct(total, 1.0);
   st.cpuP50 = pct(cpu, 0.5);
   st.cpuP95 = pct(cpu, 0.95);
+  st.guiCpuP50 = pct(guiCpu, 0.5);
+  st.guiCpuP95 = pct(guiCpu, 0.95);
   st.buildP50 = pct(build, 0.5);
   st.buildP95 = pct(build, 0.95);
   st.renderP50 = pct(render, 0.5);
@@ -230,6 +244,33 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   part("no workpieces");
   view->setAxesVisible(true);
   view->setGridVisible(true);
+  // Orbiting while it plays: a left-button drag of 3 px per frame turns the camera, so the fixed
+  // scenery is drawn in every frame (not reused).
+  {
+    std::vector<double> c;
+    const QPointF centre(view->width() / 2.0, view->height() / 2.0);
+    const auto send = [&](QEvent::Type type, QPointF p, Qt::MouseButton button, Qt::MouseButtons buttons) {
+      QMouseEvent e(type, p, view->mapToGlobal(p), button, buttons, Qt::NoModifier);
+      QCoreApplication::sendEvent(view, &e);
+    };
+    send(QEvent::MouseButtonPress, centre, Qt::LeftButton, Qt::LeftButton);
+    const int scenery0 = view->sceneryRenderCount();
+    const int n = std::max(10, frames / 4);
+    for (int i = 0; i < n; ++i) {
+      const auto frame = source->frameAt(t0 + i / 60.0);
+      const double c0 = processCpuMs();
+      const int before = view->frameCount();
+      view->setFrame(frame);
+      send(QEvent::MouseMove, centre + QPointF(3.0 * (i + 1), 0.0), Qt::NoButton, Qt::LeftButton);
+      view->update();
+      waitForFrame(*view, before);
+      c.push_back(processCpuMs() - c0);
+    }
+    send(QEvent::MouseButtonRelease, centre + QPointF(3.0 * n, 0.0), Qt::LeftButton, Qt::NoButton);
+    std::printf("  %-28s CPU p50 %.2f ms (scenery drawn in %d of %d frames)\n", "orbiting (drag) while playing",
+                pct(c, 0.5), view->sceneryRenderCount() - scenery0, n);
+    view->setCameraPreset(widgets::CellView3D::CameraPreset::Iso);
+  }
   // PICKLINE_BENCH_3D_SHOT=FILE: the view as benchmarked (the first frame, all parts shown) as PNG.
   if (const QString shot = qEnvironmentVariable("PICKLINE_BENCH_3D_SHOT"); !shot.isEmpty()) {
     view->setFrame(source->frameAt(t0));
@@ -242,6 +283,9 @@ FrameBenchStats runCellBenchmark(MainWindow& window, int frames) {
   std::printf("frame [ms]: p50 %.2f  p95 %.2f  p99 %.2f  max %.2f   (budget 16 ms)\n", st.p50, st.p95, st.p99, st.max);
   std::printf("  CPU time of the process per frame (all threads, incl. Mesa's rasterizer): p50 %.2f  p95 %.2f\n",
               st.cpuP50, st.cpuP95);
+  std::printf("    of it the GUI thread (VTK, GL calls, Mesa's vertex work): p50 %.2f  p95 %.2f\n", st.guiCpuP50,
+              st.guiCpuP95);
+  std::printf("  fixed scenery drawn in %d of the %d frames (reused in the others)\n", sceneryDrawn, st.frames);
   std::printf("  build frame from the replay: p50 %.3f  p95 %.3f;  render + blit + glFinish: p50 %.2f  p95 %.2f\n",
               st.buildP50, st.buildP95, st.renderP50, st.renderP95);
   return st;

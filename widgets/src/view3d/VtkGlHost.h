@@ -9,8 +9,9 @@
 // ~26 ms per frame of Mesa's software rasterizer under Xvfb for a 1500 x 950 window. A native GL
 // window swaps only its own area and the rest of the window stays raster-only.
 //
-// The host owns a vtkGenericOpenGLRenderWindow without a context of its own, one renderer and an
-// interactor. VTK renders into its render framebuffer; each frame is blitted (nearest, same size)
+// The host owns a vtkGenericOpenGLRenderWindow without a context of its own, two renderers (layer
+// 0 and layer 1 over it, one camera; with static caching the picture of layer 0 is reused between
+// frames) and an interactor. VTK renders into its render framebuffer; each frame is blitted (nearest, same size)
 // into the GL window's back buffer, which Qt swaps. Input events of the GL window (mouse, wheel,
 // keys, double-click) are re-sent to the view widget, so its event handlers (and QTest events
 // sent to it) work as for a plain widget. The pitfalls of shared/notes/qt6-vtk.md are handled:
@@ -37,7 +38,12 @@ class VtkGlHost {
   VtkGlHost(const VtkGlHost&) = delete;
   VtkGlHost& operator=(const VtkGlHost&) = delete;
 
+  //! The renderer of the scene (layer 0). With static caching on, only what stays the same from
+  //! frame to frame belongs in it (its picture is reused while it and the camera are unchanged).
   [[nodiscard]] vtkRenderer* renderer() const;
+  //! The renderer drawn over it every frame (layer 1, same camera and lights, keeps the colour and
+  //! depth of layer 0): moving parts and translucent parts that must blend over them.
+  [[nodiscard]] vtkRenderer* dynamicRenderer() const;
   [[nodiscard]] vtkGenericOpenGLRenderWindow* window() const;
   [[nodiscard]] vtkGenericRenderWindowInteractor* interactor() const;
 
@@ -45,6 +51,13 @@ class VtkGlHost {
   void setResizeHandler(std::function<void(int w, int h)> handler);
   //! Called after each frame rendered (on screen or for a grab), with its time [ms].
   void setFrameHandler(std::function<void(double ms)> handler);
+  //! With caching, the picture of renderer() (colour and depth) is kept after it was drawn and
+  //! copied back for the next frames instead of drawing it again, as long as its props (their redraw
+  //! time), its settings, the camera and the size are unchanged; dynamicRenderer() draws every
+  //! frame. Off by default (then both renderers draw every frame).
+  void setStaticCaching(bool on);
+  //! Frames in which renderer() was drawn (not restored from its cached picture).
+  [[nodiscard]] int staticRenders() const;
   //! With `finish`, every frame waits for the GPU (glFinish) before its time is taken.
   void setFinishFrames(bool finish);
 

@@ -78,7 +78,7 @@ WorkpieceGlyphs::WorkpieceGlyphs(vtkRenderer* renderer) : d(std::make_unique<Pri
     kind.data->GetPointData()->AddArray(kind.rotation);
     kind.data->GetPointData()->AddArray(kind.colours);
     kind.mapper->SetInputData(kind.data);
-    kind.mapper->SetSourceData(prism(workpieceOutline(wk, 40), workpieceThickness(wk)));
+    kind.mapper->SetSourceData(prism(workpieceOutline(wk, 24), workpieceThickness(wk)));
     kind.mapper->ScalingOff();
     kind.mapper->OrientOn();
     kind.mapper->SetOrientationModeToRotation();  // (x, y, z) rotation angles in degrees
@@ -89,6 +89,9 @@ WorkpieceGlyphs::WorkpieceGlyphs(vtkRenderer* renderer) : d(std::make_unique<Pri
     kind.mapper->ScalarVisibilityOn();
     kind.actor->SetMapper(kind.mapper);
     kind.actor->GetProperty()->SetSpecular(0.2);
+    // Closed, opaque prisms with outward faces: the faces turned away are hidden anyway, and culling
+    // them before rasterization saves Mesa's software rasterizer about half of the pieces' triangles.
+    kind.actor->GetProperty()->BackfaceCullingOn();
     renderer->AddActor(kind.actor);
   }
 }
