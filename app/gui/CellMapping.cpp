@@ -15,6 +15,7 @@ widgets::ParameterSet parametersFromCell(const cell::Cell& c, const motion::Scur
   p.downHeight = c.heights.down_height;
   p.arcRadius = c.heights.arc_radius;
   p.samplePeriod = c.strategy.sample_period;
+  p.pickMode = c.strategy.pick_mode;
   return p;
 }
 
@@ -29,6 +30,7 @@ void applyParameters(const widgets::ParameterSet& p, cell::Cell& c) {
   c.heights.down_height = p.downHeight;
   c.heights.arc_radius = p.arcRadius;
   c.strategy.sample_period = p.samplePeriod;
+  c.strategy.pick_mode = p.pickMode;
 }
 
 cell::EffectorState effectorState(const cell::Cell& c, pick::Point2 effector) {

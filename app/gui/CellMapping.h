@@ -16,7 +16,7 @@ namespace pickline::gui {
 //! from `levelMove`.
 [[nodiscard]] widgets::ParameterSet parametersFromCell(const cell::Cell& cell, const motion::ScurveInput& levelMove);
 
-//! Writes the panel's numbers into `cell` (limits, heights, arc, vertical limits, v_c, T_s).
+//! Writes the panel's numbers into `cell` (limits, heights, arc, vertical limits, v_c, T_s, pick mode).
 void applyParameters(const widgets::ParameterSet& parameters, cell::Cell& cell);
 
 //! The effector state of E = (x, y) [mm, cell frame]: at the height of the first place point (where

@@ -296,7 +296,9 @@ void MainWindow::Private::buildSimulationViews() {
                      const auto* clock = cellPage->clock();
                      const bool active = clock->isPlaying() || clock->time() > clock->start();
                      workspace->setPlaybackFrame(active ? std::optional<widgets::CellFrame>(frame) : std::nullopt);
-                     if (active && plotTime && plotMode->currentIndex() == 1) plots->setCrosshairTime(*plotTime);
+                     // The playback runs the static door path: its time is not the tracking plot's.
+                     if (active && plotTime && plotMode->currentIndex() == 1 && !model->plan().isTracking())
+                       plots->setCrosshairTime(*plotTime);
                    });
 }
 
@@ -337,6 +339,9 @@ void MainWindow::Private::buildDocks() {
                    [this](const widgets::ParameterSet& before, const widgets::ParameterSet& after,
                           const QString& text, int mergeKey) {
                      if (updatingPanel) return;
+                     // Turning the tracking pick on shows its profiles (the pick-cycle plot mode).
+                     if (after.pickMode != before.pickMode && after.pickMode == pick::PickMode::Tracking)
+                       plotMode->setCurrentIndex(1);
                      undo->push(new ParameterCommand(model, before, after, text, mergeKey));
                    });
 }
@@ -529,7 +534,12 @@ void MainWindow::Private::connectModel() {
 // The plot data is built here, in the GUI thread, from the plan's samples (a copy per update).
 void MainWindow::Private::updatePlots() {
   const auto& plan = model->plan();
-  if (plotMode->currentIndex() == 1)
+  const QString cycleText = plan.isTracking() ? tr("Tracking pick of the pick cycle (x, y, z per axis)")
+                                              : tr("Door path of the pick cycle (up, level, down)");
+  if (plotMode->itemText(1) != cycleText) plotMode->setItemText(1, cycleText);
+  if (plotMode->currentIndex() == 1 && plan.isTracking())
+    plots->setData(widgets::trackingPlotData(plan.tracking, plan.parameters.samplePeriod));
+  else if (plotMode->currentIndex() == 1)
     plots->setData(widgets::doorPlotData(plan.doorPath, *plan.doorSamples));
   else
     plots->setData(widgets::scurvePlotData(plan.levelPlan.profile, *plan.levelSamples));
@@ -538,11 +548,17 @@ void MainWindow::Private::updatePlots() {
                               .arg(QStringLiteral(PICKLINE_VERSION), files->displayName())
                               .arg(plan.parameters.conveyorSpeed, 0, 'g', 6)
                               .arg(plan.parameters.samplePeriod, 0, 'g', 6));
-  if (plan.joints)
+  if (plan.isTracking()) {
+    if (plan.trackingJoints)
+      jointPlot->setTrajectory(*plan.trackingJoints, plan.cell.robot, tr("Tracking pick (q4 held)"));
+    else
+      jointPlot->clear(tr("No tracking pick: %1").arg(QString::fromStdString(plan.trackingFigures.reason)));
+  } else if (plan.joints) {
     jointPlot->setTrajectory(*plan.joints, plan.cell.robot,
                              plan.doorIsPickCycle ? tr("Door path of the pick cycle") : tr("Door path E → E + L"));
-  else
+  } else {
     jointPlot->clear(tr("No door path: nothing to check."));
+  }
 }
 
 // While an input is invalid every view shows the last valid plan: say so on each.
@@ -572,13 +588,26 @@ void MainWindow::Private::updateScene() {
   scene = widgets::makeWorkspaceScene(plan.cell, cell::in_cell_frame(plan.cell, plan.input), plan.inputValidation,
                                       plan.critical, plan.predictions, plan.method);
   scene.problems = plan.problems;
+  if (plan.isTracking() && plan.inputValidation.ok())
+    scene.tracking = widgets::makeTrackingOverlay(plan.cell, plan.tracking, plan.trackingInput.sample_period);
   scene.stale = model->validation().ok() ? std::string() : panel->validationMessage().toStdString();
   workspace->setScene(scene);
   update3d();
-  pickTable->setPredictions(plan.predictions, plan.method, plan.problems);
+  if (plan.isTracking())
+    pickTable->setTracking(plan.trackingFigures, plan.problems);
+  else
+    pickTable->setPredictions(plan.predictions, plan.method, plan.problems);
   const auto& sel = plan.selectedPrediction();
+  const auto& tf = plan.trackingFigures;
   statusPick->setText(
-      sel.reachable
+      plan.isTracking()
+          ? (tf.planned ? tr("tracking: meet %1 s, grip %2 s, cycle %3 s%4")
+                              .arg(tf.meetTime, 0, 'f', 3)
+                              .arg(tf.gripStart, 0, 'f', 3)
+                              .arg(tf.cycleTime, 0, 'f', 3)
+                              .arg(plan.problems.empty() ? QString() : tr(" — not executable"))
+                        : tr("tracking: %1").arg(QString::fromStdString(tf.reason)))
+      : sel.reachable
           ? tr("%1: T = %2 s%3%4")
                 .arg(methodText(sel.method))
                 .arg(sel.pick_time, 0, 'f', 3)
@@ -615,7 +644,8 @@ void MainWindow::Private::refreshPresets() {
   if (!study->hasLayout()) return;
   const auto& p = model->requestedParameters();
   const QList<double> key{p.level.distance, p.level.start_velocity, p.level.end_velocity, p.samplePeriod,
-                          p.effector.x,       p.effector.y,             p.workpiece.x,          p.workpiece.y};
+                          p.effector.x,       p.effector.y,             p.workpiece.x,          p.workpiece.y,
+                          static_cast<double>(p.pickMode)};
   if (key == presetKey && !panel->presets().empty()) return;
   presetKey = key;
   panel->setPresets(presetsFromLayout(study->baseLayout(), p));

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "CellMapping.h"
+#include "pickline/sim/tracking_pick_planning.hpp"
 #include "pickline/widgets/ProfilePlotData.h"
 
 namespace pickline::gui {
@@ -44,7 +45,15 @@ Validation validateRequest(PlanRequest& r, bool checkPickProblem) {
   }
   if (v.ok() && checkPickProblem)
     v = cell::validate_pick_problem(r.cell, effectorState(r.cell, r.effector), workpieceState(r.cell, r.workpiece));
+  if (v.ok() && checkPickProblem && r.parameters.pickMode == pick::PickMode::Tracking)
+    v = trackingInput(r.cell, r.effector, r.workpiece).validate();
   return v;
+}
+
+pick::TrackingPickInput trackingInput(const cell::Cell& c, pick::Point2 effector, pick::Point2 workpiece) {
+  const cell::EffectorState e = effectorState(c, effector);
+  const cell::PlacePoint back{effector.x, effector.y, e.position.z};
+  return sim::tracking_pick_input(c, e, workpieceState(c, workpiece), back);
 }
 
 std::size_t estimatedSamples(const PlanRequest& r) {
@@ -65,6 +74,10 @@ std::size_t estimatedSamples(const PlanRequest& r) {
                       motion::rest_to_rest_duration(in.down_height, limits.vertical_limits()) +
                       motion::rest_to_rest_duration(level, limits.level);
   if (std::isfinite(door)) samples += door / period + 2.0;
+  // The tracking pick: its plot samples (three axes) and the 1 ms joint checks of its meet-time
+  // search (about a door path's worth of samples per candidate, a few candidates).
+  if (r.parameters.pickMode == pick::PickMode::Tracking && std::isfinite(door))
+    samples += 3.0 * (2.0 * door / period + 2.0) + 8.0 * (2.0 * door / 1e-3);
   return static_cast<std::size_t>(std::min(samples, 1e15));
 }
 
@@ -129,8 +142,67 @@ void findProblems(WorkbenchPlan& plan) {
                                   .arg(a.r_min, 0, 'f', 1)
                                   .toStdString());
   }
+  if (plan.isTracking()) {
+    // The tracking pick is what is shown: the static door path's joint check is the comparison's.
+    const auto& t = plan.tracking;
+    if (plan.inputValidation.ok() && !t.planned())
+      plan.problems.push_back(QStringLiteral("tracking pick: %1").arg(QString::fromLatin1(pick::to_string(t.status).data(),
+                                                                                         static_cast<qsizetype>(pick::to_string(t.status).size())))
+                                  .toStdString() +
+                              (t.status == pick::TrackingPickStatus::InvalidInput && !t.error.message.empty()
+                                   ? ": " + t.error.message
+                                   : std::string()));
+    if (t.planned() && t.joints.violation)
+      plan.problems.push_back("tracking pick " + describeViolation(*t.joints.violation));
+    return;
+  }
   if (plan.joints && plan.joints->report.violation)
     plan.problems.push_back(describeViolation(*plan.joints->report.violation));
+}
+
+// The tracking pick of the plan and its figures beside the selected static pick's.
+void planTracking(WorkbenchPlan& plan, const cell::EffectorState& effector) {
+  const auto& c = plan.cell;
+  plan.trackingInput = trackingInput(c, plan.effector, plan.workpiece);
+  plan.tracking = pick::plan_tracking_pick(plan.trackingInput);
+  const auto& t = plan.tracking;
+  auto& f = plan.trackingFigures;
+  f.planned = t.planned();
+  f.reason = std::string(pick::to_string(t.status));
+  f.staticPick = plan.selectedPrediction();
+  const cell::BeltFrame frame = cell::belt_frame(c.conveyor);
+  if (t.planned()) {
+    f.meetTime = t.meet_time;
+    f.gripStart = t.grip_start;
+    f.followDuration = t.leave_start - t.meet_time;
+    f.wait = std::max(0.0, t.meet_time - t.earliest_meet);
+    f.candidates = t.candidates;
+    const cell::CellPoint m = frame.to_cell(t.meeting, t.approach_z);
+    f.meeting = {m.x, m.y};
+    // Back at E: the leave ends above E at the lift height; the vertical descent to E's height.
+    motion::ScurveInput down;
+    down.distance = std::max(t.lift_z - effector.position.z, 0.0);
+    down.limits = cell::vertical_limits(c);
+    const auto d = motion::plan_scurve(down);
+    f.cycleTime = t.duration + (d.ok() ? d.profile.duration : 0.0);
+    // The joints of the plan as the core checked them (robot in the belt frame, the elbow and q4
+    // of E held, the input's T_s): the frames are a rotation, so the joints are the cell's.
+    kinematics::FeasibilityOptions opt;
+    opt.rotation_mode = kinematics::RotationMode::Joint;
+    opt.start_joints = plan.trackingInput.start_joints;
+    if (plan.trackingInput.robot)
+      plan.trackingJoints = std::make_shared<const kinematics::JointTrajectory>(kinematics::joint_trajectory(
+          *plan.trackingInput.robot, t.sample(plan.trackingInput.sample_period), opt));
+  }
+  const auto& sp = f.staticPick;
+  if (sp.reachable) {
+    const double z = c.conveyor.surface_z;
+    const cell::PlacePoint back{plan.effector.x, plan.effector.y, effector.position.z};
+    const auto place = path::plan_door_path(
+        cell::place_move_input(c, cell::CellPoint{sp.pick_point.x, sp.pick_point.y, z}, back, plan.input.limits));
+    f.staticCycleValid = place.ok();
+    if (place.ok()) f.staticCycleTime = sp.pick_time + c.strategy.grip_time + place.path.times.t_total;
+  }
 }
 
 }  // namespace
@@ -182,6 +254,8 @@ WorkbenchPlan computePlan(const PlanRequest& r) {
   } else {
     plan.doorSamples = std::make_shared<const std::vector<motion::ProfileState>>();
   }
+  plan.pickMode = r.parameters.pickMode;
+  if (plan.isTracking() && plan.inputValidation.ok()) planTracking(plan, effector);
   findProblems(plan);
   plan.computeMicroseconds =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();

@@ -17,7 +17,9 @@
 #include "pickline/path/door_path.hpp"
 #include "pickline/pick/critical_points.hpp"
 #include "pickline/pick/prediction.hpp"
+#include "pickline/pick/tracking_prediction.hpp"
 #include "pickline/widgets/ParameterSet.h"
+#include "pickline/widgets/PredictionTable.h"
 
 namespace pickline::gui {
 
@@ -64,19 +66,41 @@ struct WorkbenchPlan {
   //! The joints of the door path at T_s (inverse kinematics of every sample, q', q'' by finite
   //! differences) and the 1 ms check's report against the robot's joint limits.
   std::shared_ptr<const kinematics::JointTrajectory> joints;
+  //! parameters.pickMode (the cell's /strategy/pick_mode). With Tracking the pick shown is the
+  //! tracking pick below; the static predictions and door path stay, for comparison.
+  pick::PickMode pickMode{pick::PickMode::Static};
+  //! Tracking mode: the tracking pick's input (trackingInput(): belt frame, leaving back to E) and
+  //! pick::plan_tracking_pick of it; default (InvalidInput, not planned) in static mode.
+  pick::TrackingPickInput trackingInput;
+  pick::TrackingPickPlan tracking;
+  //! Tracking mode: the tracking pick's figures beside the selected static pick's (the table's rows).
+  widgets::TrackingFigures trackingFigures;
+  //! Tracking mode: the joints of the tracking pick at T_s (cell frame, q4 held) for the
+  //! joint-space plot; null when it is not planned.
+  std::shared_ptr<const kinematics::JointTrajectory> trackingJoints;
   //! Why what is shown cannot be executed, one sentence each (empty: feasible): D off the belt, a
   //! level move through the base column, the first joint-limit violation of the door path.
   std::vector<std::string> problems;
   double computeMicroseconds{0.0};                  //!< wall time of computePlan() [us]
 
+  //! Tracking mode is on (pickMode == Tracking).
+  [[nodiscard]] bool isTracking() const noexcept { return pickMode == pick::PickMode::Tracking; }
   //! The prediction of `method` (an InvalidInput result when there is none).
   [[nodiscard]] const pick::PredictionResult& selectedPrediction() const;
 };
 
 //! The GUI's checks of a request, cheapest first: the cell, the level S-curve (planned into
 //! request.levelPlan), its sampling at T_s within kMaxPlotSamples, and, when `checkPickProblem`,
-//! the prediction problem of the cell for E and D. The message names the field.
+//! the prediction problem of the cell for E and D, and in tracking mode the tracking pick's input
+//! (trackingInput(): v_c below the x axis' F / sqrt(2), "problem.conveyor_velocity"). The message
+//! names the field.
 [[nodiscard]] Validation validateRequest(PlanRequest& request, bool checkPickProblem = true);
+
+//! The tracking pick's input of a request: sim::tracking_pick_input (the one mapping
+//! cell::prediction_input, lift = L_up, grip dwell, the robot and E's joints, T_s clamped to the
+//! core's [1e-4, 0.1] s), leaving back to E (at the lift height; x, y of E), hold_norm on.
+[[nodiscard]] pick::TrackingPickInput trackingInput(const cell::Cell& cell, pick::Point2 effector,
+                                                    pick::Point2 workpiece);
 
 //! Upper bound of the samples computePlan() will compute: the level move (unless reused) and the
 //! longest door path the pick area allows (closed-form rest-to-rest times).

@@ -67,6 +67,9 @@ constexpr CoreField kCoreFields[] = {
     {"/heights/vertical_limits/max_acceleration", ParameterField::VerticalMaxAcceleration},
     {"/heights/vertical_limits/max_jerk", ParameterField::VerticalMaxJerk},
     {"/conveyor/speed", ParameterField::ConveyorSpeed},
+    // The tracking pick's input (pick::TrackingPickInput::validate): v_c against the x axis' F.
+    {"problem.conveyor_velocity", ParameterField::ConveyorSpeed},
+    {"lift_height", ParameterField::LiftUp},
     {"/heights/up_height", ParameterField::LiftUp},
     {"/heights/down_height", ParameterField::LiftDown},
     {"/heights/arc_radius", ParameterField::ArcRadius},

@@ -130,6 +130,7 @@ struct ParametersPanel::Private {
   std::array<double, kParameterFieldCount> sliderCentre{};  // logarithmic rows: the span's centre
   QComboBox* presetCombo{nullptr};
   QCheckBox* separateVertical{nullptr};
+  QComboBox* pickMode{nullptr};
   QLabel* message{nullptr};
   QVBoxLayout* outer{nullptr};
   std::array<QGridLayout*, kParameterFieldCount> grids{};
@@ -173,6 +174,10 @@ struct ParametersPanel::Private {
     {
       QSignalBlocker b(separateVertical);
       separateVertical->setChecked(current.separateVerticalLimits);
+    }
+    {
+      QSignalBlocker b(pickMode);
+      pickMode->setCurrentIndex(pickMode->findData(static_cast<int>(current.pickMode)));
     }
     for (const auto& row : kRows) {
       const int i = static_cast<int>(row.field);
@@ -273,6 +278,34 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent), d(std::make
     d->showValues();
     emit parametersEdited(before, after, on ? tr("Separate vertical limits") : tr("Vertical limits = level limits"), -1);
   });
+
+  // The pick mode heads the door-path group: it decides what the door path ends in.
+  {
+    auto* label = new QLabel(tr("Pick"), this);
+    label->setToolTip(tr("How the robot picks (the cell's /strategy/pick_mode)"));
+    d->pickMode = new QComboBox(this);
+    d->pickMode->setObjectName(QStringLiteral("pickModeBox"));
+    d->pickMode->addItem(tr("static (door path, the paper's)"), static_cast<int>(pick::PickMode::Static));
+    d->pickMode->addItem(tr("tracking (meet, follow, leave)"), static_cast<int>(pick::PickMode::Tracking));
+    d->pickMode->setToolTip(
+        tr("static: the door path ends at rest over the predicted pick point (the paper's pick); tracking: the tool "
+           "meets the workpiece at its velocity, follows it for the descent, the grip and the lift, then leaves "
+           "(x, y at the level limits / √2 per axis)"));
+    const int r = 2 * rowIndex[1]++;
+    grids[1]->addWidget(label, r, 0);
+    grids[1]->addWidget(d->pickMode, r, 1, 1, 2);
+    connect(d->pickMode, qOverload<int>(&QComboBox::activated), this, [this](int index) {
+      const auto mode = static_cast<pick::PickMode>(d->pickMode->itemData(index).toInt());
+      if (mode == d->current.pickMode) return;
+      const ParameterSet before = d->current;
+      d->current.pickMode = mode;
+      d->showActivePreset();
+      emit parametersEdited(before, d->current,
+                            tr("Pick mode = %1").arg(QString::fromLatin1(pick::to_string(mode).data(),
+                                                                         static_cast<qsizetype>(pick::to_string(mode).size()))),
+                            -1);
+    });
+  }
 
   for (const auto& row : kRows) {
     const int i = static_cast<int>(row.field);
@@ -444,5 +477,6 @@ int ParametersPanel::invalidField() const { return d->invalid; }
 QDoubleSpinBox* ParametersPanel::spinBox(ParameterField field) const { return d->spins[static_cast<int>(field)]; }
 QSlider* ParametersPanel::slider(ParameterField field) const { return d->sliders[static_cast<int>(field)]; }
 QComboBox* ParametersPanel::presetBox() const { return d->presetCombo; }
+QComboBox* ParametersPanel::pickModeBox() const { return d->pickMode; }
 
 }  // namespace pickline::widgets

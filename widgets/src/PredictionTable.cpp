@@ -12,6 +12,37 @@ QString latin1(std::string_view s) { return QString::fromLatin1(s.data(), static
 }  // namespace
 
 PredictionTable::PredictionTable(QWidget* parent) : QTableWidget(3, 8, parent) {
+  setColumns(false);
+  verticalHeader()->hide();
+  setEditTriggers(QAbstractItemView::NoEditTriggers);
+  setSelectionMode(QAbstractItemView::NoSelection);
+  horizontalHeader()->setStretchLastSection(false);
+  const int row = fontMetrics().height() + 6;
+  verticalHeader()->setDefaultSectionSize(row);
+  setMinimumHeight(4 * row + 8);
+  setMaximumHeight(7 * row + 12);  // three methods and up to three problem rows
+}
+
+void PredictionTable::setColumns(bool tracking) {
+  if (tracking) {
+    setHorizontalHeaderLabels({tr("Pick"), tr("grip at T [s]"), tr("meet T_m [s]"), tr("follow [s]"),
+                               tr("cycle E→E [s]"), tr("x, y [mm]"), tr("wait [s]"), tr("checks")});
+    const QStringList tips{
+        tr("tracking: meet the workpiece at its velocity, follow it for descent, grip and lift, leave back to E; "
+           "static: the selected method's door path, for comparison"),
+        tr("the gripper starts closing: tracking at the end of the descent while following, static at the arrival "
+           "at F"),
+        tr("T_m: the tool is above the workpiece, moving with it at v_c (tracking only)"),
+        tr("descent + grip dwell + lift while moving with the workpiece (tracking only)"),
+        tr("now → back at E at rest with the workpiece: tracking = its plan (leave to E) + the descent to E's "
+           "height; static = T + grip dwell + the place door path F → E"),
+        tr("tracking: the meeting point M; static: the pick point F (cell frame)"),
+        tr("tracking: T_m − the earliest meet the limits allow (the area's entry or the joint limits move it "
+           "later); static: the wait at F"),
+        tr("tracking: meet times checked in joint space; static: solver iterations")};
+    for (int c = 0; c < tips.size(); ++c) horizontalHeaderItem(c)->setToolTip(tips[c]);
+    return;
+  }
   setHorizontalHeaderLabels({tr("Method"), tr("T [s]"), tr("T_total [s]"), tr("wait [s]"),
                              tr("pick x, y [mm]"), tr("part"), tr("interval"), tr("iterations")});
   const QStringList tips{tr("proposed: the paper's interval method; ni: Newton-Raphson baseline; exhaustive: dense "
@@ -25,18 +56,15 @@ PredictionTable::PredictionTable(QWidget* parent) : QTableWidget(3, 8, parent) {
                          tr("index of the interval of D's path (between two critical points c1, c2, …)"),
                          tr("solver iterations: root-finder steps (proposed, ni) or function evaluations (exhaustive)")};
   for (int c = 0; c < tips.size(); ++c) horizontalHeaderItem(c)->setToolTip(tips[c]);
-  verticalHeader()->hide();
-  setEditTriggers(QAbstractItemView::NoEditTriggers);
-  setSelectionMode(QAbstractItemView::NoSelection);
-  horizontalHeader()->setStretchLastSection(false);
-  const int row = fontMetrics().height() + 6;
-  verticalHeader()->setDefaultSectionSize(row);
-  setMinimumHeight(4 * row + 8);
-  setMaximumHeight(7 * row + 12);  // three methods and up to three problem rows
 }
 
 void PredictionTable::setPredictions(const std::vector<pick::PredictionResult>& preds, pick::Method selected,
                                      const std::vector<std::string>& problems) {
+  if (m_tracking) {
+    m_tracking = false;
+    clearSpans();
+    setColumns(false);
+  }
   m_problems.clear();
   for (const auto& p : problems) m_problems << QString::fromStdString(p);
   setRowCount(static_cast<int>(preds.size() + problems.size()));
@@ -78,7 +106,68 @@ void PredictionTable::setPredictions(const std::vector<pick::PredictionResult>& 
       it->setForeground(palette().color(QPalette::Text));
     }
   }
-  const int first = static_cast<int>(preds.size());
+  setProblemRows(static_cast<int>(preds.size()));
+}
+
+void PredictionTable::setRow(int r, const QStringList& cells, bool bold) {
+  for (int c = 0; c < columnCount(); ++c) {
+    auto* it = item(r, c);
+    if (!it) {
+      it = new QTableWidgetItem;
+      setItem(r, c, it);
+    }
+    const QString text = c < cells.size() ? cells[c] : QString();
+    if (it->text() != text) it->setText(text);
+    it->setToolTip(QString());
+    it->setForeground(palette().color(QPalette::Text));
+    QFont f = it->font();
+    if (f.bold() != bold) {
+      f.setBold(bold);
+      it->setFont(f);
+    }
+  }
+  if (columnSpan(r, 1) > 1) setSpan(r, 1, 1, 1);
+}
+
+void PredictionTable::setTracking(const TrackingFigures& t, const std::vector<std::string>& problems) {
+  if (!m_tracking) {
+    m_tracking = true;
+    clearSpans();
+    setColumns(true);
+  }
+  m_problems.clear();
+  for (const auto& p : problems) m_problems << QString::fromStdString(p);
+  setRowCount(2 + static_cast<int>(problems.size()));
+  const auto s = [](double v) { return QString::number(v, 'f', 4); };
+  if (t.planned) {
+    setRow(0,
+           {tr("tracking"), s(t.gripStart), s(t.meetTime), s(t.followDuration), s(t.cycleTime),
+            QStringLiteral("%1, %2").arg(t.meeting.x, 0, 'f', 1).arg(t.meeting.y, 0, 'f', 1), s(t.wait),
+            QString::number(t.candidates)},
+           true);
+  } else {
+    setRow(0, {tr("tracking"), QString::fromStdString(t.reason)}, true);
+    setSpan(0, 1, 1, columnCount() - 1);
+    item(0, 1)->setForeground(QColor(0xa4, 0x00, 0x00));
+    item(0, 1)->setToolTip(QString::fromStdString(t.reason));
+  }
+  const auto& p = t.staticPick;
+  const QString name = tr("static (%1)").arg(latin1(pick::to_string(p.method)));
+  if (p.reachable) {
+    setRow(1,
+           {name, s(p.pick_time), QStringLiteral("—"), QStringLiteral("—"),
+            t.staticCycleValid ? s(t.staticCycleTime) : tr("n/a"),
+            QStringLiteral("%1, %2").arg(p.pick_point.x, 0, 'f', 1).arg(p.pick_point.y, 0, 'f', 1), s(p.wait_time),
+            QString::number(p.iterations)},
+           false);
+  } else {
+    setRow(1, {name, QString::fromStdString(std::string(p.reason()))}, false);
+    setSpan(1, 1, 1, columnCount() - 1);
+  }
+  setProblemRows(2);
+}
+
+void PredictionTable::setProblemRows(int first) {
   for (int k = 0; k < m_problems.size(); ++k) {
     const int r = first + k;
     for (int c = 0; c < columnCount(); ++c) {

@@ -1,5 +1,6 @@
 #include "pickline/widgets/ProfilePlotData.h"
 
+#include <array>
 #include <cmath>
 
 namespace pickline::widgets {
@@ -71,6 +72,42 @@ ProfilePlotData doorPlotData(const path::DoorPath& path, std::vector<motion::Pro
   ProfilePlotData d;
   d.moves = doorPathMoves(path);
   d.samples = std::move(samples);
+  return d;
+}
+
+ProfilePlotData trackingPlotData(const pick::TrackingPickPlan& plan, double period) {
+  ProfilePlotData d;
+  if (!plan.planned() || !motion::validate_sampling(plan.duration, period).ok()) return d;
+  // The axes' limits as planned: x, y of the intercept, z of the follow's descent.
+  std::array<motion::MotionLimits, 3> limits{};
+  if (plan.intercept.profile.axes.size() >= 2) {
+    limits[0] = plan.intercept.profile.axes[0].input.limits;
+    limits[1] = plan.intercept.profile.axes[1].input.limits;
+  }
+  limits[2] = plan.follow.descent_profile.input.limits;
+  d.axes = {{"x (belt)", {}, limits[0]}, {"y", {}, limits[1]}, {"z", {}, limits[2]}};
+  const auto n = static_cast<std::size_t>(std::floor(plan.duration / period));
+  for (auto& a : d.axes) a.samples.reserve(n + 2);
+  const auto push = [&](double t) {
+    const path::TrackingSample s = plan.at(t);
+    d.axes[0].samples.push_back({t, s.jx, s.ax, s.vx, s.x});
+    d.axes[1].samples.push_back({t, s.jy, s.ay, s.vy, s.y});
+    d.axes[2].samples.push_back({t, s.jz, s.az, s.vz, s.z});
+  };
+  for (std::size_t k = 0; k <= n; ++k) push(static_cast<double>(k) * period);
+  if (d.axes[0].samples.back().t < plan.duration) push(plan.duration);
+  d.samples = d.axes[0].samples;
+  const double tRise = plan.rise.duration;
+  d.phases = {{"rise", 0.0, tRise},
+              {"intercept", tRise, plan.meet_time},
+              {"descent", plan.meet_time, plan.grip_start},
+              {"grip", plan.grip_start, plan.grip_end},
+              {"lift", plan.grip_end, plan.leave_start},
+              {"leave", plan.leave_start, plan.duration}};
+  d.title = "Tracking pick";
+  d.figures = {{"T_m (meet)", plan.meet_time},
+               {"follow", plan.leave_start - plan.meet_time},
+               {"T", plan.duration}};
   return d;
 }
 

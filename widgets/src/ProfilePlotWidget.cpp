@@ -269,7 +269,13 @@ void ProfilePlotWidget::Private::applyData(bool keepZoom) {
   // y ranges: the samples, planned and pinned (one pass over each for all four plots), and the
   // limits (shown by the axes only when fitLimits).
   std::array<double, kPlots> dataMin{}, dataMax{};
-  for (const std::vector<motion::ProfileState>* set : {&data.samples, &pinned.samples})
+  std::vector<const std::vector<motion::ProfileState>*> sets{&data.samples, &pinned.samples};
+  std::vector<const std::vector<motion::ProfileState>*> extra;  // tracking mode: y, z
+  for (std::size_t k = 1; k < data.axes.size(); ++k) {
+    sets.push_back(&data.axes[k].samples);
+    extra.push_back(&data.axes[k].samples);
+  }
+  for (const std::vector<motion::ProfileState>* set : sets)
     for (const auto& s : *set)
       for (int i = 0; i < kPlots; ++i) {
         const double v = valueOf(s, i);
@@ -279,6 +285,7 @@ void ProfilePlotWidget::Private::applyData(bool keepZoom) {
   for (int i = 0; i < kPlots; ++i) {
     auto& plot = *plots[i];
     plot.setSamples(&data.samples);
+    plot.setExtraSamples(extra);
     plot.setPinnedSamples(pinned.samples.empty() ? nullptr : &pinned.samples);
     const auto [up, lo] = profile::limitLines(data, i);
     plot.setLimits(up, lo);
@@ -502,6 +509,15 @@ bool ProfilePlotWidget::isDoorPathMode() const { return d->data.moves.size() > 1
 
 QList<QPointF> ProfilePlotWidget::seriesPoints(Quantity quantity) const {
   return d->plots[static_cast<int>(quantity)]->series()->points();
+}
+
+bool ProfilePlotWidget::isTrackingMode() const { return !d->data.axes.empty(); }
+
+QList<QPointF> ProfilePlotWidget::axisSeriesPoints(Quantity quantity, int axis) const {
+  const auto& plot = *d->plots[static_cast<int>(quantity)];
+  if (axis == 0) return plot.series()->points();
+  const auto* line = axis > 0 ? plot.extraLine(static_cast<std::size_t>(axis - 1)) : nullptr;
+  return line && axis < static_cast<int>(d->data.axes.size()) ? line->points() : QList<QPointF>{};
 }
 
 QList<QPointF> ProfilePlotWidget::samplePoints(Quantity quantity) const {

@@ -5,6 +5,8 @@
 //   workspace/WorkspaceToolTips  what the tooltip says at a pixel
 #include "pickline/widgets/WorkspaceView.h"
 
+#include "pickline/cell/frames.hpp"
+
 #include <QFontMetricsF>
 #include <QHelpEvent>
 #include <QImage>
@@ -12,6 +14,7 @@
 #include <QPainter>
 #include <QToolTip>
 #include <QWheelEvent>
+#include <algorithm>
 #include <cmath>
 
 #include "workspace/PlaybackOverlay.h"
@@ -34,6 +37,40 @@ WorkspaceScene makeWorkspaceScene(const cell::Cell& cell, const pick::Prediction
   else
     s.message = inputValidation.message;
   return s;
+}
+
+TrackingOverlay makeTrackingOverlay(const cell::Cell& cell, const pick::TrackingPickPlan& plan, double period) {
+  TrackingOverlay o;
+  o.planned = plan.planned();
+  if (!o.planned) {
+    o.reason = std::string(pick::to_string(plan.status));
+    if (plan.status == pick::TrackingPickStatus::InvalidInput && !plan.error.message.empty())
+      o.reason += ": " + plan.error.message;
+    return o;
+  }
+  const cell::BeltFrame frame = cell::belt_frame(cell.conveyor);
+  const auto toCell = [&](pick::Point2 p) {
+    const cell::CellPoint c = frame.to_cell(p, 0.0);
+    return pick::Point2{c.x, c.y};
+  };
+  o.meeting = toCell(plan.meeting);
+  o.grip = toCell(plan.grip_point);
+  const auto leave = plan.at(plan.leave_start), end = plan.at(plan.duration);
+  o.leave = toCell({leave.x, leave.y});
+  o.end = toCell({end.x, end.y});
+  o.meetTime = plan.meet_time;
+  o.gripStart = plan.grip_start;
+  o.leaveStart = plan.leave_start;
+  o.duration = plan.duration;
+  const double step = std::max({period, plan.duration / 2000.0, 1e-5});
+  const auto n = static_cast<std::size_t>(std::floor(plan.duration / step));
+  o.path.reserve(n + 2);
+  for (std::size_t k = 0; k <= n; ++k) {
+    const auto s = plan.at(static_cast<double>(k) * step);
+    o.path.push_back(toCell({s.x, s.y}));
+  }
+  o.path.push_back(o.end);
+  return o;
 }
 
 std::string trajectoryCaseText(pick::TrajectoryCase c) {

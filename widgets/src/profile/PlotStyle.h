@@ -59,6 +59,13 @@ inline QString formatValue(double v) {
   return QString::number(v, 'f', 3);
 }
 
+//! Tracking mode: the colour of axis k >= 1 (y, z; axis 0 is drawn in the plot's own colour) and
+//! the dash of every axis as the summary's legend writes it.
+inline QColor axisColor(int k) {
+  return k == 1 ? QColor(0x55, 0x55, 0x55) : QColor(0xc0, 0x30, 0x80);
+}
+inline const char* axisDash(int k) { return k == 0 ? "━" : k == 1 ? "╍" : "┈"; }
+
 inline const QColor kLimitColor(0xd6, 0x27, 0x28);
 inline const QColor kBoundaryColor(0x70, 0x70, 0x70);
 inline const QColor kCrosshairColor(0x20, 0x20, 0x20);

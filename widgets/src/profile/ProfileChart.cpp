@@ -99,6 +99,42 @@ ProfileChart::ProfileChart(int index, QWidget* parent)
   m_overlay = std::make_unique<PlotOverlay>(chart, st.color);
 }
 
+void ProfileChart::setExtraSamples(std::vector<const std::vector<motion::ProfileState>*> samples) {
+  m_extra = std::move(samples);
+  while (m_extraLines.size() < m_extra.size()) {
+    const int k = static_cast<int>(m_extraLines.size()) + 1;
+    auto* line = new QLineSeries();
+    line->setPen(QPen(axisColor(k), 1.6, k == 1 ? Qt::DashLine : Qt::DotLine));
+    m_chart->addSeries(line);
+    line->attachAxis(m_axisX);
+    line->attachAxis(m_axisY);
+    m_extraLines.push_back(line);
+  }
+  for (std::size_t k = m_extra.size(); k < m_extraLines.size(); ++k)
+    if (m_extraLines[k]->count() > 0) m_extraLines[k]->clear();
+}
+
+void ProfileChart::rebuildExtra() {
+  const QRectF area = m_chart->plotArea();
+  const double t0 = m_axisX->min(), t1 = m_axisX->max();
+  const bool laidOut = t1 > t0 && m_axisY->max() > m_axisY->min() && area.width() >= 2 && area.height() >= 2;
+  std::vector<QPointF> pts;
+  for (std::size_t k = 0; k < m_extra.size(); ++k) {
+    const auto* s = m_extra[k];
+    if (!s || s->empty()) {
+      m_extraLines[k]->clear();
+      continue;
+    }
+    const auto [b, e] = laidOut ? visibleStretch(*s, t0, t1) : std::pair<std::size_t, std::size_t>{0, s->size()};
+    pts.clear();
+    appendSamplePoints(*s, m_index, b, e, pts);
+    if (laidOut)
+      m_extraLines[k]->replace(thinPolyline(pts, pixelScale(), 0.25));
+    else
+      m_extraLines[k]->replace(QList<QPointF>(pts.begin(), pts.end()));
+  }
+}
+
 void ProfileChart::setLimits(const QList<QPointF>& upper, const QList<QPointF>& lower) {
   m_limitUpper->replace(upper);
   m_limitLower->replace(lower);
@@ -196,6 +232,7 @@ void ProfileChart::rebuildSeries() {
   } else {
     m_series->clear();
   }
+  rebuildExtra();
   rebuildPinned();
   rebuildLive();
 }

@@ -41,6 +41,11 @@ class ProfileChart {
   void setSamples(const std::vector<motion::ProfileState>* samples) { m_samples = samples; }
   //! The pinned samples drawn grey behind the planned ones (A/B comparison), or nullptr.
   void setPinnedSamples(const std::vector<motion::ProfileState>* samples) { m_pinned = samples; }
+  //! Tracking mode: the other axes' samples (y, z), drawn beside the planned series in
+  //! axisColor(k + 1), thinned like it; empty: none. The pointers stay the caller's.
+  void setExtraSamples(std::vector<const std::vector<motion::ProfileState>*> samples);
+  //! The drawn series of extra axis k (0: y, 1: z), or nullptr.
+  [[nodiscard]] QLineSeries* extraLine(std::size_t k) const { return k < m_extraLines.size() ? m_extraLines[k] : nullptr; }
   //! The dashed limit lines (upper, and lower for two-sided limits).
   void setLimits(const QList<QPointF>& upper, const QList<QPointF>& lower);
   //! Extent of the samples (planned and pinned) and of the limit lines [the plot's unit]. The y
@@ -94,6 +99,9 @@ class ProfileChart {
   const std::vector<motion::ProfileState>* m_samples{nullptr};
   const std::vector<motion::ProfileState>* m_pinned{nullptr};
   std::vector<QPointF> m_visible;
+  std::vector<const std::vector<motion::ProfileState>*> m_extra;
+  std::vector<QLineSeries*> m_extraLines;
+  void rebuildExtra();
   RollingSeries m_live;
   std::pair<double, double> m_extent{0.0, 1.0};
   std::pair<double, double> m_limitExtent{0.0, 0.0};

@@ -14,6 +14,21 @@ QString latin1(std::string_view s) { return QString::fromLatin1(s.data(), static
 }  // namespace
 
 QString summaryHtml(const ProfilePlotData& data) {
+  if (!data.axes.empty()) {
+    // Tracking mode: the key times, then the axes' line styles (the legend of the plots).
+    QStringList parts;
+    for (const auto& [label, value] : data.figures)
+      parts << QStringLiteral("%1 = <b>%2 s</b>").arg(QString::fromStdString(label).toHtmlEscaped()).arg(value, 0, 'f', 4);
+    QStringList legend;
+    for (std::size_t k = 0; k < data.axes.size(); ++k)
+      legend << QStringLiteral("<span style=\"color:%1\">%2 %3</span>")
+                    .arg(k == 0 ? QStringLiteral("#202020") : axisColor(static_cast<int>(k)).name(),
+                         QString::fromUtf8(axisDash(static_cast<int>(k))),
+                         QString::fromStdString(data.axes[k].label).toHtmlEscaped());
+    return QStringLiteral("<b>%1</b> &nbsp; %2 &nbsp;&nbsp; %3")
+        .arg(QString::fromStdString(data.title).toHtmlEscaped(), parts.join(QStringLiteral(" &nbsp; ")),
+             legend.join(QStringLiteral(" &nbsp;")));
+  }
   if (data.moves.empty()) return QObject::tr("<i>No profile</i>");
   if (data.moves.size() == 1) {
     const auto& p = data.moves.front().profile;
@@ -43,6 +58,19 @@ QString summaryHtml(const ProfilePlotData& data) {
 
 QString captionText(const ProfilePlotData& data) {
   QStringList lines;
+  if (!data.axes.empty()) {
+    QStringList parts;
+    for (const auto& [label, value] : data.figures)
+      parts << QStringLiteral("%1 = %2 s").arg(QString::fromStdString(label)).arg(value, 0, 'f', 4);
+    lines << QStringLiteral("%1: %2").arg(QString::fromStdString(data.title), parts.join(QStringLiteral(", ")));
+    for (const auto& a : data.axes)
+      lines << QObject::tr("%1: F = %2 mm/s, a_max = %3 mm/s², J_max = %4 mm/s³")
+                   .arg(QString::fromStdString(a.label))
+                   .arg(a.limits.max_velocity, 0, 'g', 6)
+                   .arg(a.limits.max_acceleration, 0, 'g', 6)
+                   .arg(a.limits.max_jerk, 0, 'g', 6);
+    return lines.join(QLatin1Char('\n'));
+  }
   double total = 0.0;
   for (const auto& m : data.moves) {
     const auto& in = m.profile.input;
@@ -65,12 +93,25 @@ QString captionText(const ProfilePlotData& data) {
 
 double totalDuration(const ProfilePlotData& data) {
   double end = 0.0;
+  for (const auto& ph : data.phases) end = std::max(end, ph.end);
   for (const auto& m : data.moves) end = std::max(end, m.timeOffset + m.profile.duration);
   return end;
 }
 
 Boundaries boundariesOf(const ProfilePlotData& data) {
   Boundaries b;
+  if (!data.phases.empty()) {
+    // Tracking mode: a dashed line at the end of every phase, the phase's name over its span
+    // (phases of zero length, e.g. no grip dwell, are not labelled).
+    for (const auto& ph : data.phases) {
+      b.end = std::max(b.end, ph.end);
+      if (!(ph.end > ph.start)) continue;
+      b.spans.emplace_back(ph.start, ph.end);
+      b.labels << QString::fromStdString(ph.label);
+      b.times.push_back(ph.end);
+    }
+    return b;
+  }
   const bool door = data.moves.size() > 1;
   for (const auto& m : data.moves) {
     b.end = std::max(b.end, m.timeOffset + m.profile.duration);
@@ -95,6 +136,18 @@ Boundaries boundariesOf(const ProfilePlotData& data) {
 
 std::pair<QList<QPointF>, QList<QPointF>> limitLines(const ProfilePlotData& data, int quantity) {
   QList<QPointF> up, lo;
+  if (!data.axes.empty()) {
+    // Tracking mode: the first axis' (x, along the belt) jerk, acceleration and velocity limits,
+    // two-sided (the axes move both ways); no position limit.
+    const auto& lim = data.axes.front().limits;
+    const double a = 0.0, b = totalDuration(data);
+    const double hi = quantity == 0 ? lim.max_jerk : quantity == 1 ? lim.max_acceleration : lim.max_velocity;
+    if (quantity <= 2 && hi > 0.0) {
+      up << QPointF(a, hi) << QPointF(b, hi);
+      lo << QPointF(a, -hi) << QPointF(b, -hi);
+    }
+    return {up, lo};
+  }
   for (const auto& m : data.moves) {
     const auto& lim = m.profile.input.limits;
     const double a = m.timeOffset, b = m.timeOffset + m.profile.duration;

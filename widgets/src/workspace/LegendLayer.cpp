@@ -40,6 +40,9 @@ class LegendLayer final : public WorkspaceLayer {
            QObject::tr("%1%2").arg(style::methodLabel(m), sel ? QObject::tr(" (selected)") : QString()),
            sel ? Qt::SolidLine : Qt::DashLine});
     }
+    if (ctx.scene.tracking)
+      items.push_back({Kind::Line, QColor(0x00, 0x7a, 0x87), QObject::tr("tracking pick: E → M, follow, leave"),
+                       Qt::SolidLine});
     int w = 0;
     for (const auto& it : items) w = std::max(w, p.fontMetrics().horizontalAdvance(it.text));
     const double bh = lh * static_cast<int>(items.size()) + 10;

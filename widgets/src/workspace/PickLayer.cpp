@@ -16,10 +16,18 @@ class PickLayer final : public WorkspaceLayer {
  public:
   void paint(QPainter& p, const LayerContext& ctx) const override {
     const QPointF e = ctx.px(ctx.scene.input.effector);
+    // Tracking mode: the static picks are the comparison, all ghosted; the selected one labelled.
+    const bool tracking = ctx.scene.tracking.has_value();
     for (const auto& r : ctx.scene.predictions)
-      if (r.method != ctx.scene.selected) drawPick(p, ctx, e, r, false);
+      if (r.method != ctx.scene.selected || tracking) drawPick(p, ctx, e, r, false);
     const auto* sel = ctx.prediction(ctx.scene.selected);
     if (!sel) return;
+    if (tracking) {
+      if (sel->reachable)
+        ctx.label(QObject::tr("F (static) T = %1 s").arg(sel->pick_time, 0, 'f', 3), ctx.small,
+                  style::methodColor(sel->method), ctx.px(sel->pick_point) + QPointF(10, 18), 5);
+      return;
+    }
     drawPick(p, ctx, e, *sel, true);
     if (sel->reachable)
       ctx.label(QObject::tr("F  T = %1 s").arg(sel->pick_time, 0, 'f', 3), ctx.small,

@@ -16,7 +16,15 @@ class StatusLayer final : public WorkspaceLayer {
     p.setFont(ctx.font);
     const double width = ctx.bounds.width(), height = ctx.bounds.height();
     QString status;
-    if (const auto* sel = ctx.prediction(ctx.scene.selected)) {
+    if (ctx.scene.tracking) {
+      const TrackingOverlay& t = *ctx.scene.tracking;
+      status = t.planned ? QObject::tr("tracking pick: meet T_m = %1 s, grip %2 s, follow %3 s, done %4 s")
+                               .arg(t.meetTime, 0, 'f', 3)
+                               .arg(t.gripStart, 0, 'f', 3)
+                               .arg(t.leaveStart - t.meetTime, 0, 'f', 3)
+                               .arg(t.duration, 0, 'f', 3)
+                         : QObject::tr("tracking pick: %1").arg(QString::fromStdString(t.reason));
+    } else if (const auto* sel = ctx.prediction(ctx.scene.selected)) {
       if (sel->reachable)
         status = QObject::tr("%1: T = %2 s = move %3 s + %4  ·  part %5, interval %6  ·  %7")
                      .arg(style::methodLabel(sel->method))

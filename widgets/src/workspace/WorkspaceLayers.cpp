@@ -15,6 +15,7 @@ std::unique_ptr<WorkspaceLayer> makePartCirclesLayer();
 std::unique_ptr<WorkspaceLayer> makeIntervalLayer();
 std::unique_ptr<WorkspaceLayer> makeCriticalPointLayer();
 std::unique_ptr<WorkspaceLayer> makePickLayer();
+std::unique_ptr<WorkspaceLayer> makeTrackingLayer();
 std::unique_ptr<WorkspaceLayer> makeEffectorWorkpieceLayer();
 std::unique_ptr<WorkspaceLayer> makeLabelLayer();
 std::unique_ptr<WorkspaceLayer> makeLegendLayer();
@@ -22,7 +23,7 @@ std::unique_ptr<WorkspaceLayer> makeScaleBarLayer();
 std::unique_ptr<WorkspaceLayer> makeStatusLayer();
 
 namespace {
-constexpr std::size_t kLivePoseLayerIndex = 11;  // in defaultWorkspaceLayers()
+constexpr std::size_t kLivePoseLayerIndex = 12;  // in defaultWorkspaceLayers()
 }  // namespace
 
 std::vector<std::unique_ptr<WorkspaceLayer>> staticWorkspaceLayers() {
@@ -43,6 +44,7 @@ std::vector<std::unique_ptr<WorkspaceLayer>> defaultWorkspaceLayers() {
   layers.push_back(makeIntervalLayer());
   layers.push_back(makeCriticalPointLayer());
   layers.push_back(makePickLayer());
+  layers.push_back(makeTrackingLayer());
   layers.push_back(makeEffectorWorkpieceLayer());
   layers.push_back(makeLivePoseLayer());  // kLivePoseLayerIndex
   layers.push_back(makeLabelLayer());

@@ -6,6 +6,7 @@
 
 #include "pickline/motion/scurve.hpp"
 #include "pickline/pick/prediction_input.hpp"
+#include "pickline/pick/tracking_prediction.hpp"
 
 #include <array>
 #include <string>
@@ -25,6 +26,9 @@ struct ParameterSet {
   double samplePeriod{0.001};             //!< T_s, sampling period for plots and CSV [s]
   pick::Point2 effector;                  //!< E, the effector's position, cell frame [mm]
   pick::Point2 workpiece;                 //!< D, the workpiece's position, cell frame [mm]
+  //! How the robot picks (the cell's /strategy/pick_mode): the paper's static pick at the end of
+  //! the door path, or the tracking pick (meet, follow, leave: pick::plan_tracking_pick).
+  pick::PickMode pickMode{pick::PickMode::Static};
 
   //! The limits in effect for the up/down moves.
   [[nodiscard]] const motion::MotionLimits& effectiveVerticalLimits() const noexcept {

@@ -1,6 +1,6 @@
 #pragma once
 //! \file The parameters panel: spin boxes with units and sliders for every ParameterSet field,
-//! presets, and the core's validation message shown inline.
+//! the pick mode, presets, and the core's validation message shown inline.
 
 #include "pickline/common/validation.hpp"
 #include "pickline/widgets/ParameterSet.h"
@@ -44,6 +44,9 @@ class ParametersPanel : public QWidget {
   [[nodiscard]] QDoubleSpinBox* spinBox(ParameterField field) const;
   [[nodiscard]] QSlider* slider(ParameterField field) const;
   [[nodiscard]] QComboBox* presetBox() const;
+  //! The pick mode (static / tracking; item data = int(pick::PickMode)). Choosing an entry emits
+  //! parametersEdited with mergeKey -1 ("Pick mode = tracking").
+  [[nodiscard]] QComboBox* pickModeBox() const;
 
  signals:
   //! The user changed the parameters. mergeKey is the ParameterField edited (so that a slider

@@ -4,10 +4,12 @@
 //! safe to call from a worker thread.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pickline/motion/scurve.hpp"
 #include "pickline/path/door_path.hpp"
+#include "pickline/pick/tracking_prediction.hpp"
 
 namespace pickline::widgets {
 
@@ -19,10 +21,31 @@ struct PlotMove {
   motion::ScurveProfile profile;  //!< the move as planned by the core
 };
 
-//! What the plots show: one move (S-curve mode) or several (door-path mode), and the samples.
+//! One axis of a multi-axis motion (the tracking pick): its samples on the plots' time axis.
+struct PlotAxis {
+  std::string label;                          //!< "x (belt)", "y", "z"
+  std::vector<motion::ProfileState> samples;  //!< t [s], j, a, v of the axis, s = its position [mm]
+  motion::MotionLimits limits;                //!< the axis' limits (dashed for the first axis)
+};
+
+//! A phase of a multi-axis motion, drawn as a labelled span between dashed boundaries.
+struct PlotPhase {
+  std::string label;   //!< "rise", "intercept", "descent", "grip", "lift", "leave"
+  double start{0.0};   //!< [s] on the plots' time axis
+  double end{0.0};     //!< [s]
+};
+
+//! What the plots show: one move (S-curve mode), several (door-path mode), or, with `axes`, a
+//! multi-axis motion (tracking mode: no moves; `samples` are the first axis' samples, drawn as the
+//! main series; the other axes are drawn beside them in their own colours).
 struct ProfilePlotData {
   std::vector<PlotMove> moves;                //!< one: S-curve mode; more: door-path mode
   std::vector<motion::ProfileState> samples;  //!< t [s] on the common axis, j, a, v, s (s cumulative)
+  std::vector<PlotAxis> axes;                 //!< tracking mode: x (belt), y, z; empty otherwise
+  std::vector<PlotPhase> phases;              //!< tracking mode: the pick's phases in order
+  std::string title;                          //!< tracking mode: the summary's first words
+  //! tracking mode: key figures for the summary (label, value [s]) in order, e.g. ("T_m", 0.81).
+  std::vector<std::pair<std::string, double>> figures;
 };
 
 //! One of the seven segments of a plotted move (the segment table).
@@ -54,5 +77,12 @@ struct SegmentRow {
 //! Plot data of a door path with its samples (doorPathSamples()).
 [[nodiscard]] ProfilePlotData doorPlotData(const path::DoorPath& path,
                                            std::vector<motion::ProfileState> samples);
+
+//! Plot data of a planned tracking pick (pick::plan_tracking_pick, belt frame: x along the belt's
+//! travel): the axes x (belt), y, z sampled at 0, T_s, ... and the exact end from plan.at(t)
+//! (j, a, v of each axis, s = its position [mm]); phases rise, intercept, descent, grip, lift, leave;
+//! figures T_m (meet), follow (leave_start - meet_time), T (duration). Empty data for a plan that
+//! is not planned or a period outside motion::validate_sampling.
+[[nodiscard]] ProfilePlotData trackingPlotData(const pick::TrackingPickPlan& plan, double period);
 
 }  // namespace pickline::widgets

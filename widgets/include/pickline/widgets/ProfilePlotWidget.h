@@ -1,7 +1,8 @@
 #pragma once
 //! \file Jerk, acceleration, velocity and position against time: four stacked Qt Charts with one
 //! linked time axis, the segment boundaries t1..t7, the limits dashed, a crosshair across all four,
-//! zoom/pan/reset, and a door-path mode (up, level, down on one time axis).
+//! zoom/pan/reset, a door-path mode (up, level, down on one time axis) and a tracking mode (the
+//! tracking pick's axes x, y, z on one time axis, its phases as the labelled spans).
 //!
 //! The widget draws what the app layer planned and sampled; it never plans. A live series per
 //! plot (e.g. the executed TCP speed from an 8 ms feedback) can be appended over the planned
@@ -35,6 +36,11 @@ class ProfilePlotWidget : public QWidget {
   void setData(ProfilePlotData&& data);
   [[nodiscard]] const ProfilePlotData& data() const;
   [[nodiscard]] bool isDoorPathMode() const;
+  //! Tracking mode: the data has several axes (x along the belt as the main series, y, z beside it).
+  [[nodiscard]] bool isTrackingMode() const;
+  //! Points drawn for axis `axis` of the data (0: the main series, as seriesPoints(); 1, 2: y, z in
+  //! tracking mode; empty for an axis the data does not have).
+  [[nodiscard]] QList<QPointF> axisSeriesPoints(Quantity quantity, int axis) const;
 
   //! Points drawn by the main series of one plot (t [s], value [unit]): the samples of the
   //! visible time range that the line needs to look like all of them (at most 0.25 px off).
