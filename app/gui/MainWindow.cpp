@@ -548,6 +548,9 @@ void MainWindow::Private::updatePlots() {
                               .arg(QStringLiteral(PICKLINE_VERSION), files->displayName())
                               .arg(plan.parameters.conveyorSpeed, 0, 'g', 6)
                               .arg(plan.parameters.samplePeriod, 0, 'g', 6));
+  const QString jointsTab = plan.isTracking() ? tr("Joints q1..q4 (tracking pick, 1 ms check)")
+                                              : tr("Joints q1..q4 (door path, 1 ms check)");
+  if (profileDetails->tabText(1) != jointsTab) profileDetails->setTabText(1, jointsTab);
   if (plan.isTracking()) {
     if (plan.trackingJoints)
       jointPlot->setTrajectory(*plan.trackingJoints, plan.cell.robot, tr("Tracking pick (q4 held)"));

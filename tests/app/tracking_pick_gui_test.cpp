@@ -13,6 +13,9 @@
 #include <QtTest>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <tuple>
+#include <utility>
 
 #include "MainWindow.h"
 #include "WorkbenchModel.h"
@@ -50,7 +53,7 @@ void choosePickMode(MainWindow& w, PickMode mode) {
 // leave back above E, the robot in the belt frame with E's joints, T_s clamped to the core's range.
 pick::TrackingPickInput expectedInput(const cell::Cell& c, pick::Point2 e, pick::Point2 d) {
   const double ez = c.output.place_points.front().z;
-  const cell::EffectorState effector{{e.x, e.y, ez}};
+  const cell::EffectorState effector{{e.x, e.y, ez}, std::nullopt};
   pick::TrackingPickInput in;
   in.problem = cell::prediction_input(c, effector, cell::WorkpieceState{{d.x, d.y, c.conveyor.surface_z}});
   in.effector_z = ez;
@@ -160,6 +163,69 @@ class TrackingPickGuiTest : public QObject {
     QVERIFY(staticPick.reachable);
     QCOMPARE(table->item(1, 1)->text(), fixed4(staticPick.pick_time));
     QVERIFY(table->item(1, 0)->text().startsWith(QStringLiteral("static")));
+  }
+
+  void workspaceLabelsOfTheTrackingPickDoNotOverlapAt1280x720() {
+    auto w = pickline::testing::makeMainWindow(QSize(1280, 720));
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    choosePickMode(*w, PickMode::Tracking);
+    w->showView(MainWindow::View::Workspace);
+    auto* view = w->workspaceView();
+    view->fitToCell();
+    view->repaint();
+    const auto labels = view->labelRects();
+    const auto expected = expectedPlan(*w);
+    const QString meet = QStringLiteral("M  meet T_m = %1 s").arg(expected.meet_time, 0, 'f', 3);
+    const QString leave = QStringLiteral("leave %1 s").arg(expected.leave_start, 0, 'f', 3);
+    int found = 0;
+    for (const auto& [text, rect] : labels) found += text == meet || text == leave;
+    QCOMPARE(found, 2);
+    for (qsizetype i = 0; i < labels.size(); ++i)
+      for (qsizetype j = i + 1; j < labels.size(); ++j) {
+        const QRectF a = labels[i].second.adjusted(0.5, 0.5, -0.5, -0.5);
+        const QRectF b = labels[j].second.adjusted(0.5, 0.5, -0.5, -0.5);
+        QVERIFY2(!a.intersects(b), qPrintable(QStringLiteral("'%1' overlaps '%2'").arg(labels[i].first, labels[j].first)));
+      }
+  }
+
+  void aCellTurnedByPiDrawsTheSamePickTurned() {
+    // The default cell turned by pi about the cell origin: a -x belt. The belt-frame plan is the
+    // same; the cell-frame drawing is the +x one turned (x, y -> -x, -y).
+    auto w = pickline::testing::makeMainWindow();
+    choosePickMode(*w, PickMode::Tracking);
+    const auto plus = w->model()->plan().tracking;
+    const auto plusScene = *w->workspaceView()->scene().tracking;
+    QVERIFY(plus.planned());
+    cell::Cell c = w->model()->cell();
+    c.robot.base.x = -c.robot.base.x;
+    c.robot.base.y = -c.robot.base.y;
+    c.robot.base.yaw = c.robot.base.yaw > 0.0 ? c.robot.base.yaw - std::numbers::pi : c.robot.base.yaw + std::numbers::pi;
+    c.conveyor.direction = cell::BeltDirection::NegativeX;
+    c.conveyor.center_y = -c.conveyor.center_y;
+    c.conveyor.entry_x = -c.conveyor.entry_x;
+    std::tie(c.camera.fov_x_min, c.camera.fov_x_max) = std::pair{-c.camera.fov_x_max, -c.camera.fov_x_min};
+    std::tie(c.pick_window.x_min, c.pick_window.x_max) = std::pair{-c.pick_window.x_max, -c.pick_window.x_min};
+    c.output.center_y = -c.output.center_y;
+    for (auto& p : c.output.place_points) p = {-p.x, -p.y, p.z};
+    QVERIFY2(c.validate().ok(), c.validate().message.c_str());
+    QVERIFY(w->model()->setCell(c));
+    QVERIFY(w->model()->waitForPlan());
+    QCOMPARE(w->model()->parameters().pickMode, PickMode::Tracking);
+    const auto& minus = w->model()->plan().tracking;
+    QVERIFY(minus.planned());
+    QVERIFY2(std::abs(minus.meet_time - plus.meet_time) < 1e-9,
+             qPrintable(QString("%1 vs %2").arg(minus.meet_time).arg(plus.meet_time)));
+    QVERIFY(std::abs(minus.duration - plus.duration) < 1e-9);
+    const auto& t = *w->workspaceView()->scene().tracking;
+    QVERIFY(std::abs(t.meeting.x + plusScene.meeting.x) < 1e-6 && std::abs(t.meeting.y + plusScene.meeting.y) < 1e-6);
+    QVERIFY(std::abs(t.leave.x + plusScene.leave.x) < 1e-6 && std::abs(t.leave.y + plusScene.leave.y) < 1e-6);
+    // The belt runs towards -x in the cell: the follow goes from M towards smaller x.
+    QVERIFY(t.leave.x < t.meeting.x);
+    // The plots are in the belt frame: v_x = v_c over the follow, as for the +x belt.
+    const double vc = c.conveyor.speed;
+    for (const auto& p : w->profilePlot()->samplePoints(Q::Velocity))
+      if (p.x() >= minus.meet_time && p.x() <= minus.leave_start) QVERIFY(std::abs(p.y() - vc) < 1e-6);
   }
 
   void pickModeIsUndoable() {

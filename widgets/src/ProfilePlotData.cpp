@@ -105,7 +105,7 @@ ProfilePlotData trackingPlotData(const pick::TrackingPickPlan& plan, double peri
               {"lift", plan.grip_end, plan.leave_start},
               {"leave", plan.leave_start, plan.duration}};
   d.title = "Tracking pick";
-  d.figures = {{"T_m (meet)", plan.meet_time},
+  d.figures = {{"T_m", plan.meet_time},
                {"follow", plan.leave_start - plan.meet_time},
                {"T", plan.duration}};
   return d;

@@ -313,6 +313,8 @@ void ProfilePlotWidget::Private::applyData(bool keepZoom) {
     if (m.label == "level" || data.moves.size() == 1) level = &m.profile;
   if (!level && !data.moves.empty()) level = &data.moves.front().profile;
   segBar->setProfile(level);
+  // Tracking mode has no level move to segment: the plots get the bar's room.
+  if (segBar->isHidden() != !data.axes.empty()) segBar->setHidden(!data.axes.empty());
   const QString html = profile::summaryHtml(data);
   if (summary->text() != html) summary->setText(html);
   flush();
@@ -785,7 +787,7 @@ bool ProfilePlotWidget::exportImage(const QString& fileName, int quantity) {
   if (quantity >= 0 && quantity < kPlots) {
     parts.push_back(d->plots[quantity]->view());
   } else {
-    parts.push_back(d->segBar);
+    if (!d->segBar->isHidden()) parts.push_back(d->segBar);
     for (auto& plot : d->plots) parts.push_back(plot->view());
   }
   const QString text = exportCaption();

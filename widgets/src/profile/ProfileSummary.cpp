@@ -11,6 +11,13 @@ namespace {
 
 QString latin1(std::string_view s) { return QString::fromLatin1(s.data(), static_cast<qsizetype>(s.size())); }
 
+// "T_m" -> "T<sub>m</sub>" (escaped).
+QString subscripted(const std::string& label) {
+  const QString t = QString::fromStdString(label).toHtmlEscaped();
+  const auto u = t.indexOf(QLatin1Char('_'));
+  return u < 0 ? t : t.left(u) + QStringLiteral("<sub>") + t.mid(u + 1) + QStringLiteral("</sub>");
+}
+
 }  // namespace
 
 QString summaryHtml(const ProfilePlotData& data) {
@@ -18,7 +25,7 @@ QString summaryHtml(const ProfilePlotData& data) {
     // Tracking mode: the key times, then the axes' line styles (the legend of the plots).
     QStringList parts;
     for (const auto& [label, value] : data.figures)
-      parts << QStringLiteral("%1 = <b>%2 s</b>").arg(QString::fromStdString(label).toHtmlEscaped()).arg(value, 0, 'f', 4);
+      parts << QStringLiteral("%1 = <b>%2 s</b>").arg(subscripted(label)).arg(value, 0, 'f', 3);
     QStringList legend;
     for (std::size_t k = 0; k < data.axes.size(); ++k)
       legend << QStringLiteral("<span style=\"color:%1\">%2 %3</span>")

@@ -81,7 +81,7 @@ struct SegmentRow {
 //! Plot data of a planned tracking pick (pick::plan_tracking_pick, belt frame: x along the belt's
 //! travel): the axes x (belt), y, z sampled at 0, T_s, ... and the exact end from plan.at(t)
 //! (j, a, v of each axis, s = its position [mm]); phases rise, intercept, descent, grip, lift, leave;
-//! figures T_m (meet), follow (leave_start - meet_time), T (duration). Empty data for a plan that
+//! figures T_m (the meet), follow (leave_start - meet_time), T (duration). Empty data for a plan that
 //! is not planned or a period outside motion::validate_sampling.
 [[nodiscard]] ProfilePlotData trackingPlotData(const pick::TrackingPickPlan& plan, double period);
 
