@@ -37,8 +37,10 @@ class LegendLayer final : public WorkspaceLayer {
       if (!sel) col.setAlpha(120);
       items.push_back(
           {Kind::Line, col,
-           QObject::tr("%1%2").arg(style::methodLabel(m), sel ? QObject::tr(" (selected)") : QString()),
-           sel ? Qt::SolidLine : Qt::DashLine});
+           QObject::tr("%1%2").arg(style::methodLabel(m), !sel                 ? QString()
+                                                          : ctx.scene.tracking ? QObject::tr(" (static, compared)")
+                                                                               : QObject::tr(" (selected)")),
+           sel && !ctx.scene.tracking ? Qt::SolidLine : Qt::DashLine});
     }
     if (ctx.scene.tracking)
       items.push_back({Kind::Line, QColor(0x00, 0x7a, 0x87), QObject::tr("tracking pick: E → M, follow, leave"),
