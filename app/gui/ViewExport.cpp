@@ -7,6 +7,7 @@
 #include <QTextStream>
 #include <QWidget>
 
+#include "pickline/cell/frames.hpp"
 #include "pickline/widgets/ProfilePlotData.h"
 
 namespace pickline::gui {
@@ -32,6 +33,28 @@ bool writeProfileCsv(const QString& fileName, const WorkbenchPlan& plan, bool do
   QSaveFile f(fileName);
   if (!f.open(QIODevice::WriteOnly | QIODevice::Text)) return false;
   QTextStream out(&f);
+  if (door && plan.isTracking() && plan.tracking.planned()) {
+    // The tracking pick: every axis as the core gives it (belt frame, x along the belt's travel) at
+    // the plots' samples, the tool's x, y in the cell frame and the phase.
+    const auto& t = plan.tracking;
+    const cell::BeltFrame frame = cell::belt_frame(plan.cell.conveyor);
+    const auto data = widgets::trackingPlotData(t, plan.parameters.samplePeriod);
+    out << "t_s,x_mm,y_mm,z_mm,vx_mm_s,vy_mm_s,vz_mm_s,ax_mm_s2,ay_mm_s2,az_mm_s2,jx_mm_s3,jy_mm_s3,jz_mm_s3,"
+           "x_cell_mm,y_cell_mm,phase\n";
+    out.setRealNumberPrecision(10);
+    for (const auto& x : data.samples) {
+      const auto s = t.at(x.t);
+      const auto c = frame.to_cell(pick::Point2{s.x, s.y}, s.z);
+      const char* phase = "rise";
+      for (const auto& ph : data.phases)
+        if (x.t >= ph.start && ph.end > ph.start) phase = ph.label.c_str();
+      out << x.t << ',' << s.x << ',' << s.y << ',' << s.z << ',' << s.vx << ',' << s.vy << ',' << s.vz << ',' << s.ax
+          << ',' << s.ay << ',' << s.az << ',' << s.jx << ',' << s.jy << ',' << s.jz << ',' << c.x << ',' << c.y << ','
+          << phase << '\n';
+    }
+    out.flush();
+    return out.status() == QTextStream::Ok && f.commit();
+  }
   const auto& samples = door ? plan.doorSamples : plan.levelSamples;
   const auto moves = widgets::doorPathMoves(plan.doorPath);
   out << "t_s,j_mm_s3,a_mm_s2,v_mm_s,s_mm" << (door ? ",x_mm,y_mm,z_mm,move" : "") << "\n";

@@ -228,6 +228,39 @@ class TrackingPickGuiTest : public QObject {
       if (p.x() >= minus.meet_time && p.x() <= minus.leave_start) QVERIFY(std::abs(p.y() - vc) < 1e-6);
   }
 
+  void theProfileCsvHasEveryAxisOfTheTrackingPick() {
+    QTemporaryDir dir;
+    auto w = pickline::testing::makeMainWindow();
+    choosePickMode(*w, PickMode::Tracking);
+    const auto expected = expectedPlan(*w);
+    const QString file = dir.filePath("tracking.csv");
+    QVERIFY(w->exportProfileCsv(file));
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::ReadOnly | QIODevice::Text));
+    const QStringList lines = QString::fromUtf8(f.readAll()).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
+    QCOMPARE(lines.front(), QStringLiteral("t_s,x_mm,y_mm,z_mm,vx_mm_s,vy_mm_s,vz_mm_s,ax_mm_s2,ay_mm_s2,az_mm_s2,"
+                                           "jx_mm_s3,jy_mm_s3,jz_mm_s3,x_cell_mm,y_cell_mm,phase"));
+    // 0, T_s, ... and the exact end.
+    const double ts = w->model()->parameters().samplePeriod;
+    QCOMPARE(lines.size() - 1, static_cast<qsizetype>(std::floor(expected.duration / ts)) + 2);
+    int grips = 0;
+    for (qsizetype k = 1; k < lines.size(); ++k) {
+      const QStringList v = lines[k].split(QLatin1Char(','));
+      QCOMPARE(v.size(), 16);
+      const double t = v[0].toDouble();
+      const auto s = expected.at(t);
+      QVERIFY(std::abs(v[1].toDouble() - s.x) < 1e-6 * std::max(1.0, std::abs(s.x)));
+      QVERIFY(std::abs(v[4].toDouble() - s.vx) < 1e-6 * std::max(1.0, std::abs(s.vx)));
+      QVERIFY(std::abs(v[3].toDouble() - s.z) < 1e-6 * std::max(1.0, std::abs(s.z)));
+      if (v[15] == QStringLiteral("grip")) {
+        ++grips;
+        QVERIFY(t >= expected.grip_start - 1e-12 && t < expected.grip_end + 1e-12);
+        QVERIFY(std::abs(v[4].toDouble() - w->model()->cell().conveyor.speed) < 1e-6);
+      }
+    }
+    QVERIFY(grips > 0);
+  }
+
   void pickModeIsUndoable() {
     auto w = pickline::testing::makeMainWindow();
     const int before = w->undoStack()->count();

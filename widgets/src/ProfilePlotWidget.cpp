@@ -315,6 +315,10 @@ void ProfilePlotWidget::Private::applyData(bool keepZoom) {
   segBar->setProfile(level);
   // Tracking mode has no level move to segment: the plots get the bar's room.
   if (segBar->isHidden() != !data.axes.empty()) segBar->setHidden(!data.axes.empty());
+  // A/B pinning compares S-curve moves; a tracking profile has none.
+  pinButton->setEnabled(data.axes.empty() || !pinned.moves.empty());
+  pinButton->setToolTip(data.axes.empty() ? tr("Pin the profile shown (A, grey dashed) and compare the next ones (B) with it")
+                                          : tr("Pinning takes S-curve and door-path profiles, not the tracking pick"));
   const QString html = profile::summaryHtml(data);
   if (summary->text() != html) summary->setText(html);
   flush();
