@@ -1,9 +1,13 @@
 // ProfilePlotWidget: the series are the samples of the planned profile, the boundaries are the
 // profile's segment ends, the crosshair reads the same values on all four plots.
+#include "pickline/cell/cell.hpp"
+#include "pickline/cell/pick_problem.hpp"
 #include "pickline/motion/scurve.hpp"
+#include "pickline/pick/tracking_prediction.hpp"
 #include "pickline/widgets/ProfilePlotWidget.h"
 
 #include <QGraphicsView>
+#include <QToolButton>
 #include <QtTest>
 
 #include <algorithm>
@@ -271,6 +275,57 @@ class ProfilePlotTest : public QObject {
     QVERIFY(live.samples().front().x() >= 5.0 - 1.0 - 1e-12);
     QCOMPARE(live.samples().back().x(), 5.0);
     QVERIFY(w.liveSeriesPoints(Q::Acceleration).size() <= static_cast<qsizetype>(live.size()));
+  }
+
+  void trackingModeDrawsEveryAxisOfTheCoresPlan() {
+    // A tracking pick of the default cell (no joint check), planned by the core.
+    const auto c = pickline::cell::default_cell();
+    const auto& p0 = c.output.place_points.front();
+    pickline::pick::TrackingPickInput in;
+    in.problem = pickline::cell::prediction_input(
+        c, pickline::cell::EffectorState{{p0.x, p0.y, p0.z}, std::nullopt},
+        pickline::cell::WorkpieceState{{c.pick_window.x_min - 50.0, c.conveyor.center_y, c.conveyor.surface_z}});
+    in.effector_z = p0.z;
+    const auto plan = pickline::pick::plan_tracking_pick(in);
+    QVERIFY2(plan.planned(), pickline::pick::to_string(plan.status).data());
+    ProfilePlotWidget w;
+    w.resize(1000, 700);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.setData(pickline::widgets::trackingPlotData(plan, 1e-3));
+    QCoreApplication::processEvents();
+    QVERIFY(w.isTrackingMode());
+    QVERIFY(!w.isDoorPathMode());
+    QCOMPARE(w.segmentLabels(), (QStringList{"rise", "intercept", "descent", "grip", "lift", "leave"}));
+    QVERIFY(w.axisSeriesPoints(Q::Velocity, 3).isEmpty());
+    double lo = 0.0, hi = 0.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const auto pts = w.axisSeriesPoints(Q::Velocity, axis);
+      QVERIFY2(pts.size() >= 2, qPrintable(QString("axis %1").arg(axis)));
+      for (const auto& p : pts) {
+        const auto s = plan.at(p.x());
+        const double v = axis == 0 ? s.vx : axis == 1 ? s.vy : s.vz;
+        QVERIFY2(std::abs(p.y() - v) < 1e-9, qPrintable(QString("axis %1 t %2").arg(axis).arg(p.x())));
+      }
+    }
+    for (double t = 0.0; t <= plan.duration; t += 1e-3) {
+      const auto s = plan.at(t);
+      lo = std::min({lo, s.vx, s.vy, s.vz});
+      hi = std::max({hi, s.vx, s.vy, s.vz});
+    }
+    const auto range = w.valueRange(Q::Velocity);
+    QVERIFY(range.x() <= lo && range.y() >= hi);
+    const QString summary = w.summaryText();
+    QVERIFY(summary.contains(QStringLiteral("x (belt)")) && summary.contains(QStringLiteral("T<sub>m</sub>")));
+    QVERIFY(summary.contains(QString::number(plan.meet_time, 'f', 3)));
+    auto* pin = w.findChild<QToolButton*>(QStringLiteral("pinButton"));
+    QVERIFY(pin && !pin->isEnabled());
+    // Back to an S-curve: one series per plot, the pin button usable again.
+    w.setData(dataOf(planOk(300.0, 0.0, 0.0, 450.0, 1000.0, 15000.0), 1e-3));
+    QCoreApplication::processEvents();
+    QVERIFY(!w.isTrackingMode());
+    QVERIFY(w.axisSeriesPoints(Q::Velocity, 1).isEmpty());
+    QVERIFY(pin->isEnabled());
   }
 
   void exportWritesPngAndSvg() {
