@@ -19,8 +19,13 @@ left, drag E or D, and every view replans at once.</p>
 <li><b>Level move</b>: F (cruise velocity), a<sub>max</sub>, J<sub>max</sub>, v<sub>s</sub>,
 v<sub>e</sub> and the distance L. The limit sliders span a third below to half above the value
 (release the slider to re-centre it); type any value in the box.</li>
-<li><b>Door path and conveyor</b>: belt speed v<sub>c</sub>, the heights L<sub>up</sub> and
-L<sub>down</sub>, the corner radius r, the sampling period T<sub>s</sub>.</li>
+<li><b>Door path and conveyor</b>: the <b>pick</b> mode, belt speed v<sub>c</sub>, the heights
+L<sub>up</sub> and L<sub>down</sub>, the corner radius r, the sampling period T<sub>s</sub>.
+<b>Pick: static</b> is the paper's pick (the door path ends at rest over the predicted point);
+<b>tracking</b> meets the workpiece at its velocity (M), follows it for the descent, the grip and the
+lift, and leaves back to E: the profiles show its x (along the belt), y and z, the workspace its path,
+M, the follow and the leave point, the table its times beside the static pick's. Saved with the cell
+(/strategy/pick_mode); every change can be undone.</li>
 <li><b>Effector E and workpiece D</b>: their coordinates in the cell frame (or drag them in the
 Workspace view). They are saved with the cell and every change can be undone.</li>
 <li><b>Presets</b>: the paper's parameter sets (Table 1 (a)-(e), Table 2); hover an entry for its

@@ -361,7 +361,9 @@ class TrackingPickGuiTest : public QObject {
     QVERIFY(table->problemTexts().contains(QStringLiteral("tracking pick: ") + reason));
     QCOMPARE(w->workspaceView()->scene().tracking->planned, false);
     QCOMPARE(QString::fromStdString(w->workspaceView()->scene().tracking->reason), reason);
-    QVERIFY(!w->profilePlot()->isTrackingMode());  // nothing to plot
+    QVERIFY(!w->profilePlot()->isTrackingMode());  // nothing to plot: the summary says why
+    QVERIFY2(w->profilePlot()->summaryText().contains(QStringLiteral("No tracking pick: ") + reason),
+             qPrintable(w->profilePlot()->summaryText()));
   }
 };
 

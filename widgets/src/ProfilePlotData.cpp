@@ -77,7 +77,11 @@ ProfilePlotData doorPlotData(const path::DoorPath& path, std::vector<motion::Pro
 
 ProfilePlotData trackingPlotData(const pick::TrackingPickPlan& plan, double period) {
   ProfilePlotData d;
-  if (!plan.planned() || !motion::validate_sampling(plan.duration, period).ok()) return d;
+  if (!plan.planned()) {
+    d.title = "No tracking pick: " + std::string(pick::to_string(plan.status));
+    return d;
+  }
+  if (!motion::validate_sampling(plan.duration, period).ok()) return d;
   // The axes' limits as planned: x, y of the intercept, z of the follow's descent.
   std::array<motion::MotionLimits, 3> limits{};
   if (plan.intercept.profile.axes.size() >= 2) {

@@ -36,6 +36,8 @@ QString summaryHtml(const ProfilePlotData& data) {
         .arg(QString::fromStdString(data.title).toHtmlEscaped(), parts.join(QStringLiteral(" &nbsp; ")),
              legend.join(QStringLiteral(" &nbsp;")));
   }
+  if (data.moves.empty() && !data.title.empty())
+    return QStringLiteral("<i>%1</i>").arg(QString::fromStdString(data.title).toHtmlEscaped());
   if (data.moves.empty()) return QObject::tr("<i>No profile</i>");
   if (data.moves.size() == 1) {
     const auto& p = data.moves.front().profile;

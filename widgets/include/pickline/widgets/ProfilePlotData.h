@@ -43,7 +43,7 @@ struct ProfilePlotData {
   std::vector<motion::ProfileState> samples;  //!< t [s] on the common axis, j, a, v, s (s cumulative)
   std::vector<PlotAxis> axes;                 //!< tracking mode: x (belt), y, z; empty otherwise
   std::vector<PlotPhase> phases;              //!< tracking mode: the pick's phases in order
-  std::string title;                          //!< tracking mode: the summary's first words
+  std::string title;                          //!< tracking mode: the summary's first words (or, without axes, the whole summary)
   //! tracking mode: key figures for the summary (label, value [s]) in order, e.g. ("T_m", 0.81).
   std::vector<std::pair<std::string, double>> figures;
 };
@@ -81,8 +81,9 @@ struct SegmentRow {
 //! Plot data of a planned tracking pick (pick::plan_tracking_pick, belt frame: x along the belt's
 //! travel): the axes x (belt), y, z sampled at 0, T_s, ... and the exact end from plan.at(t)
 //! (j, a, v of each axis, s = its position [mm]); phases rise, intercept, descent, grip, lift, leave;
-//! figures T_m (the meet), follow (leave_start - meet_time), T (duration). Empty data for a plan that
-//! is not planned or a period outside motion::validate_sampling.
+//! figures T_m (the meet), follow (leave_start - meet_time), T (duration). Empty data for a period
+//! outside motion::validate_sampling, and for a plan that is not planned (its title then says why:
+//! "No tracking pick: workpiece has left the pick area", shown as the summary).
 [[nodiscard]] ProfilePlotData trackingPlotData(const pick::TrackingPickPlan& plan, double period);
 
 }  // namespace pickline::widgets
