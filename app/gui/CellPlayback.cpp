@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <string_view>
 
+#include "pickline/cell/frames.hpp"
+
 namespace pickline::gui {
 
 namespace {
@@ -20,6 +22,19 @@ std::string str(std::string_view v) { return std::string(v); }
 }  // namespace
 
 PickCyclePlayback::PickCyclePlayback(std::shared_ptr<const WorkbenchPlan> plan) : m_plan(std::move(plan)) {
+  if (m_plan && m_plan->isTracking() && m_plan->tracking.planned()) {
+    // The tracking pick: E's elbow and joints as the plan's joint check had them.
+    m_tracking = true;
+    const auto& in = m_plan->trackingInput;
+    const kinematics::Pose start{m_plan->effector.x, m_plan->effector.y, in.effector_z, 0.0};
+    const auto ik = kinematics::inverse(m_plan->cell.robot, start, kinematics::ElbowRule::Nearest,
+                                        in.start_joints.value_or(kinematics::JointVector::Zero()));
+    if (ik.status == kinematics::IkStatus::Ok) {
+      m_elbow = ik.elbow;  // nearest to E's joints: their elbow
+      m_start = ik.q;
+    }
+    return;
+  }
   if (!m_plan || !m_plan->doorPathValid) return;
   m_path = std::shared_ptr<const path::DoorPath>(m_plan, &m_plan->doorPath);
   m_holdAt = m_path->times.t_up + m_path->times.t_level;
@@ -37,9 +52,13 @@ PickCyclePlayback::PickCyclePlayback(std::shared_ptr<const WorkbenchPlan> plan) 
   }
 }
 
-double PickCyclePlayback::endTime() const { return m_path ? m_path->times.t_total + m_wait : 0.0; }
+double PickCyclePlayback::endTime() const {
+  if (m_tracking) return m_plan->tracking.duration;
+  return m_path ? m_path->times.t_total + m_wait : 0.0;
+}
 
 double PickCyclePlayback::pathTime(double t) const {
+  if (m_tracking) return std::clamp(t, 0.0, endTime());
   if (!m_path) return 0.0;
   t = std::clamp(t, 0.0, endTime());
   if (t <= m_holdAt) return t;
@@ -48,11 +67,17 @@ double PickCyclePlayback::pathTime(double t) const {
 }
 
 std::optional<double> PickCyclePlayback::plotTime(double t) const {
+  if (m_tracking) return pathTime(t);  // the tracking plots' axis is the plan's time
   if (!m_path) return std::nullopt;
   return pathTime(t);
 }
 
 std::string PickCyclePlayback::description() const {
+  if (m_tracking) {
+    const auto& t = m_plan->tracking;
+    return format("tracking pick, meet %.3f s, grip %.3f s, leave %.3f s, T = %.3f s", t.meet_time, t.grip_start,
+                  t.leave_start, t.duration);
+  }
   if (!m_path) return "no door path";
   if (m_plan->doorIsPickCycle && m_wait > 0.0)
     return format("pick cycle, T = %.3f s (T_total %.3f s + wait %.3f s above the pick point)", endTime(),
@@ -69,7 +94,12 @@ widgets::CellFrame PickCyclePlayback::frameAt(double t) const {
   t = std::clamp(t, 0.0, total);
   f.time = t;
   path::Point3 tool{m_plan->effector.x, m_plan->effector.y, zBelt};
-  if (m_path) {
+  const cell::BeltFrame frame = cell::belt_frame(m_plan->cell.conveyor);
+  if (m_tracking) {
+    const auto s = m_plan->tracking.at(t);
+    const cell::CellPoint c = frame.to_cell(pick::Point2{s.x, s.y}, s.z);
+    tool = {c.x, c.y, c.z};
+  } else if (m_path) {
     const auto s = m_path->at(pathTime(t));
     tool = {s.x, s.y, s.z};
     f.move = widgets::FrameMove{m_path, 0.0};
@@ -87,14 +117,15 @@ widgets::CellFrame PickCyclePlayback::frameAt(double t) const {
   widgets::FrameWorkpiece d;
   d.id = 0;
   d.kind = sim::WorkpieceKind::RedSquare;
-  const bool held = m_plan->doorIsPickCycle && m_path && t >= total;
+  // Tracking: gripped from the grip's start on (the tool is on it, moving with the belt).
+  const bool held = m_tracking ? t >= m_plan->tracking.grip_start : m_plan->doorIsPickCycle && m_path && t >= total;
   const double sign = m_plan->cell.conveyor.direction == cell::BeltDirection::PositiveX ? 1.0 : -1.0;
   d.position = held ? tool
                     : path::Point3{m_plan->workpiece.x + sign * m_plan->input.conveyor_velocity * t, m_plan->workpiece.y,
                                    zBelt};
   d.status = held ? sim::WorkpieceStatus::Held : sim::WorkpieceStatus::BeingPicked;
   f.workpieces.push_back(d);
-  f.caption = format("pick cycle  t = %.3f / %.3f s", t, total) + arm;
+  f.caption = format(m_tracking ? "tracking pick  t = %.3f / %.3f s" : "pick cycle  t = %.3f / %.3f s", t, total) + arm;
   if (m_wait > 0.0 && t > m_holdAt && t < m_holdAt + m_wait) f.caption += "  waiting above the pick point";
   return f;
 }

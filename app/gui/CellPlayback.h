@@ -42,6 +42,9 @@ class PlaybackSource {
   [[nodiscard]] virtual std::string description() const = 0;
 };
 
+//! The workbench's pick cycle: the door path to the selected pick (with the wait above the pick
+//! point), or in tracking mode the plan's tracking pick (rise, intercept, follow, leave back to E;
+//! plotTime = the plan's time, the tracking plots' axis; no door move drawn).
 class PickCyclePlayback final : public PlaybackSource {
  public:
   explicit PickCyclePlayback(std::shared_ptr<const WorkbenchPlan> plan);
@@ -65,6 +68,7 @@ class PickCyclePlayback final : public PlaybackSource {
   kinematics::JointVector m_start{kinematics::JointVector::Zero()};
   double m_wait{0.0};
   double m_holdAt{0.0};
+  bool m_tracking{false};  // the plan's tracking pick is played (tracking mode, planned)
 };
 
 class RunPlayback final : public PlaybackSource {

@@ -296,9 +296,7 @@ void MainWindow::Private::buildSimulationViews() {
                      const auto* clock = cellPage->clock();
                      const bool active = clock->isPlaying() || clock->time() > clock->start();
                      workspace->setPlaybackFrame(active ? std::optional<widgets::CellFrame>(frame) : std::nullopt);
-                     // The playback runs the static door path: its time is not the tracking plot's.
-                     if (active && plotTime && plotMode->currentIndex() == 1 && !model->plan().isTracking())
-                       plots->setCrosshairTime(*plotTime);
+                     if (active && plotTime && plotMode->currentIndex() == 1) plots->setCrosshairTime(*plotTime);
                    });
 }
 

@@ -17,9 +17,11 @@
 #include <tuple>
 #include <utility>
 
+#include "CellPlayback.h"
 #include "MainWindow.h"
 #include "WorkbenchModel.h"
 #include "main_window_support.h"
+#include "scara_closed_form.hpp"
 #include "pickline/cell/frames.hpp"
 #include "pickline/cell/pick_problem.hpp"
 #include "pickline/pick/prediction.hpp"
@@ -259,6 +261,42 @@ class TrackingPickGuiTest : public QObject {
       }
     }
     QVERIFY(grips > 0);
+  }
+
+  void thePlaybackPlaysTheTrackingPick() {
+    auto w = pickline::testing::makeMainWindow();
+    choosePickMode(*w, PickMode::Tracking);
+    const auto expected = expectedPlan(*w);
+    const auto plan = w->model()->sharedPlan();
+    pickline::gui::PickCyclePlayback pb(plan);
+    QVERIFY(std::abs(pb.endTime() - expected.duration) < 1e-12);
+    QVERIFY(pb.elbow().has_value());
+    const auto& c = plan->cell;
+    const cell::BeltFrame frame = cell::belt_frame(c.conveyor);
+    for (int k = 0; k <= 100; ++k) {
+      const double t = expected.duration * k / 100.0;
+      const auto f = pb.frameAt(t);
+      QVERIFY2(f.joints.has_value(), f.caption.c_str());
+      // The arm's tool point (the test's own forward kinematics) is the plan's, in the cell frame.
+      const auto tool = pickline::testing::handForward(c.robot, *f.joints);
+      const auto s = expected.at(t);
+      const auto want = frame.to_cell(pick::Point2{s.x, s.y}, s.z);
+      QVERIFY2(std::hypot(tool.x - want.x, tool.y - want.y) < 1e-6 && std::abs(tool.z - want.z) < 1e-6,
+               qPrintable(QString("t = %1").arg(t)));
+      QCOMPARE(*pb.plotTime(t), t);
+      QVERIFY(!f.move.has_value());
+      const auto& d = f.workpieces.front();
+      if (t < expected.grip_start) {
+        QCOMPARE(d.status, pickline::sim::WorkpieceStatus::BeingPicked);
+        QVERIFY(std::abs(d.position.x - (w->model()->parameters().workpiece.x + c.conveyor.speed * t)) < 1e-9);
+      } else {
+        QCOMPARE(d.status, pickline::sim::WorkpieceStatus::Held);
+      }
+    }
+    // At the grip's start the tool is on the workpiece that rode the belt there.
+    const auto g = pb.frameAt(expected.grip_start);
+    const double dx = w->model()->parameters().workpiece.x + c.conveyor.speed * expected.grip_start;
+    QVERIFY(std::abs(g.workpieces.front().position.x - dx) < 1e-6);
   }
 
   void pickModeIsUndoable() {
