@@ -546,6 +546,15 @@ void MainWindow::Private::updatePlots() {
                               .arg(QStringLiteral(PICKLINE_VERSION), files->displayName())
                               .arg(plan.parameters.conveyorSpeed, 0, 'g', 6)
                               .arg(plan.parameters.samplePeriod, 0, 'g', 6));
+  // The segment table lists S-curve segments: the tracking pick's per-axis profiles have none.
+  const bool trackingPlotted = plan.isTracking() && plotMode->currentIndex() == 1;
+  if (profileDetails->isTabEnabled(0) == trackingPlotted) {
+    profileDetails->setTabEnabled(0, !trackingPlotted);
+    profileDetails->setTabToolTip(0, trackingPlotted ? tr("The tracking pick has no S-curve segments: see its phases "
+                                                          "on the plots and its CSV export")
+                                                     : QString());
+    if (trackingPlotted && profileDetails->currentIndex() == 0) profileDetails->setCurrentIndex(1);
+  }
   const QString jointsTab = plan.isTracking() ? tr("Joints q1..q4 (tracking pick, 1 ms check)")
                                               : tr("Joints q1..q4 (door path, 1 ms check)");
   if (profileDetails->tabText(1) != jointsTab) profileDetails->setTabText(1, jointsTab);

@@ -8,6 +8,7 @@
 #include <QFile>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QTabWidget>
 #include <QTemporaryDir>
 #include <QUndoStack>
 #include <QtTest>
@@ -131,6 +132,10 @@ class TrackingPickGuiTest : public QObject {
       QVERIFY2(std::any_of(marks.begin(), marks.end(), [t](double m) { return std::abs(m - t) < 1e-12; }),
                qPrintable(QString("no boundary at %1").arg(t)));
     QVERIFY(plots->summaryText().contains(QStringLiteral("Tracking pick")));
+    // The segment table has nothing to list: its tab is disabled, the joints tab shows the pick's check.
+    auto* details = w->findChild<QTabWidget*>(QStringLiteral("profileDetails"));
+    QVERIFY(details && !details->isTabEnabled(0) && details->currentIndex() == 1);
+    QVERIFY(details->tabText(1).contains(QStringLiteral("tracking pick")));
 
     // The workspace draws M, the follow and the leave point in the cell frame.
     const auto& scene = w->workspaceView()->scene();
@@ -313,6 +318,7 @@ class TrackingPickGuiTest : public QObject {
     QVERIFY(!w->predictionTable()->isTrackingMode());
     QVERIFY(!w->profilePlot()->isTrackingMode());
     QVERIFY(!w->workspaceView()->scene().tracking.has_value());
+    QVERIFY(w->findChild<QTabWidget*>(QStringLiteral("profileDetails"))->isTabEnabled(0));
     QCOMPARE(w->parametersPanel()->pickModeBox()->currentData().toInt(), static_cast<int>(PickMode::Static));
     w->undoStack()->redo();
     QVERIFY(w->model()->waitForPlan());
