@@ -269,7 +269,13 @@ void ProfilePlotWidget::Private::applyData(bool keepZoom) {
   // y ranges: the samples, planned and pinned (one pass over each for all four plots), and the
   // limits (shown by the axes only when fitLimits).
   std::array<double, kPlots> dataMin{}, dataMax{};
-  for (const std::vector<motion::ProfileState>* set : {&data.samples, &pinned.samples})
+  std::vector<const std::vector<motion::ProfileState>*> sets{&data.samples, &pinned.samples};
+  std::vector<const std::vector<motion::ProfileState>*> extra;  // tracking mode: y, z
+  for (std::size_t k = 1; k < data.axes.size(); ++k) {
+    sets.push_back(&data.axes[k].samples);
+    extra.push_back(&data.axes[k].samples);
+  }
+  for (const std::vector<motion::ProfileState>* set : sets)
     for (const auto& s : *set)
       for (int i = 0; i < kPlots; ++i) {
         const double v = valueOf(s, i);
@@ -279,6 +285,7 @@ void ProfilePlotWidget::Private::applyData(bool keepZoom) {
   for (int i = 0; i < kPlots; ++i) {
     auto& plot = *plots[i];
     plot.setSamples(&data.samples);
+    plot.setExtraSamples(extra);
     plot.setPinnedSamples(pinned.samples.empty() ? nullptr : &pinned.samples);
     const auto [up, lo] = profile::limitLines(data, i);
     plot.setLimits(up, lo);
@@ -306,6 +313,12 @@ void ProfilePlotWidget::Private::applyData(bool keepZoom) {
     if (m.label == "level" || data.moves.size() == 1) level = &m.profile;
   if (!level && !data.moves.empty()) level = &data.moves.front().profile;
   segBar->setProfile(level);
+  // Tracking mode has no level move to segment: the plots get the bar's room.
+  if (segBar->isHidden() != !data.axes.empty()) segBar->setHidden(!data.axes.empty());
+  // A/B pinning compares S-curve moves; a tracking profile has none.
+  pinButton->setEnabled(data.axes.empty() || !pinned.moves.empty());
+  pinButton->setToolTip(data.axes.empty() ? tr("Pin the profile shown (A, grey dashed) and compare the next ones (B) with it")
+                                          : tr("Pinning takes S-curve and door-path profiles, not the tracking pick"));
   const QString html = profile::summaryHtml(data);
   if (summary->text() != html) summary->setText(html);
   flush();
@@ -502,6 +515,15 @@ bool ProfilePlotWidget::isDoorPathMode() const { return d->data.moves.size() > 1
 
 QList<QPointF> ProfilePlotWidget::seriesPoints(Quantity quantity) const {
   return d->plots[static_cast<int>(quantity)]->series()->points();
+}
+
+bool ProfilePlotWidget::isTrackingMode() const { return !d->data.axes.empty(); }
+
+QList<QPointF> ProfilePlotWidget::axisSeriesPoints(Quantity quantity, int axis) const {
+  const auto& plot = *d->plots[static_cast<int>(quantity)];
+  if (axis == 0) return plot.series()->points();
+  const auto* line = axis > 0 ? plot.extraLine(static_cast<std::size_t>(axis - 1)) : nullptr;
+  return line && axis < static_cast<int>(d->data.axes.size()) ? line->points() : QList<QPointF>{};
 }
 
 QList<QPointF> ProfilePlotWidget::samplePoints(Quantity quantity) const {
@@ -769,7 +791,7 @@ bool ProfilePlotWidget::exportImage(const QString& fileName, int quantity) {
   if (quantity >= 0 && quantity < kPlots) {
     parts.push_back(d->plots[quantity]->view());
   } else {
-    parts.push_back(d->segBar);
+    if (!d->segBar->isHidden()) parts.push_back(d->segBar);
     for (auto& plot : d->plots) parts.push_back(plot->view());
   }
   const QString text = exportCaption();
