@@ -27,6 +27,7 @@
 #include "pickline/vision/image_io.hpp"
 #include "pickline/vision/renderer.hpp"
 #include "pickline/widgets/CalibrationDialog.h"
+#include "rendered_board.hpp"
 
 using pickline::gui::CameraPanel;
 using pickline::gui::MainWindow;
@@ -239,11 +240,8 @@ class CameraCalibrationApplyTest : public QObject {
     // A checkerboard rendered by the belt renderer (its camera model is the ground truth).
     pv::RenderConfig rc;
     const pv::BeltRenderer renderer(rc);
-    pv::CheckerboardScene board;
-    board.pattern = {9, 7, 20};
-    board.pose = {320, 60, 0};
     const QString boardPath = m_dir.filePath(QStringLiteral("board.png"));
-    QVERIFY(pv::save_image(boardPath.toStdString(), renderer.render_checkerboard(board, 0).view()).ok());
+    QVERIFY(pickline::testing::save_rendered_board(renderer, boardPath.toStdString()));
 
     auto w = makeWindow();
     w->show();

@@ -17,6 +17,7 @@
 #include "pickline/vision/renderer.hpp"
 #include "pickline/widgets/CalibrationDialog.h"
 #include "pickline/widgets/CameraView.h"
+#include "rendered_board.hpp"
 
 using pickline::widgets::CalibrationDialog;
 using pickline::widgets::CameraView;
@@ -131,12 +132,9 @@ class CameraViewTest : public QObject {
     QTemporaryDir dir;
     pv::RenderConfig rc;
     const pv::BeltRenderer renderer(rc);
-    pv::CheckerboardScene board;
-    board.pattern = {9, 7, 20};
-    board.pose = {320, 60, 0};
     const QString boardPath = dir.filePath(QStringLiteral("board.png"));
     const QString blankPath = dir.filePath(QStringLiteral("belt.png"));
-    QVERIFY(pv::save_image(boardPath.toStdString(), renderer.render_checkerboard(board, 0).view()).ok());
+    QVERIFY(pickline::testing::save_rendered_board(renderer, boardPath.toStdString()));
     QVERIFY(pv::save_image(blankPath.toStdString(), renderer.render({}, 0, 0, 0.005, 0).view()).ok());
 
     CalibrationDialog dialog;
