@@ -167,7 +167,11 @@ class ClosedLoop {
   void applyShift(std::size_t fromItem, double delta);
   void resolve(LiveCycle& c, bool picked, sim::RunMissCause cause, const std::string& message);
   void loseRobot(const std::string& why);
-  void recoverAfterRefusal(int cycleIndex, const Item& refused, int errorId, const QString& message);
+  // Records a refusal at controller time `now` (summary, stderr, `refused` event); returns the
+  // workpiece of its cycle.
+  std::optional<std::uint64_t> recordRefusal(double now, const Item& refused, int errorId, const std::string& text,
+                                             bool alarm);
+  void recoverAfterRefusal(const Item& refused, int errorId, const QString& message);
   void settleRefusal();
   void dropScheduler(const std::vector<sim::SchedulerDrop>& drops,
                      std::optional<sim::RunMissCause> override = std::nullopt, const std::string& message = {});
@@ -593,16 +597,10 @@ void ClosedLoop::settleRefusal() {
   m_heldRefusal.reset();
   if (m_alarmStop || m_mode == static_cast<std::int64_t>(link::RobotMode::Error)) {
     // The alarm's refusal: recorded; the alarm stops (or holds) the line and accounts the cycles.
-    std::optional<std::uint64_t> wp;
-    if (h.item.cycle >= 0) wp = m_records[m_cycles[static_cast<std::size_t>(h.item.cycle)].record].id;
-    const std::string text = h.message.toStdString() + " (the robot is in alarm)";
-    m_context.refusals.push_back({ctrlNow(), wp, callText(h.item.call), h.errorId, text});
-    warn(fmt::format("controller refused {} (error id {}): {}", callText(h.item.call), h.errorId, text));
-    event(fmt::format(R"({{"event":"refused","command":{},"error_id":{},"workpiece":{},"alarm":true}})",
-                      quoted(callText(h.item.call)), h.errorId, wp ? std::to_string(*wp) : "null"));
+    recordRefusal(ctrlNow(), h.item, h.errorId, h.message.toStdString() + " (the robot is in alarm)", true);
     return;
   }
-  recoverAfterRefusal(h.item.cycle, h.item, h.errorId, h.message);
+  recoverAfterRefusal(h.item, h.errorId, h.message);
 }
 
 void ClosedLoop::onModeChanged(qint64 mode) {
@@ -1347,15 +1345,22 @@ void ClosedLoop::resolveCycles(double horizon) {
   while (m_firstOpen < m_cycles.size() && m_cycles[m_firstOpen].resolved) ++m_firstOpen;
 }
 
-void ClosedLoop::recoverAfterRefusal(int cycleIndex, const Item& refused, int errorId, const QString& message) {
-  const double now = ctrlNow();
+std::optional<std::uint64_t> ClosedLoop::recordRefusal(double now, const Item& refused, int errorId,
+                                                       const std::string& text, bool alarm) {
   std::optional<std::uint64_t> wp;
-  if (cycleIndex >= 0) wp = m_records[m_cycles[static_cast<std::size_t>(cycleIndex)].record].id;
-  m_context.refusals.push_back({now, wp, callText(refused.call), errorId, message.toStdString()});
-  warn(fmt::format("controller refused {} (error id {}): {}", callText(refused.call), errorId,
-                   message.toStdString()));
-  event(fmt::format(R"({{"event":"refused","command":{},"error_id":{},"workpiece":{}}})",
-                    quoted(callText(refused.call)), errorId, wp ? std::to_string(*wp) : "null"));
+  if (refused.cycle >= 0) wp = m_records[m_cycles[static_cast<std::size_t>(refused.cycle)].record].id;
+  m_context.refusals.push_back({now, wp, callText(refused.call), errorId, text});
+  warn(fmt::format("controller refused {} (error id {}): {}", callText(refused.call), errorId, text));
+  event(fmt::format(R"({{"event":"refused","command":{},"error_id":{},"workpiece":{}{}}})",
+                    quoted(callText(refused.call)), errorId, wp ? std::to_string(*wp) : "null",
+                    alarm ? R"(,"alarm":true)" : ""));
+  return wp;
+}
+
+void ClosedLoop::recoverAfterRefusal(const Item& refused, int errorId, const QString& message) {
+  const double now = ctrlNow();
+  recordRefusal(now, refused, errorId, message.toStdString(), false);
+  const int cycleIndex = refused.cycle;
   if (++m_consecutiveRefusals >= 3) {
     finish("refused", 1, fmt::format("the controller refused 3 commands in a row, the last: {} (error id {})",
                                      callText(refused.call), errorId));
